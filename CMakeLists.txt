@@ -1,0 +1,64 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.25)
+project(bristle VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Headless Box2D sandbox for swarms of distance-only bristle bots")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(BRISTLE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BRISTLE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(BRISTLE_BUILD_APP "Build the bristle command line (needs toml++, CLI11, nlohmann-json, OSMesa)" ON)
+option(BRISTLE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+include(GNUInstallDirs)
+include(cmake/BristleWarnings.cmake)
+
+# Engine and controller API: the exported package needs only these.
+find_package(box2d 2.4 CONFIG REQUIRED)
+find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)
+
+add_subdirectory(engine)
+add_subdirectory(behaviors)
+
+if(BRISTLE_BUILD_APP)
+  find_package(PkgConfig REQUIRED)
+  find_package(tomlplusplus CONFIG REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)
+  find_package(nlohmann_json CONFIG REQUIRED)
+  find_package(fmt CONFIG REQUIRED)
+  find_package(PNG REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  # Each of these folders is optional until its issue lands.
+  foreach(_dir render scenarios app)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
+      add_subdirectory(${_dir})
+    endif()
+  endforeach()
+endif()
+
+if(BRISTLE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(BRISTLE_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# ---- install and exported package: find_package(bristle) gives bristle::api, bristle::engine, bristle::behaviors
+include(CMakePackageConfigHelpers)
+install(EXPORT bristleTargets NAMESPACE bristle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bristle)
+configure_package_config_file(cmake/bristleConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/bristleConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bristle)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bristleConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bristleConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/bristleConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bristle)

@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+add_subdirectory(api)
+
+# bristle_engine: the Box2D world, sensing, radio, contacts, the round loop. Box2D stays private.
+add_library(bristle_engine STATIC
+  src/contacts.cpp
+  src/defs.cpp
+  src/noise.cpp
+  src/observer.cpp
+  src/placement.cpp
+  src/trace.cpp
+  src/world.cpp)
+add_library(bristle::engine ALIAS bristle_engine)
+set_target_properties(bristle_engine PROPERTIES EXPORT_NAME engine)
+target_include_directories(bristle_engine PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(bristle_engine PUBLIC bristle_api PRIVATE box2d::box2d Eigen3::Eigen)
+bristle_warnings(bristle_engine)
+install(TARGETS bristle_engine EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/metrics/CMakeLists.txt)
+  add_subdirectory(metrics)
+endif()

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// Contact events: every robot-robot and robot-wall contact, timed in rounds.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "bristle/api/controller.h"
+
+namespace bristle {
+
+/// Which wall of the room.
+enum class WallSide : std::uint8_t {
+  Left,    ///< x = 0
+  Right,   ///< x = room_size
+  Bottom,  ///< y = 0
+  Top,     ///< y = room_size
+};
+
+/// Lower-case name of a wall ("left", "right", "bottom", "top").
+std::string_view WallName(WallSide side);
+
+/// What a robot touched.
+enum class ContactKind : std::uint8_t {
+  Robot,  ///< another robot (b is its UID)
+  Wall,   ///< a wall (wall names which)
+};
+
+/// One contact, from the round it began to the round it ended.
+struct ContactEvent {
+  std::int64_t begin_round = 0;   ///< round in which the bodies first touched
+  std::int64_t end_round = -1;    ///< round in which they separated; -1 while still touching
+  Uid a = 0;                      ///< robot UID (the lower UID for robot-robot contacts)
+  Uid b = 0;                      ///< other robot's UID (Robot), 0 for walls
+  ContactKind kind = ContactKind::Robot;  ///< robot or wall
+  WallSide wall = WallSide::Left; ///< which wall (Wall only)
+  double peak_impulse = 0.0;      ///< largest normal impulse in one substep (robot masses x room units / round)
+};
+
+/// Every contact of a run, with totals.
+class ContactLog {
+ public:
+  /// All events so far, in the order they began (ties: Box2D's order, which is deterministic).
+  std::span<const ContactEvent> Events() const { return m_events; }
+  /// Robot-robot contacts begun so far.
+  std::int64_t RobotRobot() const { return m_robot_robot; }
+  /// Robot-wall contacts begun so far.
+  std::int64_t RobotWall() const { return m_robot_wall; }
+  /// Contacts begun so far that involve robot `uid` (robot-robot and robot-wall).
+  std::int64_t CountFor(Uid uid) const { return uid >= 1 && uid <= m_per_robot.size() ? m_per_robot[uid - 1] : 0; }
+  /// Contacts that are touching now.
+  std::size_t OpenCount() const { return m_open; }
+
+  /// Engine use: sizes the per-robot counts.
+  void Reset(std::size_t robots);
+  /// Engine use: records a beginning contact and returns its event index.
+  std::size_t Begin(const ContactEvent& event);
+  /// Engine use: ends the event at `index` in `round`.
+  void End(std::size_t index, std::int64_t round);
+  /// Engine use: raises the peak impulse of the event at `index`.
+  void Impulse(std::size_t index, double impulse);
+
+ private:
+  std::vector<ContactEvent> m_events;
+  std::vector<std::int64_t> m_per_robot;
+  std::int64_t m_robot_robot = 0;
+  std::int64_t m_robot_wall = 0;
+  std::size_t m_open = 0;
+};
+
+}  // namespace bristle

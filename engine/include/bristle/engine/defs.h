@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+// Definition structs for a world, with the paper's values as defaults (paper II.A-B).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bristle/api/controller.h"
+
+namespace bristle {
+
+/// A robot's body and motion limits (paper II.B).
+struct RobotDef {
+  double diameter = 0.25;                 ///< body diameter (room units)
+  double max_step = 0.10;                 ///< largest forward distance per round (room units)
+  double max_turn = 0.17453292519943295;  ///< largest heading change per round (radians; 10 degrees)
+};
+
+/// How commands become forces (see docs/architecture.md, "Motion model").
+struct PhysicsDef {
+  int substeps = 10;               ///< Box2D steps per round (1 .. 1000); see world.cpp for the measurement behind 10
+  int velocity_iterations = 8;     ///< Box2D velocity solver iterations per substep
+  int position_iterations = 3;     ///< Box2D position solver iterations per substep
+  double drive_force = 2.0;        ///< most force the bristles exert to track the command (robot masses x room units / round^2)
+  double drive_torque = 0.3;       ///< most torque the bristles exert to track the turn (robot masses x room units^2 / round^2)
+  double ground_friction = 1.0;    ///< hold of a robot commanded to stand still, as a multiple of drive_force; below 1 a pushing robot shoves it
+  double contact_friction = 0.1;   ///< Coulomb friction between bodies (robot-robot and robot-wall)
+  bool no_reverse = true;          ///< bristles block backward sliding along the robot's own heading
+};
+
+/// The distribution of distance-reading errors.
+enum class NoiseKind : std::uint8_t {
+  Gaussian,  ///< true distance + N(0, sigma^2), clamped at 0 (paper II.B)
+};
+
+/// Distance sensing (paper II.A-B).
+struct SensingDef {
+  NoiseKind noise = NoiseKind::Gaussian;  ///< error distribution
+  double sigma = 0.0;                     ///< standard deviation of the distance error (room units)
+  double range = 0.0;                     ///< readings only within this centre distance (room units); 0 = unlimited
+};
+
+/// The broadcast radio (paper II.B: digital, error-free).
+struct RadioDef {
+  double range = 0.0;                          ///< delivery only within this centre distance (room units); 0 = unlimited
+  std::size_t max_bytes = kMaxPayloadBytes;    ///< payload cap per message (bytes, 0 .. kMaxPayloadBytes)
+};
+
+/// A fixed point robots can measure distance to, with no body (for example the potential field P).
+struct BeaconDef {
+  std::string name = "P";   ///< name a controller asks for
+  double x = 5.0;           ///< position (room units)
+  double y = 5.0;           ///< position (room units)
+  double ring_radius = 0.0; ///< radius of a target circle drawn around it (room units; 0 = none; drawing only)
+  double ring_band = 0.0;   ///< width of the band drawn around the ring (room units; drawing only)
+};
+
+/// A robot's pose.
+struct Pose {
+  double x = 0.0;        ///< centre (room units)
+  double y = 0.0;        ///< centre (room units)
+  double heading = 0.0;  ///< direction of travel (radians, counterclockwise from +x)
+};
+
+/// Everything that defines a world except its controllers.
+struct WorldDef {
+  double room_size = 10.0;          ///< side of the square walled room (room units); walls at 0 and room_size
+  RobotDef robot;                   ///< body and limits, the same for every robot
+  PhysicsDef physics;               ///< force model and solver
+  SensingDef sensing;               ///< distance readings
+  RadioDef radio;                   ///< broadcasts
+  std::vector<BeaconDef> beacons;   ///< fixed points to measure (none by default)
+  std::uint64_t seed = 1;           ///< seeds noise and random placement
+};
+
+/// A bad definition: the scenario key it is about and what is allowed.
+class DefinitionError : public std::invalid_argument {
+ public:
+  /// `key` is the scenario key path, such as "robot.diameter".
+  DefinitionError(std::string key, const std::string& message)
+      : std::invalid_argument(message), m_key(std::move(key)) {}
+  /// Scenario key path the error is about.
+  const std::string& Key() const { return m_key; }
+
+ private:
+  std::string m_key;
+};
+
+/// Throws DefinitionError when any value of `def` is out of its documented range.
+void Validate(const WorldDef& def);
+
+}  // namespace bristle

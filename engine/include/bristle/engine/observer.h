@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// Observers hold the global view (ARGoS's loop functions): metrics, traces, frames.
+// They read the world after each round and never steer it.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bristle/engine/world.h"
+
+namespace bristle {
+
+/// Watches a run.
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  /// Called once before the first round, with the initial placement (round 0).
+  virtual void OnStart(const World& world) { (void)world; }
+  /// Called after every round.
+  virtual void OnRound(const World& world) = 0;
+  /// Called once after the last round.
+  virtual void OnFinish(const World& world) { (void)world; }
+  /// True when the run may end now (for example: success reached and held).
+  virtual bool WantsStop() const { return false; }
+};
+
+/// Named numbers an evaluator reports, in a stable order.
+using MetricList = std::vector<std::pair<std::string, double>>;
+
+/// The outcome of a run by an algorithm's success criterion.
+struct Outcome {
+  bool success = false;                     ///< the criterion held
+  std::optional<std::int64_t> success_round; ///< first round it held; nullopt if never
+  MetricList metrics;                       ///< the algorithm's metrics
+};
+
+/// An observer that judges a run.
+class Evaluator : public Observer {
+ public:
+  /// Success and metrics so far (final after OnFinish).
+  virtual Outcome Result() const = 0;
+};
+
+/// Steps `world` until it has completed `max_rounds` rounds or any observer WantsStop.
+/// Calls OnStart first when the world is at round 0, OnRound after each round and
+/// OnFinish at the end. Returns the rounds run by this call.
+std::int64_t RunRounds(World& world, std::int64_t max_rounds, std::span<Observer* const> observers);
+
+}  // namespace bristle

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+// Plain-text outputs every run can write: the per-round trace and the contact list.
+#pragma once
+
+#include <ostream>
+
+#include "bristle/engine/observer.h"
+
+namespace bristle {
+
+/// Writes trace.csv rows "round,uid,x,y,heading,status" for round 0 and every round after.
+class TraceWriter final : public Observer {
+ public:
+  /// Writes the header line to `out` now; rows follow as rounds are observed.
+  explicit TraceWriter(std::ostream& out);
+  /// Rows for the initial placement (round 0).
+  void OnStart(const World& world) override;
+  /// Rows for the round just completed.
+  void OnRound(const World& world) override;
+
+ private:
+  void WriteRows(const World& world);
+  std::ostream& m_out;
+};
+
+/// Writes contacts.csv: "begin_round,end_round,a,b,kind,peak_impulse" (b is a wall name for walls;
+/// end_round is empty for contacts still touching at the end).
+void WriteContactsCsv(const ContactLog& log, std::ostream& out);
+
+}  // namespace bristle

@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+#include "bristle/engine/trace.h"
+
+#include <cstdio>
+
+namespace bristle {
+
+TraceWriter::TraceWriter(std::ostream& out) : m_out(out) { m_out << "round,uid,x,y,heading,status\n"; }
+
+void TraceWriter::OnStart(const World& world) { WriteRows(world); }
+
+void TraceWriter::OnRound(const World& world) { WriteRows(world); }
+
+void TraceWriter::WriteRows(const World& world) {
+  // %.9g keeps every bit a float position carries, so traces compare exactly between runs.
+  char line[160];
+  for (const RobotState& robot : world.Robots()) {
+    const int length = std::snprintf(line, sizeof line, "%lld,%u,%.9g,%.9g,%.9g,", static_cast<long long>(world.Round()),
+                                     robot.uid, robot.x, robot.y, robot.heading);
+    m_out.write(line, length);
+    m_out << StatusName(robot.status) << '\n';
+  }
+}
+
+void WriteContactsCsv(const ContactLog& log, std::ostream& out) {
+  out << "begin_round,end_round,a,b,kind,peak_impulse\n";
+  char impulse[40];
+  for (const ContactEvent& event : log.Events()) {
+    out << event.begin_round << ',';
+    if (event.end_round >= 0) out << event.end_round;
+    out << ',' << event.a << ',';
+    if (event.kind == ContactKind::Robot) {
+      out << event.b << ",robot,";
+    } else {
+      out << WallName(event.wall) << ",wall,";
+    }
+    std::snprintf(impulse, sizeof impulse, "%.6g", event.peak_impulse);
+    out << impulse << '\n';
+  }
+}
+
+}  // namespace bristle

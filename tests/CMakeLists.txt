@@ -1,0 +1,19 @@
+# SPDX-License-Identifier: MIT
+# One folder per source folder; each is optional until its issue lands.
+# bristle_add_test(name SOURCES... LIBS...): a GoogleTest executable registered with ctest.
+function(bristle_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  bristle_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(_dir api engine behaviors metrics render scenarios app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
+    if(NOT BRISTLE_BUILD_APP AND _dir MATCHES "^(render|scenarios|app)$")
+      continue()
+    endif()
+    add_subdirectory(${_dir})
+  endif()
+endforeach()
