@@ -33,7 +33,7 @@ if(BRISTLE_BUILD_APP)
   find_package(PNG REQUIRED)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   # Each of these folders is optional until its issue lands.
-  foreach(_dir render scenarios app)
+  foreach(_dir render render/viewer scenarios app)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
       add_subdirectory(${_dir})
     endif()

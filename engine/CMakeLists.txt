@@ -2,14 +2,8 @@
 add_subdirectory(api)
 
 # bristle_engine: the Box2D world, sensing, radio, contacts, the round loop. Box2D stays private.
-add_library(bristle_engine STATIC
-  src/contacts.cpp
-  src/defs.cpp
-  src/noise.cpp
-  src/observer.cpp
-  src/placement.cpp
-  src/trace.cpp
-  src/world.cpp)
+file(GLOB _engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(bristle_engine STATIC ${_engine_sources})
 add_library(bristle::engine ALIAS bristle_engine)
 set_target_properties(bristle_engine PROPERTIES EXPORT_NAME engine)
 target_include_directories(bristle_engine PUBLIC

@@ -28,6 +28,14 @@ struct RobotState {
   std::uint8_t message_bytes = 0;    ///< payload bytes broadcast in the last round (0 = silent)
 };
 
+/// A distance reading a controller asked for (recorded only while RecordReadings is on).
+struct ReadingRecord {
+  Uid observer = 0;        ///< robot that read
+  Uid target = 0;          ///< robot read (UID), or beacon index (when beacon is true)
+  bool beacon = false;     ///< target is a beacon index into WorldDef::beacons
+  double value = 0.0;      ///< the noisy reading returned (room units); NaN when it was not readable
+};
+
 /// Builds the controller of one robot.
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
 
@@ -75,6 +83,12 @@ class World {
   std::uint64_t BytesSent() const;
   /// Counters the controller of robot `uid` reports (observer use only).
   std::vector<std::pair<std::string, std::int64_t>> CountersOf(Uid uid) const;
+  /// Distance readings controllers asked for so far (each distinct observer-target pair once per round).
+  std::uint64_t ReadingsTaken() const;
+  /// Turns on or off the record of every reading asked for (off by default: it costs memory).
+  void RecordReadings(bool on);
+  /// Readings asked for in the last round, by observer UID then order asked (empty unless recording).
+  std::span<const ReadingRecord> LastReadings() const;
   /// Hash of every body's exact position, angle and velocities (for determinism tests).
   std::uint64_t StateHash() const;
   /// The noise-free distance between two robots (room units; observer use only).
