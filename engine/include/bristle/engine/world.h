@@ -83,7 +83,7 @@ class World {
   std::uint64_t BytesSent() const;
   /// Counters the controller of robot `uid` reports (observer use only).
   std::vector<std::pair<std::string, std::int64_t>> CountersOf(Uid uid) const;
-  /// Distance readings controllers asked for so far (each distinct observer-target pair once per round).
+  /// Distance readings delivered to controllers so far (every call that returned a value counts).
   std::uint64_t ReadingsTaken() const;
   /// Turns on or off the record of every reading asked for (off by default: it costs memory).
   void RecordReadings(bool on);

@@ -1,0 +1,550 @@
+// SPDX-License-Identifier: MIT
+// The round loop and the car force model on top of Box2D 2.4.
+//
+// Units. Scenario and API values are in room units and rounds (the paper's). Box2D
+// wants bodies of about 0.1-10 m, and its slop (0.005 m) must be small against the
+// 0.01 overlap tolerance, so lengths are scaled by kMetersPerUnit = 4 (a robot is
+// 1 m across, the room 40 m) and one round lasts one Box2D second. Robot mass is 1.
+//
+// Motion model (ARGoS's 2D dynamics approach). Each robot has a kinematic "control
+// body" moving with the commanded velocity and a Box2D friction joint tying the robot
+// to it. The joint makes the robot track the command with a capped force and torque
+// (the bristles' grip, PhysicsDef::drive_force / drive_torque). The cap is what makes
+// contacts behave as the paper says: into a wall or robot the contact wins and motion
+// stops; along it and in rotation the joint keeps tracking. A robot commanded to stand
+// still tracks zero velocity with the cap times ground_friction, solved in the same
+// constraint pass as the contact, so one driving robot cannot shove it (a stalemate,
+// not a creep). Bristles do not slide backwards: after every substep the velocity
+// component against the robot's heading is removed.
+#include "bristle/engine/world.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <unordered_map>
+
+#include "bristle/engine/noise.h"
+#include "grid.h"
+
+namespace bristle {
+namespace {
+
+constexpr double kMetersPerUnit = 4.0;
+// Fixture tags: robots are index + 1; walls carry this bit plus their side.
+constexpr std::uintptr_t kWallTag = std::uintptr_t{1} << 30U;
+// Walls are boxes this thick (room units) outside the room, so nothing tunnels through them.
+constexpr double kWallThickness = 1.0;
+
+b2Vec2 ToBox2d(double x, double y) {
+  return {static_cast<float>(x * kMetersPerUnit), static_cast<float>(y * kMetersPerUnit)};
+}
+
+double WrapAngle(double angle) {
+  angle = std::remainder(angle, 2.0 * std::numbers::pi);
+  return angle <= -std::numbers::pi ? angle + 2.0 * std::numbers::pi : angle;
+}
+
+}  // namespace
+
+ControllerError::ControllerError(Uid uid, std::int64_t round, const std::string& what)
+    : std::runtime_error("robot " + std::to_string(uid) + ", round " + std::to_string(round) + ": " + what),
+      m_uid(uid),
+      m_round(round) {}
+
+struct World::Impl final : b2ContactListener {
+  // ---- definition and state
+  WorldDef def;
+  std::int64_t round = 0;
+  std::size_t count = 0;
+  b2World physics{b2Vec2(0.0F, 0.0F)};
+  std::vector<b2Body*> bodies;
+  std::vector<b2Body*> controls;
+  std::vector<b2FrictionJoint*> joints;
+  std::vector<RobotState> states;
+  std::vector<std::unique_ptr<Controller>> controllers;
+  ContactLog contacts;
+  std::unordered_map<const b2Contact*, std::size_t> open_contacts;
+
+  // ---- per-round sensing and radio
+  std::vector<double> xs, ys;  // positions at the start of the round (sensing snapshot)
+  detail::UniformGrid sense_grid, radio_grid;
+  std::vector<std::uint32_t> neighbor_start, neighbor_uids;  // CSR, only with a sensing range
+  std::vector<Message> messages;                              // this round's broadcasts, ascending sender
+  std::vector<std::int32_t> message_of;                       // robot index -> index in messages, or -1
+  std::vector<std::uint32_t> inbox_start, inbox_items;        // CSR, only with a radio range
+  std::vector<std::uint64_t> bytes_sent;
+  std::uint64_t readings_taken = 0;
+  bool record_readings = false;
+  std::vector<ReadingRecord> reading_log;
+
+  // ---- the Perception handed to controllers, re-aimed at one robot at a time
+  class Senses final : public Perception {
+   public:
+    explicit Senses(Impl& impl) : m_impl(impl) {}
+    void Aim(std::size_t index, bool with_inbox) {
+      m_index = index;
+      m_withInbox = with_inbox;
+    }
+    Uid Self() const override { return static_cast<Uid>(m_index + 1); }
+    std::int64_t Round() const override { return m_impl.round; }
+    int RobotCount() const override { return static_cast<int>(m_impl.count); }
+    std::size_t NeighborCount() const override {
+      if (m_impl.def.sensing.range <= 0.0) return m_impl.count - 1;
+      return m_impl.neighbor_start[m_index + 1] - m_impl.neighbor_start[m_index];
+    }
+    Uid NeighborAt(std::size_t i) const override {
+      if (i >= NeighborCount()) throw std::out_of_range("Perception::NeighborAt: index past NeighborCount()");
+      if (m_impl.def.sensing.range <= 0.0) return static_cast<Uid>(i < m_index ? i + 1 : i + 2);
+      return m_impl.neighbor_uids[m_impl.neighbor_start[m_index] + i];
+    }
+    std::optional<double> Distance(Uid target) const override {
+      if (target < 1 || target > m_impl.count || target == Self()) return std::nullopt;
+      const std::size_t other = target - 1;
+      const double dx = m_impl.xs[other] - m_impl.xs[m_index];
+      const double dy = m_impl.ys[other] - m_impl.ys[m_index];
+      const double truth = std::sqrt(dx * dx + dy * dy);
+      return Read(truth, target, false, target);
+    }
+    std::optional<double> BeaconDistance(std::string_view name) const override {
+      const auto& beacons = m_impl.def.beacons;
+      for (std::size_t b = 0; b < beacons.size(); ++b) {
+        if (beacons[b].name != name) continue;
+        const double dx = beacons[b].x - m_impl.xs[m_index];
+        const double dy = beacons[b].y - m_impl.ys[m_index];
+        return Read(std::sqrt(dx * dx + dy * dy), BeaconTargetId(static_cast<std::uint32_t>(b)), true,
+                    static_cast<Uid>(b));
+      }
+      return std::nullopt;
+    }
+    std::size_t InboxSize() const override {
+      if (!m_withInbox) return 0;
+      if (m_impl.def.radio.range > 0.0) return m_impl.inbox_start[m_index + 1] - m_impl.inbox_start[m_index];
+      return m_impl.messages.size() - (m_impl.message_of[m_index] >= 0 ? 1 : 0);
+    }
+    const Message& InboxAt(std::size_t i) const override {
+      if (i >= InboxSize()) throw std::out_of_range("Perception::InboxAt: index past InboxSize()");
+      if (m_impl.def.radio.range > 0.0) return m_impl.messages[m_impl.inbox_items[m_impl.inbox_start[m_index] + i]];
+      // Unlimited range: every message but the robot's own, which sits at message_of[index].
+      const std::int32_t own = m_impl.message_of[m_index];
+      return m_impl.messages[own >= 0 && i >= static_cast<std::size_t>(own) ? i + 1 : i];
+    }
+
+   private:
+    std::optional<double> Read(double truth, std::uint32_t key_target, bool beacon, Uid logged_target) const {
+      const double range = m_impl.def.sensing.range;
+      std::optional<double> value;
+      if (range <= 0.0 || truth <= range) {
+        ++m_impl.readings_taken;
+        value = NoisyDistance(m_impl.def.sensing, truth,
+                              ReadingKey(m_impl.def.seed, m_impl.round, static_cast<std::uint32_t>(m_index + 1), key_target));
+      }
+      if (m_impl.record_readings) {
+        m_impl.reading_log.push_back({static_cast<Uid>(m_index + 1), logged_target, beacon,
+                                      value ? *value : std::numeric_limits<double>::quiet_NaN()});
+      }
+      return value;
+    }
+
+    Impl& m_impl;
+    std::size_t m_index = 0;
+    bool m_withInbox = false;
+  };
+  Senses senses{*this};
+
+  // ---- construction
+  void BuildWalls() {
+    const double size = def.room_size;
+    const double t = kWallThickness;
+    struct WallBox {
+      WallSide side;
+      double cx, cy, half_w, half_h;
+    };
+    const WallBox walls[] = {
+        {WallSide::Left, -t / 2.0, size / 2.0, t / 2.0, size / 2.0 + t},
+        {WallSide::Right, size + t / 2.0, size / 2.0, t / 2.0, size / 2.0 + t},
+        {WallSide::Bottom, size / 2.0, -t / 2.0, size / 2.0 + t, t / 2.0},
+        {WallSide::Top, size / 2.0, size + t / 2.0, size / 2.0 + t, t / 2.0},
+    };
+    for (const WallBox& wall : walls) {
+      b2BodyDef body_def;
+      body_def.type = b2_staticBody;
+      body_def.position = ToBox2d(wall.cx, wall.cy);
+      b2Body* body = physics.CreateBody(&body_def);
+      b2PolygonShape box;
+      box.SetAsBox(static_cast<float>(wall.half_w * kMetersPerUnit), static_cast<float>(wall.half_h * kMetersPerUnit));
+      b2FixtureDef fixture;
+      fixture.shape = &box;
+      fixture.friction = static_cast<float>(def.physics.contact_friction);
+      fixture.restitution = 0.0F;
+      fixture.userData.pointer = kWallTag | static_cast<std::uintptr_t>(wall.side);
+      body->CreateFixture(&fixture);
+    }
+  }
+
+  void CheckPoses(std::span<const Pose> poses) const {
+    const double r = def.robot.diameter / 2.0;
+    // Poses may touch walls and each other but not overlap by more than the contact tolerance.
+    constexpr double kTolerance = 1e-9;
+    detail::UniformGrid grid;
+    grid.Reset(def.room_size, def.robot.diameter);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const Pose& p = poses[i];
+      const std::string key = "placement.robots[" + std::to_string(i) + "]";
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.heading)) {
+        throw DefinitionError(key, key + ": x, y and heading_deg must be finite numbers");
+      }
+      if (p.x < r - kTolerance || p.y < r - kTolerance || p.x > def.room_size - r + kTolerance ||
+          p.y > def.room_size - r + kTolerance) {
+        std::ostringstream message;
+        message << key << " at (" << p.x << ", " << p.y << ") is outside the room: centres must lie in [" << r << ", "
+                << def.room_size - r << "] on both axes";
+        throw DefinitionError(key, message.str());
+      }
+      grid.ForEachInsertedNear(p.x, p.y, def.robot.diameter, [&](std::uint32_t j) {
+        const double dx = poses[j].x - p.x;
+        const double dy = poses[j].y - p.y;
+        if (std::sqrt(dx * dx + dy * dy) < def.robot.diameter - kTolerance) {
+          std::ostringstream message;
+          message << key << " at (" << p.x << ", " << p.y << ") overlaps placement.robots[" << j << "] at ("
+                  << poses[j].x << ", " << poses[j].y << "): centres must be at least robot.diameter = "
+                  << def.robot.diameter << " apart";
+          throw DefinitionError(key, message.str());
+        }
+      });
+      grid.Insert(static_cast<std::uint32_t>(i), p.x, p.y);
+    }
+  }
+
+  void AddRobot(const Pose& pose) {
+    const double r = def.robot.diameter / 2.0;
+    b2BodyDef body_def;
+    body_def.type = b2_dynamicBody;
+    body_def.position = ToBox2d(pose.x, pose.y);
+    body_def.angle = static_cast<float>(pose.heading);
+    body_def.allowSleep = false;  // controllers change commands every round; sleeping bodies would miss them
+    b2Body* body = physics.CreateBody(&body_def);
+    b2CircleShape circle;
+    circle.m_radius = static_cast<float>(r * kMetersPerUnit);
+    b2FixtureDef fixture;
+    fixture.shape = &circle;
+    // Density for a mass of exactly 1, so forces in the definitions read as accelerations.
+    fixture.density = static_cast<float>(1.0 / (std::numbers::pi * circle.m_radius * circle.m_radius));
+    fixture.friction = static_cast<float>(def.physics.contact_friction);
+    fixture.restitution = 0.0F;
+    fixture.userData.pointer = bodies.size() + 1;
+    body->CreateFixture(&fixture);
+
+    b2BodyDef control_def;
+    control_def.type = b2_kinematicBody;
+    control_def.position = body_def.position;
+    control_def.angle = body_def.angle;
+    b2Body* control = physics.CreateBody(&control_def);
+
+    b2FrictionJointDef joint_def;
+    joint_def.bodyA = control;
+    joint_def.bodyB = body;
+    joint_def.localAnchorA.SetZero();
+    joint_def.localAnchorB.SetZero();
+    joint_def.collideConnected = false;
+    auto* joint = static_cast<b2FrictionJoint*>(physics.CreateJoint(&joint_def));
+
+    bodies.push_back(body);
+    controls.push_back(control);
+    joints.push_back(joint);
+  }
+
+  // ---- the round
+  void Sense() {
+    for (std::size_t i = 0; i < count; ++i) {
+      xs[i] = states[i].x;
+      ys[i] = states[i].y;
+    }
+    if (def.sensing.range > 0.0) {
+      sense_grid.Build(xs, ys);
+      BuildNeighbors(sense_grid, def.sensing.range, neighbor_start, neighbor_uids, [](std::uint32_t j) { return j + 1; });
+    }
+  }
+
+  // Fills a CSR list of everything within `range` of each robot (self excluded), ascending.
+  template <class Value>
+  void BuildNeighbors(const detail::UniformGrid& grid, double range, std::vector<std::uint32_t>& start,
+                      std::vector<std::uint32_t>& items, Value&& value) {
+    start.assign(count + 1, 0);
+    items.clear();
+    const double range2 = range * range;
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t first = items.size();
+      grid.ForEachNear(xs[i], ys[i], range, [&](std::uint32_t j) {
+        if (j == i) return;
+        const double dx = xs[j] - xs[i];
+        const double dy = ys[j] - ys[i];
+        if (dx * dx + dy * dy <= range2) items.push_back(j);
+      });
+      std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
+      for (std::size_t k = first; k < items.size(); ++k) items[k] = value(items[k]);
+      start[i + 1] = static_cast<std::uint32_t>(items.size());
+    }
+  }
+
+  void Communicate() {
+    messages.clear();
+    std::fill(message_of.begin(), message_of.end(), -1);
+    for (std::size_t i = 0; i < count; ++i) {
+      senses.Aim(i, false);
+      std::optional<Message> message = controllers[i]->Communicate(senses);
+      states[i].message_bytes = 0;
+      if (!message) continue;
+      if (message->size > def.radio.max_bytes) {
+        throw ControllerError(static_cast<Uid>(i + 1), round,
+                              "broadcast of " + std::to_string(message->size) + " bytes exceeds radio.max_bytes = " +
+                                  std::to_string(def.radio.max_bytes));
+      }
+      message->sender = static_cast<Uid>(i + 1);
+      message_of[i] = static_cast<std::int32_t>(messages.size());
+      messages.push_back(*message);
+      states[i].message_bytes = message->size;
+      bytes_sent[i] += message->size;
+    }
+    if (def.radio.range > 0.0) {
+      // Radio uses its own grid: the ranges of sensing and radio differ in general.
+      std::vector<double> mx, my;
+      mx.reserve(messages.size());
+      my.reserve(messages.size());
+      for (const Message& m : messages) {
+        mx.push_back(xs[m.sender - 1]);
+        my.push_back(ys[m.sender - 1]);
+      }
+      radio_grid.Build(mx, my);
+      inbox_start.assign(count + 1, 0);
+      inbox_items.clear();
+      const double range2 = def.radio.range * def.radio.range;
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t first = inbox_items.size();
+        radio_grid.ForEachNear(xs[i], ys[i], def.radio.range, [&](std::uint32_t k) {
+          const std::size_t sender = messages[k].sender - 1;
+          if (sender == i) return;
+          const double dx = xs[sender] - xs[i];
+          const double dy = ys[sender] - ys[i];
+          if (dx * dx + dy * dy <= range2) inbox_items.push_back(k);
+        });
+        // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
+        std::sort(inbox_items.begin() + static_cast<std::ptrdiff_t>(first), inbox_items.end());
+        inbox_start[i + 1] = static_cast<std::uint32_t>(inbox_items.size());
+      }
+    }
+  }
+
+  void Decide() {
+    const RobotDef& robot = def.robot;
+    for (std::size_t i = 0; i < count; ++i) {
+      senses.Aim(i, true);
+      const Decision decision = controllers[i]->Decide(senses);
+      const Command& wanted = decision.command;
+      if (!std::isfinite(wanted.speed) || !std::isfinite(wanted.turn)) {
+        std::ostringstream message;
+        message << "command (speed " << wanted.speed << ", turn " << wanted.turn
+                << ") is not finite; controllers must return finite numbers";
+        throw ControllerError(static_cast<Uid>(i + 1), round, message.str());
+      }
+      states[i].command.speed = std::clamp(wanted.speed, 0.0, robot.max_step);
+      states[i].command.turn = std::clamp(wanted.turn, -robot.max_turn, robot.max_turn);
+      states[i].status = decision.status;
+    }
+  }
+
+  void Move() {
+    const PhysicsDef& physics_def = def.physics;
+    const double dt = 1.0 / physics_def.substeps;  // one round is one Box2D second
+    const auto force = static_cast<float>(physics_def.drive_force * kMetersPerUnit);
+    const auto torque = static_cast<float>(physics_def.drive_torque * kMetersPerUnit * kMetersPerUnit);
+    const auto hold = static_cast<float>(physics_def.ground_friction);
+    for (std::size_t i = 0; i < count; ++i) {
+      const bool standing = states[i].command.speed == 0.0;
+      joints[i]->SetMaxForce(standing ? force * hold : force);
+      joints[i]->SetMaxTorque(standing && states[i].command.turn == 0.0 ? torque * hold : torque);
+      // The control body's position is irrelevant to the joint (anchors at the centres);
+      // keeping it on the robot avoids float drift over very long runs.
+      controls[i]->SetTransform(bodies[i]->GetPosition(), bodies[i]->GetAngle());
+    }
+    for (int step = 0; step < physics_def.substeps; ++step) {
+      for (std::size_t i = 0; i < count; ++i) {
+        const Command& command = states[i].command;
+        // Aim along the heading at the middle of the substep: the polygon of substeps then
+        // follows the commanded arc to second order.
+        const double heading = bodies[i]->GetAngle() + 0.5 * command.turn * dt;
+        const double speed = command.speed * kMetersPerUnit;
+        controls[i]->SetLinearVelocity({static_cast<float>(speed * std::cos(heading)),
+                                        static_cast<float>(speed * std::sin(heading))});
+        controls[i]->SetAngularVelocity(static_cast<float>(command.turn));
+      }
+      physics.Step(static_cast<float>(dt), physics_def.velocity_iterations, physics_def.position_iterations);
+      if (physics_def.no_reverse) {
+        for (b2Body* body : bodies) {
+          const b2Vec2 v = body->GetLinearVelocity();
+          const float angle = body->GetAngle();
+          const b2Vec2 forward(std::cos(angle), std::sin(angle));
+          const float along = b2Dot(v, forward);
+          if (along < 0.0F) body->SetLinearVelocity(v - along * forward);
+        }
+      }
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      const b2Vec2 p = bodies[i]->GetPosition();
+      states[i].x = p.x / kMetersPerUnit;
+      states[i].y = p.y / kMetersPerUnit;
+      states[i].heading = WrapAngle(bodies[i]->GetAngle());
+    }
+  }
+
+  // ---- contacts (b2ContactListener); called inside physics.Step
+  static bool Classify(std::uintptr_t tag_a, std::uintptr_t tag_b, ContactEvent& event) {
+    const bool wall_a = (tag_a & kWallTag) != 0;
+    const bool wall_b = (tag_b & kWallTag) != 0;
+    if (wall_a && wall_b) return false;
+    if (wall_a || wall_b) {
+      event.kind = ContactKind::Wall;
+      event.a = static_cast<Uid>(wall_a ? tag_b : tag_a);
+      event.b = 0;
+      event.wall = static_cast<WallSide>((wall_a ? tag_a : tag_b) & ~kWallTag);
+      return true;
+    }
+    event.kind = ContactKind::Robot;
+    event.a = static_cast<Uid>(std::min(tag_a, tag_b));
+    event.b = static_cast<Uid>(std::max(tag_a, tag_b));
+    return true;
+  }
+
+  void BeginContact(b2Contact* contact) override {
+    ContactEvent event;
+    if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer, event)) {
+      return;
+    }
+    event.begin_round = round;
+    open_contacts[contact] = contacts.Begin(event);
+  }
+
+  void EndContact(b2Contact* contact) override {
+    const auto it = open_contacts.find(contact);
+    if (it == open_contacts.end()) return;
+    contacts.End(it->second, round);
+    open_contacts.erase(it);
+  }
+
+  void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override {
+    const auto it = open_contacts.find(contact);
+    if (it == open_contacts.end()) return;
+    float total = 0.0F;
+    for (int k = 0; k < impulse->count; ++k) total += impulse->normalImpulses[k];
+    contacts.Impulse(it->second, total / kMetersPerUnit);  // mass 1, round = 1 s: impulse in room units / round
+  }
+};
+
+World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerFactory& factory)
+    : m_impl(std::make_unique<Impl>()) {
+  Validate(def);
+  if (poses.empty()) throw DefinitionError("robots", "robots = 0 is out of range: a world needs at least one robot");
+  if (poses.size() > 10'000'000) throw DefinitionError("robots", "robots must be at most 10000000");
+  Impl& impl = *m_impl;
+  impl.def = def;
+  impl.CheckPoses(poses);
+  impl.physics.SetContactListener(&impl);
+  impl.physics.SetAllowSleeping(false);
+  impl.BuildWalls();
+  impl.count = poses.size();
+  impl.states.resize(impl.count);
+  impl.xs.resize(impl.count);
+  impl.ys.resize(impl.count);
+  impl.message_of.assign(impl.count, -1);
+  impl.bytes_sent.assign(impl.count, 0);
+  impl.contacts.Reset(impl.count);
+  if (def.sensing.range > 0.0) impl.sense_grid.Reset(def.room_size, def.sensing.range);
+  if (def.radio.range > 0.0) impl.radio_grid.Reset(def.room_size, def.radio.range);
+  ControllerContext context;
+  context.robot_count = static_cast<int>(impl.count);
+  context.limits = {def.robot.diameter, def.robot.max_step, def.robot.max_turn};
+  context.max_message_bytes = def.radio.max_bytes;
+  for (std::size_t i = 0; i < impl.count; ++i) {
+    impl.AddRobot(poses[i]);
+    RobotState& state = impl.states[i];
+    state.uid = static_cast<Uid>(i + 1);
+    state.x = poses[i].x;
+    state.y = poses[i].y;
+    state.heading = WrapAngle(poses[i].heading);
+    context.uid = state.uid;
+    impl.controllers.push_back(factory(context));
+    if (!impl.controllers.back()) throw DefinitionError("behavior.name", "the controller factory returned no controller");
+  }
+  // The poses are doubles but bodies are floats: report what the bodies really hold.
+  for (std::size_t i = 0; i < impl.count; ++i) {
+    const b2Vec2 p = impl.bodies[i]->GetPosition();
+    impl.states[i].x = p.x / kMetersPerUnit;
+    impl.states[i].y = p.y / kMetersPerUnit;
+  }
+}
+
+World::~World() {
+  if (m_impl) m_impl->physics.SetContactListener(nullptr);
+}
+
+void World::Step() {
+  Impl& impl = *m_impl;
+  ++impl.round;
+  impl.reading_log.clear();
+  impl.Sense();
+  impl.Communicate();
+  impl.Decide();
+  impl.Move();
+}
+
+std::int64_t World::Round() const { return m_impl->round; }
+const WorldDef& World::Def() const { return m_impl->def; }
+std::span<const RobotState> World::Robots() const { return m_impl->states; }
+std::span<const Message> World::LastMessages() const { return m_impl->messages; }
+const ContactLog& World::Contacts() const { return m_impl->contacts; }
+std::uint64_t World::BytesSentBy(Uid uid) const {
+  return uid >= 1 && uid <= m_impl->count ? m_impl->bytes_sent[uid - 1] : 0;
+}
+std::uint64_t World::BytesSent() const {
+  std::uint64_t total = 0;
+  for (const std::uint64_t bytes : m_impl->bytes_sent) total += bytes;
+  return total;
+}
+std::vector<std::pair<std::string, std::int64_t>> World::CountersOf(Uid uid) const {
+  if (uid < 1 || uid > m_impl->count) return {};
+  return m_impl->controllers[uid - 1]->Counters();
+}
+std::uint64_t World::ReadingsTaken() const { return m_impl->readings_taken; }
+void World::RecordReadings(bool on) {
+  m_impl->record_readings = on;
+  if (!on) m_impl->reading_log.clear();
+}
+std::span<const ReadingRecord> World::LastReadings() const { return m_impl->reading_log; }
+
+std::uint64_t World::StateHash() const {
+  std::uint64_t hash = 0x6A09E667F3BCC909ULL;
+  auto add = [&hash](float value) { hash = Mix64(hash ^ std::bit_cast<std::uint32_t>(value)); };
+  for (const b2Body* body : m_impl->bodies) {
+    const b2Transform& xf = body->GetTransform();
+    add(xf.p.x);
+    add(xf.p.y);
+    add(body->GetAngle());
+    add(body->GetLinearVelocity().x);
+    add(body->GetLinearVelocity().y);
+    add(body->GetAngularVelocity());
+  }
+  return hash;
+}
+
+double World::TrueDistance(Uid a, Uid b) const {
+  const auto& states = m_impl->states;
+  if (a < 1 || b < 1 || a > states.size() || b > states.size()) {
+    throw std::out_of_range("World::TrueDistance: no robot with that UID");
+  }
+  return std::hypot(states[a - 1].x - states[b - 1].x, states[a - 1].y - states[b - 1].y);
+}
+
+}  // namespace bristle
