@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: MIT
+// A scenario file (TOML) resolved into everything a run needs: the world definition,
+// the behavior and its checked parameters, the swarm, the round limit, the placement,
+// render settings and outputs. Every key has a default, so a three-line file works.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bristle/api/params.h"
+#include "bristle/engine/defs.h"
+
+namespace bristle {
+
+/// A bad scenario: where (file, line, column), which key, what is wrong, what is allowed.
+class ScenarioError : public std::runtime_error {
+ public:
+  /// `where` is "file:line:column" or the command-line option that set the key; `line`/`column` are 0 when unknown.
+  ScenarioError(std::string where, std::string file, int line, int column, std::string key, std::string problem,
+                std::string allowed, std::string suggestion);
+  /// Scenario file path, or the command-line option ("--set robots=0") that gave the value.
+  const std::string& File() const { return m_file; }
+  /// 1-based line in File(), 0 when the value did not come from a file line.
+  int Line() const { return m_line; }
+  /// 1-based column in File(), 0 when unknown.
+  int Column() const { return m_column; }
+  /// Scenario key path, such as "robot.diameter" (empty for a malformed file).
+  const std::string& Key() const { return m_key; }
+  /// What is wrong, in one sentence.
+  const std::string& Problem() const { return m_problem; }
+  /// What is allowed (range, type or words); empty when not applicable.
+  const std::string& Allowed() const { return m_allowed; }
+  /// The nearest valid key or word for a misspelling; empty when none is close.
+  const std::string& Suggestion() const { return m_suggestion; }
+
+ private:
+  std::string m_file;
+  int m_line;
+  int m_column;
+  std::string m_key;
+  std::string m_problem;
+  std::string m_allowed;
+  std::string m_suggestion;
+};
+
+/// One value set from outside the file (--set key.path=value, --seed, --robots, ...).
+struct Override {
+  std::string key;     ///< scenario key path, such as "sensing.sigma"
+  std::string value;   ///< a TOML value ("0.05", "true", "[1, 2]", "\"circle\""); a bare word is taken as text
+  std::string origin;  ///< how the user gave it, for messages ("--set sensing.sigma=0.05")
+};
+
+/// Splits "key.path=value" as given to --set; throws ScenarioError when there is no '=' or no key.
+Override ParseSetOption(std::string_view text);
+
+/// A figure panel: a fixed round or an event of the run.
+struct PanelSpec {
+  /// What the panel shows.
+  enum class Kind : std::uint8_t {
+    Round,    ///< the state after round `round`
+    Start,    ///< the initial placement (round 0)
+    Success,  ///< the first round the success criterion held (the end when it never did)
+    End,      ///< the last round run
+  };
+  Kind kind = Kind::Round;   ///< what to show
+  std::int64_t round = 0;    ///< the round (Kind::Round only)
+};
+
+/// Frame, figure and video settings (render.*).
+struct RenderSettings {
+  int width = 800;                  ///< frame width (pixels)
+  int height = 800;                 ///< frame height (pixels)
+  std::int64_t every = 10;          ///< a frame after every k-th round (rounds)
+  int trail = 0;                    ///< trail of the last k positions drawn behind each robot (rounds; 0 = none)
+  int fps = 30;                     ///< video frame rate (frames per second)
+  std::vector<PanelSpec> panels;    ///< figure panels (a), (b), ... in order
+};
+
+/// What a run writes (output.*); the command line can turn each on.
+struct OutputSettings {
+  std::string dir;             ///< output folder; empty = out/<name>/seed-<seed>/
+  bool trace = false;          ///< write trace.csv
+  bool contacts = false;       ///< write contacts.csv
+  bool frames = false;         ///< write frames/frame_NNNNNN.png
+  bool figure = false;         ///< write figure.png with render.panels
+  std::string video;           ///< video file name (in the output folder unless absolute); empty = none
+};
+
+/// Where a key's value came from, for messages raised after loading (placement, world building).
+struct SourceRef {
+  std::string where;  ///< "file:line:column", or the command-line option
+  std::string file;   ///< file path or the option
+  int line = 0;       ///< 1-based line, 0 when not from a file line
+  int column = 0;     ///< 1-based column, 0 when unknown
+};
+
+/// A fully resolved scenario: every key has its value, defaults filled in, all checked.
+struct Scenario {
+  std::string name;                 ///< scenario name (key `name`, default the file name without .toml)
+  std::string description;          ///< one line for `bristle list`
+  std::string file;                 ///< file it was loaded from ("" for text)
+  std::string behavior;             ///< registered behavior name (behavior.name)
+  Params params;                    ///< the behavior's parameters, checked, defaults filled in (behavior.params.*)
+  int robots = 15;                  ///< swarm size n
+  std::int64_t rounds = 3000;       ///< round limit
+  std::uint64_t placement_seed = 1; ///< seed of the random placement (placement.seed; default = seed)
+  std::vector<Pose> poses;          ///< listed poses ([[placement.robots]]); empty = random placement
+  WorldDef world;                   ///< room, robots, physics, sensing, radio, beacons, seed
+  RenderSettings render;            ///< frames, figures, video
+  OutputSettings output;            ///< outputs
+  std::map<std::string, SourceRef, std::less<>> sources;  ///< where each key given was set (absent = default)
+
+  /// An error about `key` placed at the line that set it (or at the file when it was defaulted).
+  ScenarioError ErrorAt(std::string_view key, std::string problem, std::string allowed = {}) const;
+};
+
+/// Type of a scenario key's value.
+enum class KeyType : std::uint8_t { Bool, Int, Real, Text, List };
+
+/// A documented scenario key (the table docs/scenarios.md is written from).
+struct KeySpec {
+  std::string path;            ///< key path, such as "robot.max_turn_deg"
+  KeyType type;                ///< value type
+  std::string default_text;    ///< default as written in a file, or how it is derived
+  std::string allowed;         ///< allowed range or words
+  std::string unit;            ///< unit ("" when none)
+  std::string doc;             ///< one line: meaning
+};
+
+/// Every scenario key except behavior.params.* and the fields of [[placement.robots]].
+std::span<const KeySpec> ScenarioKeys();
+
+/// Loads and checks a scenario file, applying `overrides` on top; throws ScenarioError.
+Scenario LoadScenarioFile(const std::filesystem::path& file, std::span<const Override> overrides = {});
+
+/// Parses and checks scenario text; `file_name` names it in messages and gives the default name.
+Scenario ParseScenario(std::string_view text, std::string_view file_name, std::span<const Override> overrides = {});
+
+/// The resolved scenario as a TOML document that loads back to the same scenario.
+std::string ResolvedToml(const Scenario& scenario);
+
+/// The resolved scenario as a JSON object (the `resolved` field of summary.json).
+std::string ResolvedJson(const Scenario& scenario);
+
+/// The folder of the scenarios shipped with Bristle (BRISTLE_SCENARIOS overrides it).
+std::filesystem::path ShippedScenarioDir();
+
+/// `name_or_path` if it is a file; else the shipped scenario of that name (with or without .toml); nullopt if neither.
+std::optional<std::filesystem::path> FindScenarioFile(std::string_view name_or_path);
+
+/// The key among `candidates` nearest to `key` by edit distance, or "" when none is close.
+std::string NearestKey(std::string_view key, std::span<const std::string> candidates);
+
+}  // namespace bristle

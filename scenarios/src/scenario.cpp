@@ -1,0 +1,873 @@
+// SPDX-License-Identifier: MIT
+// The TOML loader. This is the only translation unit that includes toml++ (it is heavy to compile).
+#include "bristle/scenarios/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "bristle/behaviors/registry.h"
+
+namespace bristle {
+namespace {
+
+constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+constexpr std::int64_t kMaxRobots = 1'000'000;
+constexpr std::int64_t kMaxRounds = 1'000'000'000;
+// Random placement leaves a 1% gap around every body; discs cannot pack denser than a
+// hexagonal lattice (pi / sqrt(12) of the area), so a swarm above that can never be placed.
+constexpr double kHexPackingDensity = 0.9069;
+
+std::string FormatNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string Where(const std::string& file, int line, int column) {
+  if (line <= 0) return file;
+  return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+std::string ComposeMessage(const std::string& where, const std::string& key, const std::string& problem,
+                           const std::string& allowed, const std::string& suggestion) {
+  std::string message = where + ": ";
+  if (!key.empty()) message += key + ": ";
+  message += problem;
+  if (!allowed.empty()) message += "; allowed: " + allowed;
+  if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+  return message;
+}
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string NodeTypeWord(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    case toml::node_type::none: break;
+  }
+  return "nothing";
+}
+
+// ---- the key table -------------------------------------------------------------------------
+
+std::vector<KeySpec> MakeKeys() {
+  const std::string big = "1e9";
+  return {
+      {"name", KeyType::Text, "the file name without .toml", "any text", "", "scenario name: output folder and summary"},
+      {"description", KeyType::Text, "\"\"", "any text", "", "one line shown by `bristle list`"},
+      {"robots", KeyType::Int, "15", "1 .. 1000000 (and they must fit in the room)", "robots",
+       "swarm size n; with [[placement.robots]] it defaults to the number listed"},
+      {"rounds", KeyType::Int, "3000", "1 .. 1000000000", "rounds", "round limit (a run may end earlier when its criterion holds)"},
+      {"seed", KeyType::Int, "1", "0 .. 9223372036854775807", "", "seeds the distance noise and (by default) the placement"},
+      {"behavior.name", KeyType::Text, "\"rendezvous_leader\"", "a registered behavior (`bristle list`)", "",
+       "the controller every robot runs"},
+      {"room.size", KeyType::Real, "10.0", "> 0 .. 10000", "room units", "side of the square walled room (paper: 10)"},
+      {"robot.diameter", KeyType::Real, "0.25", "> 0 .. room.size / 2", "room units", "body diameter (paper: 0.25)"},
+      {"robot.max_step", KeyType::Real, "0.1", "0 .. 4 x robot.diameter", "room units per round",
+       "largest forward distance in a round (paper: 0.10)"},
+      {"robot.max_turn_deg", KeyType::Real, "10.0", "0 .. 180", "degrees per round",
+       "largest heading change in a round (paper: 10)"},
+      {"sensing.noise", KeyType::Text, "\"gaussian\"", "\"gaussian\"", "",
+       "distance error distribution: true distance + N(0, sigma^2), clamped at 0 (paper II.B)"},
+      {"sensing.sigma", KeyType::Real, "0.0", "0 .. 1e9", "room units", "standard deviation of each distance reading's error"},
+      {"sensing.range", KeyType::Real, "0.0", "0 .. 1e9 (0 = unlimited)", "room units",
+       "robots farther than this (centre to centre) cannot be read"},
+      {"radio.range", KeyType::Real, "0.0", "0 .. 1e9 (0 = unlimited)", "room units",
+       "broadcasts reach only robots within this distance"},
+      {"radio.max_bytes", KeyType::Int, "64", "0 .. 64", "bytes", "payload cap of one broadcast"},
+      {"physics.substeps", KeyType::Int, "10", "1 .. 1000", "Box2D steps per round", "physics resolution of a round"},
+      {"physics.velocity_iterations", KeyType::Int, "8", "1 .. 100", "", "Box2D velocity solver iterations per substep"},
+      {"physics.position_iterations", KeyType::Int, "3", "1 .. 100", "", "Box2D position solver iterations per substep"},
+      {"physics.drive_force", KeyType::Real, "2.0", "> 0 .. 1e6", "robot masses x room units / round^2",
+       "most force the bristles exert to track the command"},
+      {"physics.drive_torque", KeyType::Real, "0.3", "> 0 .. 1e6", "robot masses x room units^2 / round^2",
+       "most torque the bristles exert to track the turn"},
+      {"physics.ground_friction", KeyType::Real, "1.0", "0 .. 1000", "x drive_force",
+       "hold of a robot standing still; below 1 a pushing robot can shove it"},
+      {"physics.contact_friction", KeyType::Real, "0.1", "0 .. 10", "", "Coulomb friction between bodies"},
+      {"physics.no_reverse", KeyType::Bool, "true", "true, false", "", "bristles block sliding backwards"},
+      {"placement.seed", KeyType::Int, "the value of seed", "0 .. 9223372036854775807", "",
+       "seed of the random placement (set it to vary noise and placement separately)"},
+      {"field.enabled", KeyType::Bool, "true for behavior circle, else false", "true, false", "",
+       "place the potential field P, a beacon robots can measure (no body)"},
+      {"field.x", KeyType::Real, "room.size / 2", "0 .. room.size", "room units", "position of P"},
+      {"field.y", KeyType::Real, "room.size / 2", "0 .. room.size", "room units", "position of P"},
+      {"field.radius", KeyType::Real, "the behavior's radius parameter, else 0", "0 .. room.size", "room units",
+       "target circle around P, drawn in frames"},
+      {"field.band", KeyType::Real, "the behavior's band parameter, else 0", "0 .. room.size", "room units",
+       "width of the band around the circle, drawn in frames"},
+      {"render.width", KeyType::Int, "800", "16 .. 8192", "pixels", "frame width"},
+      {"render.height", KeyType::Int, "800", "16 .. 8192", "pixels", "frame height"},
+      {"render.every", KeyType::Int, "10", "1 .. 1000000000", "rounds", "a frame after every k-th round"},
+      {"render.trail", KeyType::Int, "0", "0 .. 100000", "rounds", "trail of the last k positions (0 = none)"},
+      {"render.fps", KeyType::Int, "30", "1 .. 240", "frames per second", "video frame rate"},
+      {"render.panels", KeyType::List, "[\"start\", \"end\"]",
+       "rounds (integers >= 0) and the words \"start\", \"success\", \"end\"; 1 .. 8 panels", "",
+       "figure panels (a), (b), ... in order"},
+      {"output.dir", KeyType::Text, "\"\" (= out/<name>/seed-<seed>)", "a folder path", "", "where a run writes"},
+      {"output.trace", KeyType::Bool, "false", "true, false", "", "write trace.csv"},
+      {"output.contacts", KeyType::Bool, "false", "true, false", "", "write contacts.csv"},
+      {"output.frames", KeyType::Bool, "false", "true, false", "", "write frames/frame_NNNNNN.png"},
+      {"output.figure", KeyType::Bool, "false", "true, false", "", "write figure.png from render.panels"},
+      {"output.video", KeyType::Text, "\"\" (none)", "a file name ending in .mp4 or .gif", "",
+       "write a video (needs ffmpeg; frames are written instead when it is missing)"},
+  };
+}
+
+// Tables that may appear, and the keys of one listed robot.
+const std::vector<std::string>& KnownTables() {
+  static const std::vector<std::string> tables = {"behavior", "behavior.params", "room", "robot", "sensing", "radio",
+                                                  "physics", "placement", "field", "render", "output"};
+  return tables;
+}
+const std::vector<std::string>& PoseKeys() {
+  static const std::vector<std::string> keys = {"x", "y", "heading_deg"};
+  return keys;
+}
+
+const KeySpec* FindKey(std::string_view path) {
+  for (const KeySpec& spec : ScenarioKeys()) {
+    if (spec.path == path) return &spec;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> AllPaths() {
+  std::vector<std::string> paths;
+  for (const KeySpec& spec : ScenarioKeys()) paths.push_back(spec.path);
+  paths.push_back("placement.robots");
+  return paths;
+}
+
+std::vector<std::string> SplitPath(std::string_view path) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    parts.emplace_back(path.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
+    if (dot == std::string_view::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+// ---- the loader ------------------------------------------------------------------------------
+
+class Loader {
+ public:
+  Loader(std::string file, std::span<const Override> overrides) : m_file(std::move(file)), m_overrides(overrides) {}
+
+  Scenario Load(std::string_view text) {
+    try {
+      m_root = toml::parse(text, m_file);
+    } catch (const toml::parse_error& error) {
+      const auto& begin = error.source().begin;
+      throw Error(Where(m_file, static_cast<int>(begin.line), static_cast<int>(begin.column)), m_file,
+                  static_cast<int>(begin.line), static_cast<int>(begin.column), "",
+                  "malformed TOML: " + std::string(error.description()), "", "");
+    }
+    for (const Override& item : m_overrides) ApplyOverride(item);
+    CheckUnknown(m_root, "");
+    return Build();
+  }
+
+ private:
+  static ScenarioError Error(std::string where, std::string file, int line, int column, std::string key,
+                             std::string problem, std::string allowed, std::string suggestion) {
+    return ScenarioError(std::move(where), std::move(file), line, column, std::move(key), std::move(problem),
+                         std::move(allowed), std::move(suggestion));
+  }
+
+  SourceRef RefOf(const std::string& path, const toml::node* node) const {
+    // A value inside a table given whole on the command line belongs to that option too.
+    for (const auto& [key, origin] : m_overrideOrigin) {
+      if (path == key || path.rfind(key + ".", 0) == 0 || path.rfind(key + "[", 0) == 0) return {origin, origin, 0, 0};
+    }
+    if (node != nullptr && node->source().begin.line > 0) {
+      const int line = static_cast<int>(node->source().begin.line);
+      const int column = static_cast<int>(node->source().begin.column);
+      return {Where(m_file, line, column), m_file, line, column};
+    }
+    return {m_file, m_file, 0, 0};
+  }
+
+  ScenarioError ErrorAt(const std::string& path, const toml::node* node, std::string problem, std::string allowed = {},
+                        std::string suggestion = {}) const {
+    const SourceRef ref = RefOf(path, node);
+    return Error(ref.where, ref.file, ref.line, ref.column, path, std::move(problem), std::move(allowed),
+                 std::move(suggestion));
+  }
+
+  // Puts an override's value into the document at its key path, creating tables on the way.
+  void ApplyOverride(const Override& item) {
+    if (item.key.empty()) throw Error(item.origin, item.origin, 0, 0, "", "no key given", "key.path=value", "");
+    toml::table parsed;
+    try {
+      parsed = toml::parse("value = " + item.value, item.origin);
+    } catch (const toml::parse_error&) {
+      // Not a TOML value: take it as text, so --set behavior.name=circle needs no quotes.
+      parsed = toml::table{{"value", item.value}};
+    }
+    const std::vector<std::string> parts = SplitPath(item.key);
+    toml::table* table = &m_root;
+    std::string prefix;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      prefix += (prefix.empty() ? "" : ".") + parts[i];
+      toml::node* next = table->get(parts[i]);
+      if (next == nullptr) {
+        table->insert(parts[i], toml::table{});
+        next = table->get(parts[i]);
+      }
+      if (!next->is_table()) {
+        throw Error(item.origin, item.origin, 0, 0, item.key, "cannot set a key inside '" + prefix + "', which is not a table",
+                    "", "");
+      }
+      table = next->as_table();
+    }
+    if (parts.back().empty()) throw Error(item.origin, item.origin, 0, 0, item.key, "the key path ends with '.'", "", "");
+    parsed["value"].node()->visit([&](auto&& value) { table->insert_or_assign(parts.back(), value); });
+    m_overrideOrigin[item.key] = item.origin;
+  }
+
+  void CheckUnknown(const toml::table& table, const std::string& prefix) {
+    for (auto&& [key, node] : table) {
+      const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+      if (path == "behavior.params") {
+        if (!node.is_table()) throw ErrorAt(path, &node, "must be a table, found " + NodeTypeWord(node), "a table of parameters");
+        continue;  // checked against the behavior's own parameter list
+      }
+      if (path == "placement.robots") continue;  // checked when poses are read
+      const bool is_table = std::find(KnownTables().begin(), KnownTables().end(), path) != KnownTables().end();
+      if (is_table) {
+        if (!node.is_table()) throw ErrorAt(path, &node, "must be a table, found " + NodeTypeWord(node), "a table");
+        CheckUnknown(*node.as_table(), path);
+        continue;
+      }
+      if (FindKey(path) != nullptr) continue;
+      const std::vector<std::string> candidates = AllPaths();
+      std::vector<std::string> with_tables = candidates;
+      with_tables.insert(with_tables.end(), KnownTables().begin(), KnownTables().end());
+      std::string suggestion = NearestKey(path, with_tables);
+      if (suggestion.empty() && path.rfind("params.", 0) == 0) suggestion = "behavior." + path;
+      throw ErrorAt(path, &node, "unknown key '" + path + "'", "see docs/scenarios.md or `bristle validate` output",
+                    suggestion);
+    }
+  }
+
+  const toml::node* Node(const std::string& path) const {
+    const toml::node* node = &m_root;
+    for (const std::string& part : SplitPath(path)) {
+      if (!node->is_table()) return nullptr;
+      node = node->as_table()->get(part);
+      if (node == nullptr) return nullptr;
+    }
+    return node;
+  }
+
+  void Record(Scenario& scenario, const std::string& path, const toml::node* node) const {
+    scenario.sources[path] = RefOf(path, node);
+  }
+
+  std::optional<std::int64_t> Int(Scenario& scenario, const std::string& path, std::int64_t lo, std::int64_t hi) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const auto value = node->value_exact<std::int64_t>();
+    const std::string allowed = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!value) throw ErrorAt(path, node, "must be an integer, found " + NodeTypeWord(*node), allowed);
+    if (*value < lo || *value > hi) {
+      throw ErrorAt(path, node, path + " = " + std::to_string(*value) + " is out of range", allowed);
+    }
+    return value;
+  }
+
+  std::optional<double> Real(Scenario& scenario, const std::string& path, double lo, double hi) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const std::string allowed = "a number in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
+    std::optional<double> value;
+    if (const auto integer = node->value_exact<std::int64_t>()) value = static_cast<double>(*integer);
+    if (const auto real = node->value_exact<double>()) value = *real;
+    if (!value) throw ErrorAt(path, node, "must be a number, found " + NodeTypeWord(*node), allowed);
+    if (!std::isfinite(*value) || *value < lo || *value > hi) {
+      throw ErrorAt(path, node, path + " = " + FormatNumber(*value) + " is out of range", allowed);
+    }
+    return value;
+  }
+
+  std::optional<bool> Bool(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const auto value = node->value_exact<bool>();
+    if (!value) throw ErrorAt(path, node, "must be a boolean, found " + NodeTypeWord(*node), "true or false");
+    return value;
+  }
+
+  std::optional<std::string> Text(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const auto value = node->value_exact<std::string>();
+    if (!value) throw ErrorAt(path, node, "must be a string, found " + NodeTypeWord(*node), "a quoted string");
+    return value;
+  }
+
+  Scenario Build() {
+    Scenario scenario;
+    scenario.file = m_file;
+    scenario.name = std::filesystem::path(m_file).stem().string();
+    if (auto value = Text(scenario, "name")) {
+      if (value->empty() || value->find_first_of("/\\") != std::string::npos) {
+        throw ErrorAt("name", Node("name"), "name must be non-empty and contain no '/' (it names the output folder)");
+      }
+      scenario.name = *value;
+    }
+    if (auto value = Text(scenario, "description")) scenario.description = *value;
+
+    ReadBehavior(scenario);
+    ReadWorld(scenario);
+    ReadPlacement(scenario);
+    ReadField(scenario);
+    ReadRender(scenario);
+    ReadOutput(scenario);
+    CheckWorld(scenario);
+    return scenario;
+  }
+
+  void ReadBehavior(Scenario& scenario) {
+    scenario.behavior = "rendezvous_leader";
+    if (auto value = Text(scenario, "behavior.name")) scenario.behavior = *value;
+    const BehaviorInfo* info = FindBehavior(scenario.behavior);
+    std::vector<std::string> names;
+    std::string allowed;
+    for (const BehaviorInfo& behavior : Behaviors()) {
+      names.push_back(behavior.name);
+      allowed += (allowed.empty() ? "" : ", ") + behavior.name;
+    }
+    if (info == nullptr) {
+      throw ErrorAt("behavior.name", Node("behavior.name"), "unknown behavior '" + scenario.behavior + "'", allowed,
+                    NearestKey(scenario.behavior, names));
+    }
+    std::map<std::string, ParamValue, std::less<>> given;
+    if (const toml::node* params = Node("behavior.params")) {
+      for (auto&& [key, node] : *params->as_table()) {
+        const std::string path = "behavior.params." + std::string(key.str());
+        Record(scenario, path, &node);
+        given[std::string(key.str())] = ToParam(path, node);
+      }
+    }
+    try {
+      scenario.params = ResolveParams(info->params, given);
+    } catch (const ParamError& error) {
+      const std::string path = "behavior.params." + error.Key();
+      std::vector<std::string> known;
+      std::string allowed_params;
+      for (const ParamSpec& spec : info->params) {
+        known.push_back(spec.name);
+        allowed_params += (allowed_params.empty() ? "" : ", ") + spec.name;
+      }
+      const bool unknown = std::find(known.begin(), known.end(), error.Key()) == known.end();
+      const toml::node* node = Node(path);
+      throw ErrorAt(path, node != nullptr ? node : Node("behavior.name"),
+                    std::string(error.what()) + " (behavior " + scenario.behavior + ")",
+                    unknown ? "the parameters of " + scenario.behavior + ": " + allowed_params : "",
+                    unknown ? NearestKey(error.Key(), known) : "");
+    }
+  }
+
+  ParamValue ToParam(const std::string& path, const toml::node& node) const {
+    if (const auto value = node.value_exact<bool>()) return *value;
+    if (const auto value = node.value_exact<std::int64_t>()) return *value;
+    if (const auto value = node.value_exact<double>()) return *value;
+    if (const auto value = node.value_exact<std::string>()) return *value;
+    if (const toml::array* rows = node.as_array()) {
+      ParamTable table;
+      for (const toml::node& row : *rows) {
+        const toml::array* cells = row.as_array();
+        if (cells == nullptr) {
+          throw ErrorAt(path, &row, "a table parameter must be an array of rows, each an array of numbers",
+                        "[[1, 0.1, 0.0], [50, 0.05, 5.0]]");
+        }
+        std::vector<double> numbers;
+        for (const toml::node& cell : *cells) {
+          if (const auto integer = cell.value_exact<std::int64_t>()) {
+            numbers.push_back(static_cast<double>(*integer));
+          } else if (const auto real = cell.value_exact<double>()) {
+            numbers.push_back(*real);
+          } else {
+            throw ErrorAt(path, &cell, "table cells must be numbers, found " + NodeTypeWord(cell), "numbers");
+          }
+        }
+        table.push_back(std::move(numbers));
+      }
+      return table;
+    }
+    throw ErrorAt(path, &node, "unsupported value type " + NodeTypeWord(node),
+                  "a boolean, integer, number, string or array of number rows");
+  }
+
+  void ReadWorld(Scenario& scenario) {
+    WorldDef& world = scenario.world;
+    constexpr double kBig = 1.0e9;
+    constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
+    if (auto value = Int(scenario, "robots", 1, kMaxRobots)) scenario.robots = static_cast<int>(*value);
+    if (auto value = Int(scenario, "rounds", 1, kMaxRounds)) scenario.rounds = *value;
+    if (auto value = Int(scenario, "seed", 0, kMaxSeed)) world.seed = static_cast<std::uint64_t>(*value);
+    scenario.placement_seed = world.seed;
+    if (auto value = Int(scenario, "placement.seed", 0, kMaxSeed)) scenario.placement_seed = static_cast<std::uint64_t>(*value);
+    if (auto value = Real(scenario, "room.size", 0.0, 1.0e4)) world.room_size = *value;
+    if (auto value = Real(scenario, "robot.diameter", 0.0, kBig)) world.robot.diameter = *value;
+    if (auto value = Real(scenario, "robot.max_step", 0.0, kBig)) world.robot.max_step = *value;
+    if (auto value = Real(scenario, "robot.max_turn_deg", 0.0, 180.0)) world.robot.max_turn = *value / kDegreesPerRadian;
+    if (auto value = Text(scenario, "sensing.noise")) {
+      if (*value != "gaussian") {
+        throw ErrorAt("sensing.noise", Node("sensing.noise"), "unknown noise model '" + *value + "'", "\"gaussian\"",
+                      NearestKey(*value, std::vector<std::string>{"gaussian"}));
+      }
+      world.sensing.noise = NoiseKind::Gaussian;
+    }
+    if (auto value = Real(scenario, "sensing.sigma", 0.0, kBig)) world.sensing.sigma = *value;
+    if (auto value = Real(scenario, "sensing.range", 0.0, kBig)) world.sensing.range = *value;
+    if (auto value = Real(scenario, "radio.range", 0.0, kBig)) world.radio.range = *value;
+    if (auto value = Int(scenario, "radio.max_bytes", 0, static_cast<std::int64_t>(kMaxPayloadBytes))) {
+      world.radio.max_bytes = static_cast<std::size_t>(*value);
+    }
+    if (auto value = Int(scenario, "physics.substeps", 1, 1000)) world.physics.substeps = static_cast<int>(*value);
+    if (auto value = Int(scenario, "physics.velocity_iterations", 1, 100)) {
+      world.physics.velocity_iterations = static_cast<int>(*value);
+    }
+    if (auto value = Int(scenario, "physics.position_iterations", 1, 100)) {
+      world.physics.position_iterations = static_cast<int>(*value);
+    }
+    if (auto value = Real(scenario, "physics.drive_force", 0.0, 1.0e6)) world.physics.drive_force = *value;
+    if (auto value = Real(scenario, "physics.drive_torque", 0.0, 1.0e6)) world.physics.drive_torque = *value;
+    if (auto value = Real(scenario, "physics.ground_friction", 0.0, 1.0e3)) world.physics.ground_friction = *value;
+    if (auto value = Real(scenario, "physics.contact_friction", 0.0, 10.0)) world.physics.contact_friction = *value;
+    if (auto value = Bool(scenario, "physics.no_reverse")) world.physics.no_reverse = *value;
+  }
+
+  void ReadPlacement(Scenario& scenario) {
+    const toml::node* node = Node("placement.robots");
+    if (node == nullptr) return;
+    Record(scenario, "placement.robots", node);
+    const toml::array* rows = node->as_array();
+    if (rows == nullptr || rows->empty()) {
+      throw ErrorAt("placement.robots", node, "must be a non-empty array of tables [[placement.robots]]",
+                    "[[placement.robots]] tables with x, y and heading_deg");
+    }
+    const double radius = scenario.world.robot.diameter / 2.0;
+    const double size = scenario.world.room_size;
+    for (std::size_t i = 0; i < rows->size(); ++i) {
+      const std::string prefix = "placement.robots[" + std::to_string(i) + "]";
+      const toml::node& row = *rows->get(i);
+      const toml::table* table = row.as_table();
+      if (table == nullptr) {
+        throw ErrorAt(prefix, &row, "must be a table with x, y and heading_deg, found " + NodeTypeWord(row), "a table");
+      }
+      Pose pose;
+      for (auto&& [key, value] : *table) {
+        const std::string name(key.str());
+        const std::string path = prefix + "." + name;
+        if (std::find(PoseKeys().begin(), PoseKeys().end(), name) == PoseKeys().end()) {
+          throw ErrorAt(path, &value, "unknown key '" + name + "' in a listed robot", "x, y, heading_deg",
+                        NearestKey(name, PoseKeys()));
+        }
+        std::optional<double> number;
+        if (const auto integer = value.value_exact<std::int64_t>()) number = static_cast<double>(*integer);
+        if (const auto real = value.value_exact<double>()) number = *real;
+        if (!number || !std::isfinite(*number)) {
+          throw ErrorAt(path, &value, "must be a finite number, found " + NodeTypeWord(value), "a number");
+        }
+        if (name == "x") pose.x = *number;
+        if (name == "y") pose.y = *number;
+        if (name == "heading_deg") pose.heading = *number / kDegreesPerRadian;
+      }
+      for (const char* required : {"x", "y"}) {
+        if (table->get(required) == nullptr) {
+          throw ErrorAt(prefix, &row, std::string("a listed robot needs ") + required, "x, y (room units), heading_deg (degrees)");
+        }
+      }
+      const std::string allowed = "inside the room: [" + FormatNumber(radius) + ", " + FormatNumber(size - radius) +
+                                  "] (room.size minus the robot radius)";
+      if (pose.x < radius || pose.x > size - radius) {
+        throw ErrorAt(prefix + ".x", table->get("x"), "robot " + std::to_string(i + 1) + " x = " + FormatNumber(pose.x) +
+                                                         " puts its body outside the room", allowed);
+      }
+      if (pose.y < radius || pose.y > size - radius) {
+        throw ErrorAt(prefix + ".y", table->get("y"), "robot " + std::to_string(i + 1) + " y = " + FormatNumber(pose.y) +
+                                                         " puts its body outside the room", allowed);
+      }
+      for (std::size_t j = 0; j < scenario.poses.size(); ++j) {
+        const double distance = std::hypot(pose.x - scenario.poses[j].x, pose.y - scenario.poses[j].y);
+        if (distance < scenario.world.robot.diameter) {
+          throw ErrorAt(prefix, &row, "robot " + std::to_string(i + 1) + " overlaps robot " + std::to_string(j + 1) +
+                                          " (centres " + FormatNumber(distance) + " apart)",
+                        "centres at least robot.diameter = " + FormatNumber(scenario.world.robot.diameter) + " apart");
+        }
+      }
+      scenario.poses.push_back(pose);
+    }
+    const int listed = static_cast<int>(scenario.poses.size());
+    if (scenario.sources.count("robots") == 0) {
+      scenario.robots = listed;
+    } else if (scenario.robots != listed) {
+      throw ErrorAt("robots", Node("robots"),
+                    "robots = " + std::to_string(scenario.robots) + " but [[placement.robots]] lists " +
+                        std::to_string(listed),
+                    "the number of listed robots (" + std::to_string(listed) + "), or leave robots out");
+    }
+  }
+
+  // The behavior's parameter `name` as a number, when it declares one.
+  static std::optional<double> ParamNumber(const Scenario& scenario, std::string_view name) {
+    if (!scenario.params.Has(name)) return std::nullopt;
+    const ParamValue& value = scenario.params.Values().find(name)->second;
+    if (const auto* real = std::get_if<double>(&value)) return *real;
+    if (const auto* integer = std::get_if<std::int64_t>(&value)) return static_cast<double>(*integer);
+    return std::nullopt;
+  }
+
+  void ReadField(Scenario& scenario) {
+    bool enabled = scenario.behavior == "circle";
+    if (auto value = Bool(scenario, "field.enabled")) enabled = *value;
+    const double size = scenario.world.room_size;
+    BeaconDef beacon;
+    beacon.name = "P";
+    beacon.x = size / 2.0;
+    beacon.y = size / 2.0;
+    // The ring drawn around P is the circle the behavior steers for; the field keys only
+    // move or redraw it, so the default follows behavior.params.radius / band.
+    beacon.ring_radius = ParamNumber(scenario, "radius").value_or(0.0);
+    beacon.ring_band = ParamNumber(scenario, "band").value_or(0.0);
+    if (auto value = Real(scenario, "field.x", 0.0, size)) beacon.x = *value;
+    if (auto value = Real(scenario, "field.y", 0.0, size)) beacon.y = *value;
+    if (auto value = Real(scenario, "field.radius", 0.0, size)) beacon.ring_radius = *value;
+    if (auto value = Real(scenario, "field.band", 0.0, size)) beacon.ring_band = *value;
+    for (const char* name : {"radius", "band"}) {
+      const std::string field_key = std::string("field.") + name;
+      const std::string param_key = std::string("behavior.params.") + name;
+      const auto param = ParamNumber(scenario, name);
+      const double drawn = std::string_view(name) == "radius" ? beacon.ring_radius : beacon.ring_band;
+      if (param && scenario.sources.count(field_key) != 0 && std::abs(*param - drawn) > 1e-12) {
+        throw ErrorAt(field_key, Node(field_key),
+                      field_key + " = " + FormatNumber(drawn) + " differs from " + param_key + " = " + FormatNumber(*param) +
+                          ", so the drawn circle would not be the one robots steer for",
+                      "leave " + field_key + " out (it follows " + param_key + ") or make them equal");
+      }
+    }
+    if (enabled) scenario.world.beacons.push_back(beacon);
+  }
+
+  void ReadRender(Scenario& scenario) {
+    RenderSettings& render = scenario.render;
+    if (auto value = Int(scenario, "render.width", 16, 8192)) render.width = static_cast<int>(*value);
+    if (auto value = Int(scenario, "render.height", 16, 8192)) render.height = static_cast<int>(*value);
+    if (auto value = Int(scenario, "render.every", 1, kMaxRounds)) render.every = *value;
+    if (auto value = Int(scenario, "render.trail", 0, 100000)) render.trail = static_cast<int>(*value);
+    if (auto value = Int(scenario, "render.fps", 1, 240)) render.fps = static_cast<int>(*value);
+    render.panels = {{PanelSpec::Kind::Start, 0}, {PanelSpec::Kind::End, 0}};
+    const toml::node* node = Node("render.panels");
+    if (node == nullptr) return;
+    Record(scenario, "render.panels", node);
+    const std::string allowed = "1 .. 8 entries, each a round (integer >= 0) or \"start\", \"success\", \"end\"";
+    const toml::array* items = node->as_array();
+    if (items == nullptr || items->empty() || items->size() > 8) {
+      throw ErrorAt("render.panels", node, "must be an array of 1 to 8 panels", allowed);
+    }
+    render.panels.clear();
+    for (const toml::node& item : *items) {
+      if (const auto round = item.value_exact<std::int64_t>(); round && *round >= 0) {
+        render.panels.push_back({PanelSpec::Kind::Round, *round});
+      } else if (const auto word = item.value_exact<std::string>()) {
+        if (*word == "start") {
+          render.panels.push_back({PanelSpec::Kind::Start, 0});
+        } else if (*word == "success") {
+          render.panels.push_back({PanelSpec::Kind::Success, 0});
+        } else if (*word == "end") {
+          render.panels.push_back({PanelSpec::Kind::End, 0});
+        } else {
+          throw ErrorAt("render.panels", &item, "unknown panel '" + *word + "'", allowed,
+                        NearestKey(*word, std::vector<std::string>{"start", "success", "end"}));
+        }
+      } else {
+        throw ErrorAt("render.panels", &item, "a panel must be a round >= 0 or a word, found " + NodeTypeWord(item), allowed);
+      }
+    }
+  }
+
+  void ReadOutput(Scenario& scenario) {
+    OutputSettings& output = scenario.output;
+    if (auto value = Text(scenario, "output.dir")) output.dir = *value;
+    if (auto value = Bool(scenario, "output.trace")) output.trace = *value;
+    if (auto value = Bool(scenario, "output.contacts")) output.contacts = *value;
+    if (auto value = Bool(scenario, "output.frames")) output.frames = *value;
+    if (auto value = Bool(scenario, "output.figure")) output.figure = *value;
+    if (auto value = Text(scenario, "output.video")) {
+      const std::string extension = std::filesystem::path(*value).extension().string();
+      if (!value->empty() && extension != ".mp4" && extension != ".gif") {
+        throw ErrorAt("output.video", Node("output.video"), "video '" + *value + "' must end in .mp4 or .gif",
+                      "a file name ending in .mp4 or .gif");
+      }
+      output.video = *value;
+    }
+  }
+
+  void CheckWorld(const Scenario& scenario) const {
+    try {
+      Validate(scenario.world);
+    } catch (const DefinitionError& error) {
+      std::string key = error.Key();
+      // The engine names the field beacon by index; the file calls it field.*.
+      if (key.rfind("beacons[0].", 0) == 0) key = "field." + key.substr(11);
+      if (key == "field.ring_radius") key = "field.radius";
+      if (key == "field.ring_band") key = "field.band";
+      throw ErrorAt(key, Node(key), error.what());
+    }
+    // A necessary condition only (the placement itself is the final word): n discs with the
+    // placement's 1% gap must fit in the room area at the densest packing.
+    if (scenario.poses.empty()) {
+      const double spaced = scenario.world.robot.diameter * 1.01;
+      const double free_side = scenario.world.room_size - 0.02 * scenario.world.robot.diameter;
+      const double needed = static_cast<double>(scenario.robots) * std::numbers::pi * spaced * spaced / 4.0;
+      const double available = kHexPackingDensity * free_side * free_side;
+      if (needed > available) {
+        const auto most = static_cast<long long>(available / (std::numbers::pi * spaced * spaced / 4.0));
+        throw ErrorAt("robots", Node("robots"),
+                      "robots = " + std::to_string(scenario.robots) + " cannot fit in a " +
+                          FormatNumber(scenario.world.room_size) + " x " + FormatNumber(scenario.world.room_size) +
+                          " room with robot.diameter = " + FormatNumber(scenario.world.robot.diameter),
+                      "at most about " + std::to_string(most) + " robots (densest packing); fewer in practice");
+      }
+    }
+  }
+
+  std::string m_file;
+  std::span<const Override> m_overrides;
+  toml::table m_root;
+  std::map<std::string, std::string> m_overrideOrigin;
+};
+
+// ---- resolved output -------------------------------------------------------------------------
+
+toml::array ParamArray(const ParamTable& table) {
+  toml::array rows;
+  for (const auto& row : table) {
+    toml::array cells;
+    for (const double cell : row) cells.push_back(cell);
+    rows.push_back(std::move(cells));
+  }
+  return rows;
+}
+
+toml::table ResolvedTable(const Scenario& s) {
+  const WorldDef& w = s.world;
+  toml::table params;
+  for (const auto& [name, value] : s.params.Values()) {
+    std::visit(
+        [&](const auto& typed) {
+          using T = std::decay_t<decltype(typed)>;
+          if constexpr (std::is_same_v<T, ParamTable>) {
+            params.insert(name, ParamArray(typed));
+          } else {
+            params.insert(name, typed);
+          }
+        },
+        value);
+  }
+  toml::array panels;
+  for (const PanelSpec& panel : s.render.panels) {
+    switch (panel.kind) {
+      case PanelSpec::Kind::Round: panels.push_back(panel.round); break;
+      case PanelSpec::Kind::Start: panels.push_back("start"); break;
+      case PanelSpec::Kind::Success: panels.push_back("success"); break;
+      case PanelSpec::Kind::End: panels.push_back("end"); break;
+    }
+  }
+  const BeaconDef* field = nullptr;
+  for (const BeaconDef& beacon : w.beacons) {
+    if (beacon.name == "P") field = &beacon;
+  }
+  toml::table field_table{{"enabled", field != nullptr}};
+  if (field != nullptr) {
+    field_table.insert("x", field->x);
+    field_table.insert("y", field->y);
+    field_table.insert("radius", field->ring_radius);
+    field_table.insert("band", field->ring_band);
+  }
+  toml::table placement{{"seed", static_cast<std::int64_t>(s.placement_seed)}};
+  if (!s.poses.empty()) {
+    toml::array robots;
+    for (const Pose& pose : s.poses) {
+      robots.push_back(toml::table{{"x", pose.x}, {"y", pose.y}, {"heading_deg", pose.heading * kDegreesPerRadian}});
+    }
+    placement.insert("robots", std::move(robots));
+  }
+  return toml::table{
+      {"name", s.name},
+      {"description", s.description},
+      {"robots", s.robots},
+      {"rounds", s.rounds},
+      {"seed", static_cast<std::int64_t>(w.seed)},
+      {"behavior", toml::table{{"name", s.behavior}, {"params", std::move(params)}}},
+      {"room", toml::table{{"size", w.room_size}}},
+      {"robot", toml::table{{"diameter", w.robot.diameter},
+                            {"max_step", w.robot.max_step},
+                            {"max_turn_deg", w.robot.max_turn * kDegreesPerRadian}}},
+      {"sensing", toml::table{{"noise", "gaussian"}, {"sigma", w.sensing.sigma}, {"range", w.sensing.range}}},
+      {"radio", toml::table{{"range", w.radio.range}, {"max_bytes", static_cast<std::int64_t>(w.radio.max_bytes)}}},
+      {"physics", toml::table{{"substeps", w.physics.substeps},
+                              {"velocity_iterations", w.physics.velocity_iterations},
+                              {"position_iterations", w.physics.position_iterations},
+                              {"drive_force", w.physics.drive_force},
+                              {"drive_torque", w.physics.drive_torque},
+                              {"ground_friction", w.physics.ground_friction},
+                              {"contact_friction", w.physics.contact_friction},
+                              {"no_reverse", w.physics.no_reverse}}},
+      {"placement", std::move(placement)},
+      {"field", std::move(field_table)},
+      {"render", toml::table{{"width", s.render.width},
+                             {"height", s.render.height},
+                             {"every", s.render.every},
+                             {"trail", s.render.trail},
+                             {"fps", s.render.fps},
+                             {"panels", std::move(panels)}}},
+      {"output", toml::table{{"dir", s.output.dir},
+                             {"trace", s.output.trace},
+                             {"contacts", s.output.contacts},
+                             {"frames", s.output.frames},
+                             {"figure", s.output.figure},
+                             {"video", s.output.video}}},
+  };
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string where, std::string file, int line, int column, std::string key,
+                             std::string problem, std::string allowed, std::string suggestion)
+    : std::runtime_error(ComposeMessage(where, key, problem, allowed, suggestion)),
+      m_file(std::move(file)),
+      m_line(line),
+      m_column(column),
+      m_key(std::move(key)),
+      m_problem(std::move(problem)),
+      m_allowed(std::move(allowed)),
+      m_suggestion(std::move(suggestion)) {}
+
+ScenarioError Scenario::ErrorAt(std::string_view key, std::string problem, std::string allowed) const {
+  SourceRef ref{file.empty() ? name : file, file.empty() ? name : file, 0, 0};
+  if (const auto it = sources.find(key); it != sources.end()) ref = it->second;
+  return ScenarioError(ref.where, ref.file, ref.line, ref.column, std::string(key), std::move(problem), std::move(allowed),
+                       "");
+}
+
+Override ParseSetOption(std::string_view text) {
+  const std::string origin = "--set " + std::string(text);
+  const std::size_t equals = text.find('=');
+  if (equals == std::string_view::npos || equals == 0) {
+    throw ScenarioError(origin, origin, 0, 0, "", "expected key.path=value", "for example --set sensing.sigma=0.05", "");
+  }
+  auto trim = [](std::string_view part) {
+    while (!part.empty() && part.front() == ' ') part.remove_prefix(1);
+    while (!part.empty() && part.back() == ' ') part.remove_suffix(1);
+    return std::string(part);
+  };
+  return {trim(text.substr(0, equals)), trim(text.substr(equals + 1)), origin};
+}
+
+std::span<const KeySpec> ScenarioKeys() {
+  static const std::vector<KeySpec> keys = MakeKeys();
+  return keys;
+}
+
+Scenario ParseScenario(std::string_view text, std::string_view file_name, std::span<const Override> overrides) {
+  return Loader(std::string(file_name), overrides).Load(text);
+}
+
+Scenario LoadScenarioFile(const std::filesystem::path& file, std::span<const Override> overrides) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in || std::filesystem::is_directory(file)) {
+    throw ScenarioError(file.string(), file.string(), 0, 0, "", "cannot read the scenario file", "", "");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseScenario(text.str(), file.string(), overrides);
+}
+
+std::string ResolvedToml(const Scenario& scenario) {
+  std::ostringstream out;
+  out << toml::toml_formatter{ResolvedTable(scenario)} << '\n';
+  return out.str();
+}
+
+std::string ResolvedJson(const Scenario& scenario) {
+  std::ostringstream out;
+  out << toml::json_formatter{ResolvedTable(scenario)};
+  return out.str();
+}
+
+std::filesystem::path ShippedScenarioDir() {
+  if (const char* dir = std::getenv("BRISTLE_SCENARIOS"); dir != nullptr && dir[0] != '\0') return dir;
+  return BRISTLE_SCENARIO_DIR;
+}
+
+std::optional<std::filesystem::path> FindScenarioFile(std::string_view name_or_path) {
+  const std::filesystem::path given(name_or_path);
+  std::error_code error;
+  if (std::filesystem::is_regular_file(given, error)) return given;
+  if (given.has_parent_path()) return std::nullopt;
+  for (const std::filesystem::path& candidate :
+       {ShippedScenarioDir() / given, ShippedScenarioDir() / (std::string(name_or_path) + ".toml")}) {
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate;
+  }
+  return std::nullopt;
+}
+
+std::string NearestKey(std::string_view key, std::span<const std::string> candidates) {
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const std::string& candidate : candidates) {
+    std::size_t distance = EditDistance(key, candidate);
+    // A right leaf under the wrong table ("diameter" for "robot.diameter") is close too.
+    const std::size_t dot = candidate.rfind('.');
+    if (dot != std::string::npos && key == std::string_view(candidate).substr(dot + 1)) distance = 1;
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = candidate;
+    }
+  }
+  // Close means at most a third of the longer word changed (and at least 1 edit allowed).
+  const std::size_t limit = std::max<std::size_t>(1, std::max(key.size(), best.size()) / 3);
+  return best_distance <= limit ? best : std::string();
+}
+
+}  // namespace bristle

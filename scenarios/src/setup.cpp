@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+#include "bristle/scenarios/setup.h"
+
+#include "bristle/behaviors/registry.h"
+
+namespace bristle {
+
+std::vector<Pose> InitialPoses(const Scenario& scenario) {
+  if (!scenario.poses.empty()) return scenario.poses;
+  try {
+    return RandomPlacement(scenario.world, scenario.robots, scenario.placement_seed);
+  } catch (const DefinitionError& error) {
+    throw scenario.ErrorAt(error.Key(), error.what(), "fewer robots, a larger room.size or a smaller robot.diameter");
+  }
+}
+
+ControllerFactory MakeControllerFactory(const Scenario& scenario) {
+  const BehaviorInfo* info = FindBehavior(scenario.behavior);
+  if (info == nullptr) throw scenario.ErrorAt("behavior.name", "unknown behavior '" + scenario.behavior + "'");
+  const Params params = scenario.params;
+  const RobotLimits limits{scenario.world.robot.diameter, scenario.world.robot.max_step, scenario.world.robot.max_turn};
+  const int robots = scenario.robots;
+  const std::size_t max_bytes = scenario.world.radio.max_bytes;
+  return [info, params, limits, robots, max_bytes](const ControllerContext& given) {
+    ControllerContext context = given;
+    context.robot_count = robots;
+    context.limits = limits;
+    context.max_message_bytes = max_bytes;
+    return info->make(context, params);
+  };
+}
+
+std::unique_ptr<World> BuildWorld(const Scenario& scenario) {
+  const std::vector<Pose> poses = InitialPoses(scenario);
+  const ControllerFactory factory = MakeControllerFactory(scenario);
+  try {
+    return std::make_unique<World>(scenario.world, poses, factory);
+  } catch (const DefinitionError& error) {
+    throw scenario.ErrorAt(error.Key(), error.what());
+  } catch (const ParamError& error) {
+    // A behavior may check a parameter only when it builds a controller (for example a malformed table row).
+    throw scenario.ErrorAt("behavior.params." + error.Key(), error.what());
+  }
+}
+
+}  // namespace bristle

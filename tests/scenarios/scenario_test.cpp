@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+// The loader: defaults, overrides, and an error naming file, line, key and what is allowed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bristle/scenarios/scenario.h"
+#include "bristle/scenarios/setup.h"
+
+namespace bristle {
+namespace {
+
+ScenarioError ErrorOf(const std::string& text, std::vector<Override> overrides = {}) {
+  try {
+    ParseScenario(text, "test.toml", overrides);
+  } catch (const ScenarioError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return ScenarioError("", "", 0, 0, "", "", "", "");
+}
+
+TEST(ScenarioTest, ThreeLineFileTakesThePaperDefaults) {
+  const Scenario s = ParseScenario("behavior.name = \"scripted\"\nrobots = 4\nseed = 7\n", "three.toml");
+  EXPECT_EQ(s.name, "three");
+  EXPECT_EQ(s.behavior, "scripted");
+  EXPECT_EQ(s.robots, 4);
+  EXPECT_EQ(s.world.seed, 7u);
+  EXPECT_EQ(s.placement_seed, 7u);
+  EXPECT_EQ(s.rounds, 3000);
+  EXPECT_DOUBLE_EQ(s.world.room_size, 10.0);
+  EXPECT_DOUBLE_EQ(s.world.robot.diameter, 0.25);
+  EXPECT_DOUBLE_EQ(s.world.robot.max_step, 0.10);
+  EXPECT_NEAR(s.world.robot.max_turn, 10.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(s.world.sensing.sigma, 0.0);
+  EXPECT_TRUE(s.world.beacons.empty());
+  EXPECT_DOUBLE_EQ(s.params.Real("speed"), 0.1);
+  ASSERT_EQ(s.render.panels.size(), 2u);
+  EXPECT_EQ(s.render.panels[0].kind, PanelSpec::Kind::Start);
+}
+
+TEST(ScenarioTest, DegreesInFilesRadiansInTheWorld) {
+  const Scenario s = ParseScenario("behavior.name = \"scripted\"\n[robot]\nmax_turn_deg = 20\n", "t.toml");
+  EXPECT_NEAR(s.world.robot.max_turn, 20.0 * std::numbers::pi / 180.0, 1e-15);
+}
+
+TEST(ScenarioTest, OverridesWinAndBareWordsAreText) {
+  const std::vector<Override> overrides = {ParseSetOption("sensing.sigma=0.05"), ParseSetOption("behavior.params.speed=0.05"),
+                                           ParseSetOption("behavior.name=scripted"), ParseSetOption("room.size = 12")};
+  const Scenario s = ParseScenario("behavior.name = \"nonexistent\"\n[sensing]\nsigma = 0.2\n", "t.toml", overrides);
+  EXPECT_DOUBLE_EQ(s.world.sensing.sigma, 0.05);
+  EXPECT_DOUBLE_EQ(s.params.Real("speed"), 0.05);
+  EXPECT_DOUBLE_EQ(s.world.room_size, 12.0);
+  EXPECT_EQ(s.sources.at("sensing.sigma").where, "--set sensing.sigma=0.05");
+}
+
+TEST(ScenarioTest, MalformedTomlNamesTheLine) {
+  const ScenarioError error = ErrorOf("robots = 3\n[room\nsize = 2\n");
+  EXPECT_EQ(error.File(), "test.toml");
+  EXPECT_EQ(error.Line(), 2);
+  EXPECT_NE(std::string(error.what()).find("malformed TOML"), std::string::npos);
+}
+
+TEST(ScenarioTest, UnknownKeySuggestsTheNearest) {
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n\n[robot]\ndiamter = 0.3\n");
+  EXPECT_EQ(error.Key(), "robot.diamter");
+  EXPECT_EQ(error.Line(), 4);
+  EXPECT_EQ(error.Suggestion(), "robot.diameter");
+  EXPECT_NE(std::string(error.what()).find("test.toml:4:"), std::string::npos) << error.what();
+  EXPECT_EQ(ErrorOf("robts = 3\n").Suggestion(), "robots");
+  EXPECT_EQ(ErrorOf("diameter = 0.3\n").Suggestion(), "robot.diameter");
+}
+
+TEST(ScenarioTest, UnknownBehaviorParameterSuggestsTheNearest) {
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n[behavior.params]\nsped = 0.05\n");
+  EXPECT_EQ(error.Key(), "behavior.params.sped");
+  EXPECT_EQ(error.Line(), 3);
+  EXPECT_EQ(error.Suggestion(), "speed");
+}
+
+TEST(ScenarioTest, UnknownBehaviorListsTheRegisteredOnes) {
+  const ScenarioError error = ErrorOf("behavior.name = \"scriptd\"\n");
+  EXPECT_EQ(error.Key(), "behavior.name");
+  EXPECT_EQ(error.Suggestion(), "scripted");
+  EXPECT_NE(error.Allowed().find("scripted"), std::string::npos);
+}
+
+TEST(ScenarioTest, WrongTypeSaysWhatIsAllowed) {
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\nrobots = \"many\"\n");
+  EXPECT_EQ(error.Key(), "robots");
+  EXPECT_EQ(error.Line(), 2);
+  EXPECT_NE(error.Problem().find("must be an integer"), std::string::npos);
+  EXPECT_NE(error.Allowed().find("[1, 1000000]"), std::string::npos);
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrobots = 2.5\n").Key(), "robots");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[behavior.params]\nspeed = \"fast\"\n").Key(), "behavior.params.speed");
+}
+
+TEST(ScenarioTest, OutOfRangeValuesAreErrors) {
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrobots = 0\n").Key(), "robots");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[sensing]\nsigma = -0.1\n").Key(), "sensing.sigma");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[robot]\ndiameter = 6\n").Key(), "robot.diameter");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[robot]\nmax_step = 2\n").Key(), "robot.max_step");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[behavior.params]\nspeed = 5\n").Key(), "behavior.params.speed");
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n", {ParseSetOption("sensing.sigma=-1")});
+  EXPECT_EQ(error.File(), "--set sensing.sigma=-1");
+  EXPECT_EQ(error.Line(), 0);
+}
+
+TEST(ScenarioTest, TooManyRobotsForTheRoom) {
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\nrobots = 5000\n");
+  EXPECT_EQ(error.Key(), "robots");
+  EXPECT_EQ(error.Line(), 2);
+  EXPECT_NE(error.Problem().find("cannot fit"), std::string::npos);
+}
+
+TEST(ScenarioTest, ListedPlacementSetsTheSwarm) {
+  const Scenario s = ParseScenario(
+      "behavior.name = \"scripted\"\n"
+      "[[placement.robots]]\nx = 1\ny = 2\nheading_deg = 90\n"
+      "[[placement.robots]]\nx = 3.5\ny = 2\n",
+      "t.toml");
+  EXPECT_EQ(s.robots, 2);
+  ASSERT_EQ(s.poses.size(), 2u);
+  EXPECT_NEAR(s.poses[0].heading, std::numbers::pi / 2.0, 1e-15);
+  EXPECT_DOUBLE_EQ(s.poses[1].x, 3.5);
+  EXPECT_EQ(InitialPoses(s).size(), 2u);
+}
+
+TEST(ScenarioTest, ListedPlacementIsChecked) {
+  const std::string two = "behavior.name = \"scripted\"\n[[placement.robots]]\nx = 1\ny = 1\n[[placement.robots]]\n";
+  EXPECT_EQ(ErrorOf(two + "x = 1.1\ny = 1\n").Key(), "placement.robots[1]");             // overlap
+  EXPECT_EQ(ErrorOf(two + "x = 10\ny = 5\n").Key(), "placement.robots[1].x");            // outside
+  EXPECT_EQ(ErrorOf(two + "x = 5\ny = 5\nheadng_deg = 3\n").Suggestion(), "heading_deg"); // misspelt
+  EXPECT_EQ(ErrorOf("robots = 3\n" + two + "x = 5\ny = 5\n").Key(), "robots");           // count
+}
+
+TEST(ScenarioTest, FieldFollowsTheBehaviorsCircle) {
+  const Scenario s = ParseScenario("behavior.name = \"scripted\"\n[field]\nenabled = true\nx = 4\nradius = 2\n", "t.toml");
+  ASSERT_EQ(s.world.beacons.size(), 1u);
+  EXPECT_EQ(s.world.beacons[0].name, "P");
+  EXPECT_DOUBLE_EQ(s.world.beacons[0].x, 4.0);
+  EXPECT_DOUBLE_EQ(s.world.beacons[0].y, 5.0);
+  EXPECT_DOUBLE_EQ(s.world.beacons[0].ring_radius, 2.0);
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[field]\nenabled = true\nx = 11\n").Key(), "field.x");
+}
+
+TEST(ScenarioTest, PanelsTakeRoundsAndEvents) {
+  const Scenario s = ParseScenario("behavior.name = \"scripted\"\n[render]\npanels = [\"start\", 40, \"success\", \"end\"]\n", "t.toml");
+  ASSERT_EQ(s.render.panels.size(), 4u);
+  EXPECT_EQ(s.render.panels[1].kind, PanelSpec::Kind::Round);
+  EXPECT_EQ(s.render.panels[1].round, 40);
+  EXPECT_EQ(s.render.panels[2].kind, PanelSpec::Kind::Success);
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[render]\npanels = [\"sucess\"]\n").Suggestion(), "success");
+}
+
+TEST(ScenarioTest, ResolvedTomlLoadsBackToTheSameScenario) {
+  const Scenario first = ParseScenario(
+      "behavior.name = \"scripted\"\nrobots = 5\nseed = 3\n[sensing]\nsigma = 0.05\n"
+      "[behavior.params]\ntable = [[10, 0.05, 5]]\n[render]\npanels = [\"start\", 12]\n",
+      "first.toml");
+  const std::string text = ResolvedToml(first);
+  const Scenario second = ParseScenario(text, "second.toml");
+  EXPECT_EQ(ResolvedToml(second), text);
+  EXPECT_EQ(second.name, "first");
+  EXPECT_EQ(second.params.Table("table").at(0).at(2), 5.0);
+  EXPECT_NE(ResolvedJson(first).find("\"sigma\""), std::string::npos);
+}
+
+TEST(ScenarioTest, SetOptionNeedsAnEqualsSign) {
+  EXPECT_THROW(ParseSetOption("robots"), ScenarioError);
+  EXPECT_THROW(ParseSetOption("=3"), ScenarioError);
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n", {ParseSetOption("robot.diamter=0.3")});
+  EXPECT_EQ(error.Suggestion(), "robot.diameter");
+  EXPECT_EQ(error.File(), "--set robot.diamter=0.3");
+}
+
+TEST(ScenarioTest, DocsListEveryKey) {
+  std::ifstream in(std::string(BRISTLE_SOURCE_DIR) + "/docs/scenarios.md");
+  ASSERT_TRUE(in) << "docs/scenarios.md is missing";
+  std::ostringstream text;
+  text << in.rdbuf();
+  for (const KeySpec& key : ScenarioKeys()) {
+    EXPECT_NE(text.str().find("`" + key.path + "`"), std::string::npos) << key.path << " is not documented";
+  }
+}
+
+}  // namespace
+}  // namespace bristle
