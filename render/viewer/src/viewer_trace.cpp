@@ -1,0 +1,367 @@
+// SPDX-License-Identifier: MIT
+// The viewer trace encoding (docs/viewer.md, "Trace encoding"): per round four sections
+// (robots, contacts begun, messages, readings) of LEB128 varints, keyframes every
+// kKeyframeInterval rounds and deltas between them, deflated once and base64'd into the page.
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+#include <system_error>
+
+#include "bristle/viewer/viewer.h"
+#include "viewer_assets.h"
+
+namespace bristle {
+namespace {
+
+void PutVarint(std::vector<std::uint8_t>& out, std::uint64_t value) {
+  while (value >= 0x80) {
+    out.push_back(static_cast<std::uint8_t>(value | 0x80));
+    value >>= 7;
+  }
+  out.push_back(static_cast<std::uint8_t>(value));
+}
+
+// Zigzag keeps small negative deltas as small as small positive ones.
+void PutSigned(std::vector<std::uint8_t>& out, std::int64_t value) {
+  PutVarint(out, (static_cast<std::uint64_t>(value) << 1) ^ static_cast<std::uint64_t>(value >> 63));
+}
+
+void PutU32(std::vector<std::uint8_t>& out, std::uint32_t value) {
+  for (int shift = 0; shift < 32; shift += 8) out.push_back(static_cast<std::uint8_t>(value >> shift));
+}
+
+std::uint32_t Offset(std::size_t size) {
+  if (size > 0xFFFFFFFFu) throw std::length_error("viewer trace: more than 4 GiB of trace");
+  return static_cast<std::uint32_t>(size);
+}
+
+std::string Base64(std::span<const std::uint8_t> bytes) {
+  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = (std::uint32_t{bytes[i]} << 16) | (std::uint32_t{bytes[i + 1]} << 8) | bytes[i + 2];
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < bytes.size()) {
+    std::uint32_t v = std::uint32_t{bytes[i]} << 16;
+    if (i + 1 < bytes.size()) v |= std::uint32_t{bytes[i + 1]} << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::vector<std::uint8_t> Deflate(const std::vector<std::uint8_t>& raw) {
+  uLongf size = compressBound(static_cast<uLong>(raw.size()));
+  std::vector<std::uint8_t> out(size);
+  if (compress2(out.data(), &size, raw.data(), static_cast<uLong>(raw.size()), 6) != Z_OK) {
+    throw std::runtime_error("viewer trace: zlib could not compress the trace");
+  }
+  out.resize(size);
+  return out;
+}
+
+// JSON string literal that is also safe inside <script>: "</" can never close the element.
+std::string JsonString(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '<' || c == '>' || c == '&' || u < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", u);
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string HtmlEscape(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Number(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string ColorJson(const Rgb& c) {
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "\"#%02x%02x%02x\"", c.r, c.g, c.b);
+  return buffer;
+}
+
+template <std::size_t N>
+std::string_view Asset(const unsigned char (&bytes)[N]) {
+  return {reinterpret_cast<const char*>(bytes), N};
+}
+
+}  // namespace
+
+ViewerTrace::ViewerTrace(const WorldDef& def, std::size_t robots, ViewerOptions options)
+    : m_def(def), m_robots(robots), m_options(std::move(options)) {
+  m_quanta.position = def.robot.diameter / 100.0;
+  m_quanta.reading = 2.0 * def.room_size / 65534.0;
+  m_lastX.assign(robots, 0);
+  m_lastY.assign(robots, 0);
+  m_lastHeading.assign(robots, 0);
+  m_lastStatus.assign(robots, 0);
+}
+
+double ViewerTrace::DecodedPosition(double value) const {
+  return static_cast<double>(std::llround(value / m_quanta.position)) * m_quanta.position;
+}
+
+std::size_t ViewerTrace::RawBytes() const { return m_data.size() + (m_frameIndex.size() + 1) * 16; }
+
+void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robots,
+                           std::span<const ViewerContact> contacts, std::span<const Message> messages,
+                           std::span<const ReadingRecord> readings) {
+  if (robots.size() != m_robots) throw std::invalid_argument("viewer trace: robot count changed during the run");
+  if (m_firstRound < 0) {
+    m_firstRound = round;
+  } else if (round != m_firstRound + static_cast<std::int64_t>(m_frameIndex.size())) {
+    throw std::invalid_argument("viewer trace: rounds must be recorded one after another");
+  }
+  const bool keyframe = m_frameIndex.size() % kKeyframeInterval == 0;
+  const int steps = m_quanta.heading_steps;
+  std::array<std::uint32_t, 4> index{};
+
+  // Robots: planar (all x, then all y, then all headings) so deflate sees runs of like bytes.
+  index[0] = Offset(m_data.size());
+  std::vector<std::int64_t> x(m_robots), y(m_robots), h(m_robots);
+  for (std::size_t i = 0; i < m_robots; ++i) {
+    x[i] = std::llround(robots[i].x / m_quanta.position);
+    y[i] = std::llround(robots[i].y / m_quanta.position);
+    const double turns = robots[i].heading / (2.0 * std::numbers::pi);
+    h[i] = ((std::llround(turns * steps) % steps) + steps) % steps;
+  }
+  for (std::size_t i = 0; i < m_robots; ++i) PutSigned(m_data, keyframe ? x[i] : x[i] - m_lastX[i]);
+  for (std::size_t i = 0; i < m_robots; ++i) PutSigned(m_data, keyframe ? y[i] : y[i] - m_lastY[i]);
+  for (std::size_t i = 0; i < m_robots; ++i) {
+    if (keyframe) {
+      PutVarint(m_data, static_cast<std::uint64_t>(h[i]));
+    } else {
+      std::int64_t d = h[i] - m_lastHeading[i];  // the short way round
+      if (d >= steps / 2) d -= steps;
+      if (d < -steps / 2) d += steps;
+      PutSigned(m_data, d);
+    }
+  }
+  if (keyframe) {
+    for (std::size_t i = 0; i < m_robots; ++i) m_data.push_back(static_cast<std::uint8_t>(robots[i].status));
+  } else {
+    // Statuses change rarely: only the changes, as (gap since the last changed index, status).
+    std::vector<std::size_t> changed;
+    for (std::size_t i = 0; i < m_robots; ++i) {
+      if (static_cast<std::uint8_t>(robots[i].status) != m_lastStatus[i]) changed.push_back(i);
+    }
+    PutVarint(m_data, changed.size());
+    std::size_t next = 0;
+    for (const std::size_t i : changed) {
+      PutVarint(m_data, i - next);
+      m_data.push_back(static_cast<std::uint8_t>(robots[i].status));
+      next = i + 1;
+    }
+  }
+  for (std::size_t i = 0; i < m_robots; ++i) {
+    m_lastX[i] = x[i];
+    m_lastY[i] = y[i];
+    m_lastHeading[i] = h[i];
+    m_lastStatus[i] = static_cast<std::uint8_t>(robots[i].status);
+  }
+
+  // Contacts begun: robot a, then 0..3 for a wall (left, right, bottom, top) or 4 + UID of robot b.
+  index[1] = Offset(m_data.size());
+  PutVarint(m_data, contacts.size());
+  for (const ViewerContact& c : contacts) {
+    PutVarint(m_data, c.a);
+    PutVarint(m_data, c.b == 0 ? static_cast<std::uint64_t>(c.wall) : 4ull + c.b);
+  }
+
+  // Messages: (gap in UID since the last sender, size, payload bytes).
+  index[2] = Offset(m_data.size());
+  if (m_options.messages) {
+    PutVarint(m_data, messages.size());
+    Uid next = 1;
+    for (const Message& m : messages) {
+      PutVarint(m_data, m.sender - next);
+      m_data.push_back(m.size);
+      m_data.insert(m_data.end(), m.payload.begin(), m.payload.begin() + std::min<std::size_t>(m.size, kMaxPayloadBytes));
+      next = m.sender + 1;
+    }
+  }
+
+  // Readings: per observer (gap in UID, count), then (target x 2 + beacon, u16 value; 0xFFFF = unreadable).
+  index[3] = Offset(m_data.size());
+  if (m_options.readings) {
+    std::size_t observers = 0;
+    for (std::size_t i = 0; i < readings.size(); ++i) {
+      if (i == 0 || readings[i].observer != readings[i - 1].observer) ++observers;
+    }
+    PutVarint(m_data, observers);
+    Uid next = 1;
+    for (std::size_t i = 0; i < readings.size();) {
+      std::size_t end = i;
+      while (end < readings.size() && readings[end].observer == readings[i].observer) ++end;
+      PutVarint(m_data, readings[i].observer - next);
+      PutVarint(m_data, end - i);
+      for (std::size_t k = i; k < end; ++k) {
+        const ReadingRecord& r = readings[k];
+        PutVarint(m_data, (std::uint64_t{r.target} << 1) | (r.beacon ? 1u : 0u));
+        std::uint16_t value = 0xFFFF;
+        if (std::isfinite(r.value)) {
+          value = static_cast<std::uint16_t>(std::clamp<double>(std::round(r.value / m_quanta.reading), 0.0, 65534.0));
+        }
+        m_data.push_back(static_cast<std::uint8_t>(value & 0xFF));
+        m_data.push_back(static_cast<std::uint8_t>(value >> 8));
+      }
+      next = readings[i].observer + 1;
+      i = end;
+    }
+  }
+  m_frameIndex.push_back(index);
+}
+
+std::vector<std::uint8_t> ViewerTrace::Body() const {
+  // The index first: four u32 section offsets per round, then the end of the data.
+  std::vector<std::uint8_t> body;
+  body.reserve(RawBytes());
+  for (const auto& entry : m_frameIndex) {
+    for (const std::uint32_t offset : entry) PutU32(body, offset);
+  }
+  for (int k = 0; k < 4; ++k) PutU32(body, Offset(m_data.size()));
+  body.insert(body.end(), m_data.begin(), m_data.end());
+  return body;
+}
+
+std::string ViewerTrace::HeaderJson(std::size_t compressedBytes) const {
+  const ViewerColors& colors = m_options.colors;
+  std::string j = "{\"format\":\"bristle-viewer-1\"";
+  j += ",\"title\":" + JsonString(m_options.title);
+  j += ",\"room\":" + Number(m_def.room_size);
+  j += ",\"diameter\":" + Number(m_def.robot.diameter);
+  j += ",\"robots\":" + std::to_string(m_robots);
+  j += ",\"first_round\":" + std::to_string(std::max<std::int64_t>(m_firstRound, 0));
+  j += ",\"frames\":" + std::to_string(m_frameIndex.size());
+  j += ",\"keyframe\":" + std::to_string(kKeyframeInterval);
+  j += ",\"pos_quantum\":" + Number(m_quanta.position);
+  j += ",\"heading_steps\":" + std::to_string(m_quanta.heading_steps);
+  j += ",\"reading_quantum\":" + Number(m_quanta.reading);
+  j += std::string(",\"readings\":") + (m_options.readings ? "true" : "false");
+  j += std::string(",\"messages\":") + (m_options.messages ? "true" : "false");
+  j += ",\"raw_bytes\":" + std::to_string(RawBytes());
+  j += ",\"compressed_bytes\":" + std::to_string(compressedBytes);
+  j += ",\"statuses\":[";
+  for (int s = 0; s < kStatusCount; ++s) {
+    if (s) j += ',';
+    j += JsonString(StatusName(static_cast<Status>(s)));
+  }
+  j += "],\"beacons\":[";
+  for (std::size_t b = 0; b < m_def.beacons.size(); ++b) {
+    const BeaconDef& beacon = m_def.beacons[b];
+    j += b ? ",{" : "{";
+    j += "\"name\":" + JsonString(beacon.name) + ",\"x\":" + Number(beacon.x) + ",\"y\":" + Number(beacon.y) +
+         ",\"ring_radius\":" + Number(beacon.ring_radius) + ",\"ring_band\":" + Number(beacon.ring_band) + "}";
+  }
+  j += "],\"colors\":{\"status\":[";
+  for (int s = 0; s < kStatusCount; ++s) {
+    if (s) j += ',';
+    j += ColorJson(colors.status[static_cast<std::size_t>(s)]);
+  }
+  j += "],\"background\":" + ColorJson(colors.background) + ",\"wall\":" + ColorJson(colors.wall) +
+       ",\"beacon\":" + ColorJson(colors.beacon) + ",\"ring\":" + ColorJson(colors.ring) +
+       ",\"trail\":" + ColorJson(colors.trail) + ",\"contact\":" + ColorJson(colors.contact) +
+       ",\"selection\":" + ColorJson(colors.selection) + "}}";
+  return j;
+}
+
+std::string ViewerTrace::Html() const {
+  const std::vector<std::uint8_t> packed = Deflate(Body());
+  const std::string title = HtmlEscape(m_options.title);
+  const std::string header = HeaderJson(packed.size());
+  const std::string trace = Base64(packed);
+  const std::pair<std::string_view, std::string_view> fills[] = {
+      {"@BRISTLE_TITLE@", title},
+      {"@BRISTLE_HEADER@", header},
+      {"@BRISTLE_TRACE@", trace},
+      {"@BRISTLE_CSS@", Asset(viewer_assets::kCss)},
+      {"@BRISTLE_JS@", Asset(viewer_assets::kJs)},
+  };
+  // One pass over the template, so text filled in (a title, the scripts) is never scanned for tokens.
+  const std::string_view page = Asset(viewer_assets::kHtml);
+  std::string html;
+  html.reserve(page.size() + trace.size() + header.size() + sizeof viewer_assets::kJs + sizeof viewer_assets::kCss);
+  std::size_t at = 0;
+  while (at < page.size()) {
+    const std::size_t token = page.find("@BRISTLE_", at);
+    if (token == std::string_view::npos) {
+      html.append(page.substr(at));
+      break;
+    }
+    html.append(page.substr(at, token - at));
+    bool filled = false;
+    for (const auto& [name, value] : fills) {
+      if (page.substr(token, name.size()) == name) {
+        html.append(value);
+        at = token + name.size();
+        filled = true;
+        break;
+      }
+    }
+    if (!filled) throw std::logic_error("viewer template has an unknown @BRISTLE_ token");
+  }
+  return html;
+}
+
+void ViewerTrace::WriteHtml(const std::filesystem::path& path) const {
+  const std::string html = Html();
+  std::filesystem::path temp = path;
+  temp += ".partial";
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write viewer " + temp.string());
+    out.write(html.data(), static_cast<std::streamsize>(html.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw std::runtime_error("cannot write viewer " + temp.string() + " (disk full?)");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temp, path, error);
+  if (error) {
+    std::filesystem::remove(temp, error);
+    throw std::runtime_error("cannot rename viewer into place at " + path.string());
+  }
+}
+
+}  // namespace bristle
