@@ -1,0 +1,336 @@
+// SPDX-License-Identifier: MIT
+// OpenGL drawing into an OSMesa context (Mesa's llvmpipe: GL 4.5 compatibility profile, at most
+// 4 multisample samples on Debian 12). Geometry is built on the CPU as one triangle list in pixel
+// coordinates and drawn with client vertex arrays: one draw call and one glReadPixels per frame.
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "bristle/render/render.h"
+#include "layout.h"
+
+namespace bristle::render {
+namespace {
+
+struct Vertex {
+  float x;
+  float y;
+  std::uint8_t rgba[4];
+};
+
+/// One OSMesa context per thread, with framebuffers kept for the last frame size.
+class ThreadContext {
+ public:
+  ThreadContext() {
+    const int attributes[] = {OSMESA_FORMAT,       OSMESA_RGBA,          OSMESA_DEPTH_BITS, 0,
+                              OSMESA_STENCIL_BITS, 0,                    OSMESA_PROFILE,    OSMESA_COMPAT_PROFILE,
+                              0};
+    m_context = OSMesaCreateContextAttribs(attributes, nullptr);
+    if (m_context == nullptr) throw RenderError("OSMesa: could not create an off-screen GL context (is libosmesa6 installed?)");
+    MakeCurrent();
+    glGetIntegerv(GL_MAX_SAMPLES, &m_maxSamples);
+    m_maxSamples = std::max(m_maxSamples, 1);
+  }
+  ~ThreadContext() {
+    if (m_context == nullptr) return;
+    MakeCurrent();
+    Release();
+    OSMesaDestroyContext(m_context);
+  }
+  ThreadContext(const ThreadContext&) = delete;
+  ThreadContext& operator=(const ThreadContext&) = delete;
+
+  void MakeCurrent() {
+    // OSMesa needs a buffer to bind; drawing goes to framebuffer objects, so a tiny one will do.
+    if (!OSMesaMakeCurrent(m_context, m_dummy, GL_UNSIGNED_BYTE, 1, 1))
+      throw RenderError("OSMesa: could not make the GL context current");
+  }
+
+  int Samples(int requested) const { return std::clamp(requested, 1, m_maxSamples); }
+
+  /// Binds framebuffers for a width x height frame with `samples` samples; returns the FBO to draw into.
+  GLuint Prepare(int width, int height, int samples) {
+    if (width != m_width || height != m_height || samples != m_samples) {
+      Release();
+      glGenFramebuffers(1, &m_resolveFbo);
+      glGenRenderbuffers(1, &m_resolveRb);
+      glBindRenderbuffer(GL_RENDERBUFFER, m_resolveRb);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+      glBindFramebuffer(GL_FRAMEBUFFER, m_resolveFbo);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m_resolveRb);
+      Check("resolve");
+      if (samples > 1) {
+        glGenFramebuffers(1, &m_msFbo);
+        glGenRenderbuffers(1, &m_msRb);
+        glBindRenderbuffer(GL_RENDERBUFFER, m_msRb);
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+        glBindFramebuffer(GL_FRAMEBUFFER, m_msFbo);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m_msRb);
+        Check("multisample");
+      }
+      m_width = width;
+      m_height = height;
+      m_samples = samples;
+    }
+    const GLuint target = m_samples > 1 ? m_msFbo : m_resolveFbo;
+    glBindFramebuffer(GL_FRAMEBUFFER, target);
+    return target;
+  }
+
+  /// Resolves the multisample buffer (if any) and reads the frame once into `out`.
+  void Read(Image& out) {
+    if (m_samples > 1) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, m_msFbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m_resolveFbo);
+      glBlitFramebuffer(0, 0, m_width, m_height, 0, 0, m_width, m_height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m_resolveFbo);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, m_width, m_height, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
+    const GLenum error = glGetError();
+    if (error != GL_NO_ERROR) throw RenderError("OpenGL error " + std::to_string(error) + " while reading the frame");
+  }
+
+ private:
+  void Check(const char* which) {
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+      throw RenderError(std::string("OpenGL: incomplete ") + which + " framebuffer (status " + std::to_string(status) +
+                        ") at " + std::to_string(m_width) + "x" + std::to_string(m_height));
+  }
+  void Release() {
+    if (m_msFbo != 0) glDeleteFramebuffers(1, &m_msFbo);
+    if (m_msRb != 0) glDeleteRenderbuffers(1, &m_msRb);
+    if (m_resolveFbo != 0) glDeleteFramebuffers(1, &m_resolveFbo);
+    if (m_resolveRb != 0) glDeleteRenderbuffers(1, &m_resolveRb);
+    m_msFbo = m_msRb = m_resolveFbo = m_resolveRb = 0;
+    m_width = m_height = m_samples = 0;
+  }
+
+  OSMesaContext m_context = nullptr;
+  std::uint8_t m_dummy[4] = {0, 0, 0, 0};
+  GLint m_maxSamples = 1;
+  GLuint m_msFbo = 0;
+  GLuint m_msRb = 0;
+  GLuint m_resolveFbo = 0;
+  GLuint m_resolveRb = 0;
+  int m_width = 0;
+  int m_height = 0;
+  int m_samples = 0;
+};
+
+ThreadContext& CurrentContext() {
+  thread_local ThreadContext context;
+  context.MakeCurrent();
+  return context;
+}
+
+/// Collects coloured triangles in pixel coordinates.
+class Mesh {
+ public:
+  void Triangle(Point a, Point b, Point c, Rgba color) {
+    Add(a, color);
+    Add(b, color);
+    Add(c, color);
+  }
+  void Quad(Point a, Point b, Point c, Point d, Rgba color) {
+    Triangle(a, b, c, color);
+    Triangle(a, c, d, color);
+  }
+  /// Axis-aligned rectangle from (x0, y0) to (x1, y1).
+  void Rect(double x0, double y0, double x1, double y1, Rgba color) {
+    Quad({x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, color);
+  }
+  /// Ring between radii `inner` and `outer` around (cx, cy) (pixels); inner 0 gives a disc.
+  void Annulus(double cx, double cy, double inner, double outer, Rgba color) {
+    if (outer <= 0.0 || outer <= inner) return;
+    // About one segment per 2 pixels of circumference keeps curves smooth at any size.
+    const int segments = std::clamp(static_cast<int>(std::ceil(std::numbers::pi * outer)), 12, 1024);
+    for (int i = 0; i < segments; ++i) {
+      const double a0 = 2.0 * std::numbers::pi * i / segments;
+      const double a1 = 2.0 * std::numbers::pi * (i + 1) / segments;
+      const Point o0{cx + outer * std::cos(a0), cy + outer * std::sin(a0)};
+      const Point o1{cx + outer * std::cos(a1), cy + outer * std::sin(a1)};
+      if (inner <= 0.0) {
+        Triangle({cx, cy}, o0, o1, color);
+      } else {
+        const Point i0{cx + inner * std::cos(a0), cy + inner * std::sin(a0)};
+        const Point i1{cx + inner * std::cos(a1), cy + inner * std::sin(a1)};
+        Quad(i0, o0, o1, i1, color);
+      }
+    }
+  }
+  /// Segment from a to b, `width` pixels wide.
+  void Segment(Point a, Point b, double width, Rgba color) {
+    const double dx = b.x - a.x;
+    const double dy = b.y - a.y;
+    const double length = std::hypot(dx, dy);
+    if (length <= 1e-9) return;
+    const double nx = -dy / length * width / 2.0;
+    const double ny = dx / length * width / 2.0;
+    Quad({a.x + nx, a.y + ny}, {b.x + nx, b.y + ny}, {b.x - nx, b.y - ny}, {a.x - nx, a.y - ny}, color);
+  }
+  const std::vector<Vertex>& Vertices() const { return m_vertices; }
+  void Clear() { m_vertices.clear(); }
+
+ private:
+  void Add(Point p, Rgba c) {
+    m_vertices.push_back({static_cast<float>(p.x), static_cast<float>(p.y), {c.r, c.g, c.b, c.a}});
+  }
+  std::vector<Vertex> m_vertices;
+};
+
+Rgba WithAlpha(Rgba color, double factor) {
+  color.a = static_cast<std::uint8_t>(std::clamp(color.a * factor, 0.0, 255.0));
+  return color;
+}
+
+/// The whole scene except text, in drawing order (later covers earlier).
+void BuildMesh(const Scene& scene, const FrameStyle& style, const detail::Layout& layout, Mesh& mesh) {
+  const Palette& palette = style.palette;
+  const double s = layout.scale;
+
+  // Target circles and bands first: they are context and must never hide a robot.
+  for (const SceneBeacon& beacon : scene.beacons) {
+    if (beacon.ring_radius <= 0.0) continue;
+    const Point c = layout.ToPixel(beacon.x, beacon.y);
+    const double r = beacon.ring_radius * s;
+    if (beacon.ring_band > 0.0) {
+      const double half = beacon.ring_band * s / 2.0;
+      mesh.Annulus(c.x, c.y, std::max(0.0, r - half), r + half, palette.band);
+    }
+    const double line = std::max(1.0, 0.004 * layout.side);
+    mesh.Annulus(c.x, c.y, r - line / 2.0, r + line / 2.0, palette.ring);
+  }
+
+  // Walls sit just outside the room so the whole floor stays visible.
+  const double x0 = layout.originX;
+  const double y0 = layout.originY;
+  const double x1 = x0 + layout.side;
+  const double y1 = y0 + layout.side;
+  const double w = layout.wall;
+  mesh.Rect(x0 - w, y0 - w, x1 + w, y0, palette.wall);
+  mesh.Rect(x0 - w, y1, x1 + w, y1 + w, palette.wall);
+  mesh.Rect(x0 - w, y0, x0, y1, palette.wall);
+  mesh.Rect(x1, y0, x1 + w, y1, palette.wall);
+
+  const double radius = scene.robot_diameter / 2.0 * s;
+
+  // Trails fade from transparent (oldest) to the trail colour (newest).
+  const double trailWidth = std::max(1.0, 0.18 * radius);
+  for (const auto& trail : scene.trails) {
+    const std::size_t n = trail.size();
+    for (std::size_t k = 1; k < n; ++k) {
+      const double age = static_cast<double>(k) / static_cast<double>(n);
+      mesh.Segment(layout.ToPixel(trail[k - 1].x, trail[k - 1].y), layout.ToPixel(trail[k].x, trail[k].y), trailWidth,
+                   WithAlpha(palette.trail, 0.15 + 0.85 * age));
+    }
+  }
+
+  // Beacons: a small diamond, about as wide as a robot.
+  for (const SceneBeacon& beacon : scene.beacons) {
+    const Point c = layout.ToPixel(beacon.x, beacon.y);
+    const double h = std::max(4.0, radius * 0.8);
+    mesh.Quad({c.x, c.y - h}, {c.x + h, c.y}, {c.x, c.y + h}, {c.x - h, c.y}, palette.beacon);
+  }
+
+  // Robots: a faint outline of the body and a filled arrow inside it along the heading.
+  // Arrow in units of the radius, x forward: tip 0.92, head from 0.10 (half width 0.62), shaft half width 0.2 back to -0.8.
+  const double outline = std::max(1.0, 0.08 * radius);
+  for (const SceneRobot& robot : scene.robots) {
+    const Point c = layout.ToPixel(robot.x, robot.y);
+    const Rgba color = palette.For(robot.status);
+    mesh.Annulus(c.x, c.y, radius - outline, radius, WithAlpha(color, 0.35));
+    // Image y grows downwards, so a counterclockwise room heading has a negative pixel y component.
+    const double fx = std::cos(robot.heading) * radius;
+    const double fy = -std::sin(robot.heading) * radius;
+    const double lx = -fy;
+    const double ly = fx;
+    auto at = [&](double forward, double left) { return Point{c.x + fx * forward + lx * left, c.y + fy * forward + ly * left}; };
+    mesh.Triangle(at(0.92, 0.0), at(0.10, 0.62), at(0.10, -0.62), color);
+    mesh.Quad(at(0.12, 0.2), at(-0.8, 0.2), at(-0.8, -0.2), at(0.12, -0.2), color);
+  }
+}
+
+}  // namespace
+
+namespace detail {
+void DrawSceneText(Image& image, const Scene& scene, const FrameStyle& style, const Layout& layout);
+}  // namespace detail
+
+Renderer::Renderer() = default;
+Renderer::~Renderer() = default;
+
+Image Renderer::Render(const Scene& scene, const FrameStyle& style) {
+  Image image;
+  RenderInto(scene, style, image);
+  return image;
+}
+
+void Renderer::RenderInto(const Scene& scene, const FrameStyle& style, Image& out) {
+  Validate(style);
+  ThreadContext& context = CurrentContext();
+  const int samples = context.Samples(style.antialias);
+  context.Prepare(style.width, style.height, samples);
+
+  const detail::Layout layout = detail::MakeLayout(scene, style);
+  thread_local Mesh mesh;
+  mesh.Clear();
+  BuildMesh(scene, style, layout, mesh);
+
+  glViewport(0, 0, style.width, style.height);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  // Pixel y grows downwards and maps straight to GL's row index, so glReadPixels (bottom row
+  // first) hands back the image top row first: no flip needed after reading.
+  glOrtho(0.0, style.width, 0.0, style.height, -1.0, 1.0);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  // Colour blends by alpha; destination alpha stays opaque over an opaque background.
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  if (samples > 1) glEnable(GL_MULTISAMPLE);
+  else glDisable(GL_MULTISAMPLE);
+
+  const Rgba bg = style.palette.background;
+  glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, bg.a / 255.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+
+  const auto& vertices = mesh.Vertices();
+  if (!vertices.empty()) {
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_COLOR_ARRAY);
+    glVertexPointer(2, GL_FLOAT, sizeof(Vertex), &vertices[0].x);
+    glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(Vertex), &vertices[0].rgba[0]);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
+    glDisableClientState(GL_COLOR_ARRAY);
+    glDisableClientState(GL_VERTEX_ARRAY);
+  }
+
+  out.width = style.width;
+  out.height = style.height;
+  out.pixels.resize(static_cast<std::size_t>(style.width) * static_cast<std::size_t>(style.height) * 4);
+  context.Read(out);
+
+  detail::DrawSceneText(out, scene, style, layout);
+}
+
+std::string Renderer::GlInfo() {
+  CurrentContext();
+  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  return std::string(version != nullptr ? version : "?") + ", " + (renderer != nullptr ? renderer : "?");
+}
+
+int Renderer::EffectiveSamples(int requested) { return CurrentContext().Samples(requested); }
+
+}  // namespace bristle::render
