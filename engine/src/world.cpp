@@ -16,6 +16,16 @@
 // constraint pass as the contact, so one driving robot cannot shove it (a stalemate,
 // not a creep). Bristles do not slide backwards: after every substep the velocity
 // component against the robot's heading is removed.
+//
+// Defaults, measured (tests/engine and a probe of 400 robots x 200 rounds, 2026-12-13):
+//   substeps  back-slide of a robot hit head-on  shove after 56 rounds  400-robot cost
+//       5           0.0133                         0.0144                 1.0x
+//      10           0.0006                         0.0006                 1.7x
+//      20           0.0001                         0.0001                 3.4x
+// (ground_friction 2, 8 velocity iterations). With ground_friction 1 the impact of a
+// driving robot adds to its drive and the pusher wins (2.6 shoved in 56 rounds); 1.5
+// and above hold. Ten substeps are the cheapest setting inside the 1e-3 back-slide and
+// 0.02 shove limits; the commanded arc is met to 0.1% of a step at every setting.
 #include "bristle/engine/world.h"
 
 #include <box2d/box2d.h>

@@ -20,12 +20,12 @@ struct RobotDef {
 
 /// How commands become forces (see docs/architecture.md, "Motion model").
 struct PhysicsDef {
-  int substeps = 10;               ///< Box2D steps per round (1 .. 1000); see world.cpp for the measurement behind 10
+  int substeps = 10;               ///< Box2D steps per round (1 .. 1000); docs/architecture.md has the measurement behind 10
   int velocity_iterations = 8;     ///< Box2D velocity solver iterations per substep
   int position_iterations = 3;     ///< Box2D position solver iterations per substep
   double drive_force = 2.0;        ///< most force the bristles exert to track the command (robot masses x room units / round^2)
   double drive_torque = 0.3;       ///< most torque the bristles exert to track the turn (robot masses x room units^2 / round^2)
-  double ground_friction = 1.0;    ///< hold of a robot commanded to stand still, as a multiple of drive_force; below 1 a pushing robot shoves it
+  double ground_friction = 2.0;    ///< hold of a robot commanded to stand still, as a multiple of drive_force; below ~1.5 a driving robot shoves it
   double contact_friction = 0.1;   ///< Coulomb friction between bodies (robot-robot and robot-wall)
   bool no_reverse = true;          ///< bristles block backward sliding along the robot's own heading
 };

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+// Free motion follows the commanded unicycle arc; commands are clamped; NaN is rejected.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bristle/engine/world.h"
+#include "test_support.h"
+
+namespace bristle {
+namespace {
+using test::kDeg;
+
+struct ArcCase {
+  double speed;
+  double turn_deg;
+};
+
+class OneRoundArc : public ::testing::TestWithParam<ArcCase> {};
+
+TEST_P(OneRoundArc, MatchesKinematicArcWithinTolerance) {
+  const ArcCase c = GetParam();
+  const Pose start{5.0, 5.0, 30.0 * kDeg};
+  const std::vector<Pose> poses{start};
+  World world(WorldDef{}, poses, test::Everyone({c.speed, c.turn_deg * kDeg}));
+  world.Step();
+  const RobotState& robot = world.Robots()[0];
+  const double w = c.turn_deg * kDeg;
+  // Exact unicycle arc over one round: chord of length 2 (v / w) sin(w / 2) at heading + w / 2.
+  const double chord = std::abs(w) < 1e-12 ? c.speed : 2.0 * c.speed / w * std::sin(w / 2.0);
+  const double ex = start.x + chord * std::cos(start.heading + w / 2.0);
+  const double ey = start.y + chord * std::sin(start.heading + w / 2.0);
+  EXPECT_LE(std::hypot(robot.x - ex, robot.y - ey), 0.02 * c.speed) << "position off the arc";
+  EXPECT_NEAR(robot.heading, start.heading + w, 0.5 * kDeg) << "heading off the arc";
+}
+
+INSTANTIATE_TEST_SUITE_P(Commands, OneRoundArc,
+                         ::testing::Values(ArcCase{0.10, 0.0}, ArcCase{0.10, 10.0}, ArcCase{0.10, -10.0},
+                                           ArcCase{0.05, 5.0}, ArcCase{0.02, -10.0}));
+
+TEST(Motion, HundredRoundsOfConstantCommandTraceTheAnalyticCircle) {
+  const double v = 0.05;
+  const double w = 5.0 * kDeg;
+  const double radius = v / w;  // 0.573
+  const Pose start{5.0, 5.0, 0.0};
+  const std::vector<Pose> poses{start};
+  World world(WorldDef{}, poses, test::Everyone({v, w}));
+  // Turning left from heading 0, the centre is one radius to the left (+y).
+  const double cx = start.x;
+  const double cy = start.y + radius;
+  double worst = 0.0;
+  for (int round = 0; round < 100; ++round) {
+    world.Step();
+    const RobotState& robot = world.Robots()[0];
+    worst = std::max(worst, std::abs(std::hypot(robot.x - cx, robot.y - cy) - radius));
+  }
+  EXPECT_LE(worst, 0.02 * radius);
+}
+
+TEST(Motion, CommandsAreClampedToTheRobotLimits) {
+  const std::vector<Pose> poses{{5.0, 5.0, 0.0}, {2.0, 2.0, 0.0}};
+  World world(WorldDef{}, poses, test::Commands({{0.5, 40.0 * kDeg}, {-0.3, -40.0 * kDeg}}));
+  world.Step();
+  const auto robots = world.Robots();
+  EXPECT_DOUBLE_EQ(robots[0].command.speed, 0.10);
+  EXPECT_DOUBLE_EQ(robots[0].command.turn, 10.0 * kDeg);
+  EXPECT_DOUBLE_EQ(robots[1].command.speed, 0.0);
+  EXPECT_DOUBLE_EQ(robots[1].command.turn, -10.0 * kDeg);
+  EXPECT_NEAR(robots[0].heading, 10.0 * kDeg, 0.5 * kDeg);
+  EXPECT_NEAR(robots[1].heading, -10.0 * kDeg, 0.5 * kDeg);
+  // A negative speed is clamped to 0: the robot did not move backwards.
+  EXPECT_GE(robots[1].x - 2.0, -1e-6);
+}
+
+TEST(Motion, NanCommandIsRejectedWithRobotAndRound) {
+  const std::vector<Pose> poses{{5.0, 5.0, 0.0}, {2.0, 2.0, 0.0}};
+  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {std::nan(""), 0.0}}));
+  try {
+    world.Step();
+    FAIL() << "a NaN command must be rejected";
+  } catch (const ControllerError& error) {
+    EXPECT_EQ(error.Robot(), 2U);
+    EXPECT_EQ(error.Round(), 1);
+    EXPECT_NE(std::string(error.what()).find("not finite"), std::string::npos);
+  }
+}
+
+TEST(Motion, NeverMovesBackwardsWhenPushedFromTheFront) {
+  // Robot 1 stands facing +x; robot 2 drives into its front (heading -x). Even with a weak
+  // hold (ground_friction 0.1) robot 1 must not slide back along its own heading.
+  for (const double hold : {1.0, 0.1}) {
+    WorldDef def;
+    def.physics.ground_friction = hold;
+    const std::vector<Pose> poses{{5.0, 5.0, 0.0}, {5.6, 5.0, 180.0 * kDeg}};
+    World world(def, poses, test::Commands({{0.0, 0.0}, {0.1, 0.0}}));
+    for (int round = 0; round < 60; ++round) {
+      const RobotState before = world.Robots()[0];
+      world.Step();
+      const RobotState& after = world.Robots()[0];
+      const double along = (after.x - before.x) * std::cos(before.heading) + (after.y - before.y) * std::sin(before.heading);
+      ASSERT_GE(along, -1e-3) << "round " << world.Round() << " ground_friction " << hold;
+    }
+  }
+}
+
+TEST(Motion, StandingRobotDoesNotDrift) {
+  const std::vector<Pose> poses{{5.0, 5.0, 1.0}};
+  World world(WorldDef{}, poses, test::Everyone({0.0, 0.0}));
+  for (int round = 0; round < 100; ++round) world.Step();
+  EXPECT_NEAR(world.Robots()[0].x, 5.0, 1e-5);
+  EXPECT_NEAR(world.Robots()[0].y, 5.0, 1e-5);
+  EXPECT_NEAR(world.Robots()[0].heading, 1.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace bristle
