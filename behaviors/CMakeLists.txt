@@ -2,8 +2,15 @@
 # bristle_behaviors: controllers. Links the controller API and nothing else (checked below
 # and by the isolation tests): no engine, no Box2D, no renderer.
 add_library(bristle_behaviors STATIC
+  src/circle.cpp
+  src/com_rendezvous.cpp
+  src/follow_leader.cpp
   src/registry.cpp
-  src/scripted.cpp)
+  src/rendezvous_leader.cpp
+  src/scripted.cpp
+  src/seeker.cpp
+  src/variant.cpp
+  src/wire.cpp)
 add_library(bristle::behaviors ALIAS bristle_behaviors)
 set_target_properties(bristle_behaviors PROPERTIES EXPORT_NAME behaviors)
 target_include_directories(bristle_behaviors PUBLIC

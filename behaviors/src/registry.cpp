@@ -4,6 +4,10 @@
 
 #include <array>
 
+#include "bristle/behaviors/circle.h"
+#include "bristle/behaviors/com_rendezvous.h"
+#include "bristle/behaviors/follow_leader.h"
+#include "bristle/behaviors/rendezvous_leader.h"
 #include "bristle/behaviors/scripted.h"
 
 namespace bristle {
@@ -14,6 +18,29 @@ std::vector<BehaviorInfo> MakeTable() {
   table.push_back({"scripted", "fixed commands from the scenario (tests, contact studies)", ScriptedParams(),
                    [](const ControllerContext& context, const Params& params) -> std::unique_ptr<Controller> {
                      return std::make_unique<ScriptedController>(ScriptFor(context.uid, params));
+                   }});
+  table.push_back({"rendezvous_leader", "paper III.A: rendezvous around a stationary leader by distance alone",
+                   RendezvousLeaderParams(),
+                   [](const ControllerContext& context, const Params& params) -> std::unique_ptr<Controller> {
+                     return std::make_unique<RendezvousLeaderController>(context.uid,
+                                                                         MakeRendezvousLeaderConfig(context, params));
+                   }});
+  table.push_back({"follow_leader", "paper III.B: follow a leader on a pre-ordained course (transitive close set)",
+                   FollowLeaderParams(),
+                   [](const ControllerContext& context, const Params& params) -> std::unique_ptr<Controller> {
+                     return std::make_unique<FollowLeaderController>(context.uid, MakeFollowLeaderConfig(context, params));
+                   }});
+  table.push_back({"circle", "paper III.C: equidistant counterclockwise travel around the potential field P",
+                   CircleParams(),
+                   [](const ControllerContext& context, const Params& params) -> std::unique_ptr<Controller> {
+                     return std::make_unique<CircleController>(context.uid, context.robot_count,
+                                                               MakeCircleConfig(context, params));
+                   }});
+  table.push_back({"com_rendezvous", "paper III.D: center-of-mass rendezvous with an elected leader",
+                   ComRendezvousParams(),
+                   [](const ControllerContext& context, const Params& params) -> std::unique_ptr<Controller> {
+                     return std::make_unique<ComRendezvousController>(context.uid, context.robot_count,
+                                                                      MakeComRendezvousConfig(context, params));
                    }});
   return table;
 }

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// `circle`: equidistant circular travel around the potential field P (paper III.C, Fig. 3).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bristle/api/controller.h"
+#include "bristle/api/params.h"
+
+namespace bristle {
+
+/// Which of Eqns (5)-(7) holds.
+enum class BandZone : std::uint8_t {
+  Inner,  ///< (5): d_iP < r - Delta/2
+  Band,   ///< (6): inside the band
+  Outer,  ///< (7): d_iP > r + Delta/2
+};
+
+/// Resolved settings of one circle robot.
+struct CircleConfig {
+  std::string beacon = "P";        ///< the potential field's beacon name
+  double radius = 3.0;             ///< circle radius r (room units)
+  double band = 1.0;               ///< band width Delta (room units)
+  double speed = 0.10;             ///< forward distance (room units / round)
+  double max_turn = 0.17453292519943295;  ///< hard turn (radians / round)
+  double inner_turn = 0.0349;      ///< (5): slight right turn (radians / round)
+  double outer_fraction = 0.5;     ///< (7): turn radius r7 = r * (f + (1 - f) * k / (k + 2)) after k crossings (6)->(7)
+  int debounce_rounds = 1;         ///< a zone counts only once read this many rounds running (1 = at once)
+  double approach_rate = 0.0;      ///< robust: in (7), go straight while dd_iP/dt <= -approach_rate (room units / round); 0 = off
+  int settle_rounds = 20;          ///< part 2 starts after all n report in band this many rounds running
+  int probe_rounds = 5;            ///< the probing robot stands this many rounds to tell front from back
+  double probe_min_change = 0.1;   ///< the two neighbours' distance changes must differ by this to decide (room units)
+  bool sanity_check = false;       ///< robust: drop inconsistent neighbour links and redo
+  std::size_t list_entries = 4;    ///< nearest robots listed in each part-2 broadcast
+  std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
+};
+
+/// One robot's part-1 band rules and part-2 neighbour, front/back and spacing logic.
+class CircleController final : public Controller {
+ public:
+  /// Robot `self` of `n` with settings `config` (throws std::length_error if the radio cap cannot hold a message).
+  CircleController(Uid self, int n, const CircleConfig& config);
+  /// Part 1: [kind, flags]; part 2 adds links and the nearest-robot list (6 + 4 * entries bytes).
+  std::optional<Message> Communicate(const Perception& perception) override;
+  /// Band rules, part-2 bookkeeping and spacing.
+  Decision Decide(const Perception& perception) override;
+  /// "crossings" (6)->(7), "redos" of neighbour links, "probes".
+  std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
+
+  /// The zone in force (after debouncing).
+  BandZone Zone() const { return m_zone; }
+  /// Crossings from (6) to (7) so far.
+  std::int64_t Crossings() const { return m_crossings; }
+  /// True once part 2 has begun.
+  bool InPartTwo() const { return m_partTwo; }
+  /// Current circle neighbours (0 = none); when Aware(), first is front and second is back.
+  std::pair<Uid, Uid> Links() const { return {m_linkA, m_linkB}; }
+  /// True when this robot knows which neighbour is in front.
+  bool Aware() const { return m_aware; }
+  /// True while both neighbours list this robot back.
+  bool Consistent() const { return m_consistent; }
+  /// True while this robot stands to tell front from back.
+  bool Probing() const { return m_probeLeft > 0; }
+  /// The part-1 command for a reading (advances the band memory); exposed for tests.
+  Command BandCommand(std::optional<double> toP);
+
+ private:
+  struct Heard {
+    std::uint8_t flags = 0;
+    Uid linkA = 0;
+    Uid linkB = 0;
+    std::map<Uid, double> nearest;
+  };
+  void DropLinks();
+  void Discover(const Perception& perception, const std::map<Uid, Heard>& heard);
+  Uid m_self;
+  int m_n;
+  CircleConfig m_config;
+  // Part 1.
+  BandZone m_zone = BandZone::Outer;
+  BandZone m_previous = BandZone::Outer;
+  bool m_haveZone = false;
+  BandZone m_candidate = BandZone::Outer;
+  int m_candidateRounds = 0;
+  std::int64_t m_crossings = 0;
+  std::optional<double> m_lastToP;
+  // Part 2.
+  bool m_partTwo = false;
+  int m_allInBandRounds = 0;
+  Uid m_linkA = 0;
+  Uid m_linkB = 0;
+  bool m_consistent = false;
+  bool m_aware = false;
+  int m_probeLeft = 0;
+  int m_linkAge = 0;
+  bool m_ripplePending = false;
+  Command m_lastCommand;
+  double m_probeStartA = 0.0;
+  double m_probeStartB = 0.0;
+  std::int64_t m_redos = 0;
+  std::int64_t m_probes = 0;
+};
+
+/// Parameters of `circle`.
+std::vector<ParamSpec> CircleParams();
+
+/// Settings for one robot from resolved `params` and the robot's `context`.
+CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& params);
+
+}  // namespace bristle

@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// `com_rendezvous`: center-of-mass rendezvous (paper III.D, Fig. 4).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "bristle/api/controller.h"
+#include "bristle/api/params.h"
+#include "bristle/behaviors/seeker.h"
+
+namespace bristle {
+
+/// Resolved settings of one com_rendezvous robot.
+struct ComRendezvousConfig {
+  double stop_mean_distance = 1.12;  ///< the leader stops when D_L / (n - 1) is below this (room units)
+  double restart_factor = 1.0;       ///< stopped robots restart when D_L / (n - 1) exceeds restart_factor * stop_mean_distance
+  double touch_gap = 0.02;           ///< touching = centre distance below diameter + touch_gap (room units)
+  double touch_goal_factor = 0.0;    ///< robust: a touch counts only while D_i / (n - 1) < factor * stop_mean_distance; 0 = always
+  double diameter = 0.25;            ///< body diameter (room units)
+  std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
+  SeekerConfig seeker;               ///< the turn-until-minimum search on D_i
+};
+
+/// Searches on D_i = sum of distances (8); the lowest broadcast D_i is the round's leader.
+class ComRendezvousController final : public Controller {
+ public:
+  /// Robot `self` of `n` with settings `config`.
+  ComRendezvousController(Uid self, int n, const ComRendezvousConfig& config);
+  /// Six bytes: [kind, stopped flag, D_i as float32] from this round's readings.
+  std::optional<Message> Communicate(const Perception& perception) override;
+  /// Elects the leader from the inbox, then stops, restarts or searches.
+  Decision Decide(const Perception& perception) override;
+  /// "restarts" (search restarts) and "resumes" (stopped robots that restarted).
+  std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
+  /// True while this robot stands stopped.
+  bool Stopped() const { return m_stopped; }
+  /// The leader this robot elected in its last Decide (0 before the first).
+  Uid ElectedLeader() const { return m_leader; }
+  /// The search state machine (for tests).
+  const DerivativeSeeker& Seeker() const { return m_seeker; }
+
+ private:
+  std::optional<double> SumOfDistances(const Perception& perception) const;
+  Uid m_self;
+  int m_n;
+  ComRendezvousConfig m_config;
+  DerivativeSeeker m_seeker;
+  bool m_stopped = false;
+  Uid m_leader = 0;
+  std::optional<double> m_sentSum;  // D_i as broadcast this round (the same value the others use)
+  std::int64_t m_resumes = 0;
+};
+
+/// Parameters of `com_rendezvous`.
+std::vector<ParamSpec> ComRendezvousParams();
+
+/// Settings for one robot from resolved `params` and the robot's `context`.
+ComRendezvousConfig MakeComRendezvousConfig(const ControllerContext& context, const Params& params);
+
+}  // namespace bristle

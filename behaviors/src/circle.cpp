@@ -1,0 +1,381 @@
+// SPDX-License-Identifier: MIT
+#include "bristle/behaviors/circle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "bristle/behaviors/variant.h"
+#include "bristle/behaviors/wire.h"
+
+namespace bristle {
+namespace {
+// Flag bits of a circle message.
+constexpr std::uint8_t kInBand = 1U << 0;
+constexpr std::uint8_t kPartTwo = 1U << 1;
+constexpr std::uint8_t kHasLinks = 1U << 2;
+constexpr std::uint8_t kConsistent = 1U << 3;
+constexpr std::uint8_t kAware = 1U << 4;
+constexpr std::uint8_t kProbing = 1U << 5;
+constexpr std::uint8_t kRipplePending = 1U << 6;  // a neighbour is aware: orientation will ripple in
+constexpr std::size_t kHeaderBytes = 6;           // kind, flags, two uint16 links
+constexpr std::size_t kEntryBytes = 4;            // uint16 UID, uint16 quantized distance
+// Rounds new links are left alone before the sanity check judges them: the neighbours
+// answer with their own links one round later.
+constexpr int kLinkGraceRounds = 2;
+}  // namespace
+
+CircleController::CircleController(Uid self, int n, const CircleConfig& config)
+    : m_self(self), m_n(n), m_config(config) {
+  if (m_config.max_bytes < kHeaderBytes + 2 * kEntryBytes) {
+    throw std::length_error("circle: part 2 needs at least " + std::to_string(kHeaderBytes + 2 * kEntryBytes) +
+                            " radio bytes (links and two nearest robots); the cap is " +
+                            std::to_string(m_config.max_bytes));
+  }
+  m_config.list_entries =
+      std::clamp<std::size_t>(m_config.list_entries, 2, (m_config.max_bytes - kHeaderBytes) / kEntryBytes);
+  m_lastCommand = {m_config.speed, 0.0};
+}
+
+Command CircleController::BandCommand(std::optional<double> toP) {
+  if (!toP) {
+    // No reading of P this round: keep the last command and forget the derivative.
+    m_lastToP.reset();
+    return m_lastCommand;
+  }
+  const double half = 0.5 * m_config.band;
+  const BandZone raw = *toP < m_config.radius - half ? BandZone::Inner
+                       : *toP > m_config.radius + half ? BandZone::Outer
+                                                        : BandZone::Band;
+  const BandZone before = m_zone;
+  if (!m_haveZone) {
+    m_haveZone = true;
+    m_zone = raw;
+    m_previous = raw;
+  } else if (raw == m_zone) {
+    m_candidateRounds = 0;
+  } else {
+    // Debouncing: a zone change counts only when read debounce_rounds rounds running, so a
+    // noisy flicker across a band edge does not trigger the hard-turn memory rule.
+    if (raw != m_candidate) m_candidateRounds = 0;
+    m_candidate = raw;
+    if (++m_candidateRounds >= m_config.debounce_rounds) {
+      m_zone = raw;
+      m_candidateRounds = 0;
+    }
+  }
+  m_previous = before;
+  if (m_previous == BandZone::Band && m_zone == BandZone::Outer) ++m_crossings;
+  std::optional<double> derivative;
+  if (m_lastToP) derivative = *toP - *m_lastToP;
+  m_lastToP = toP;
+
+  Command command{m_config.speed, 0.0};
+  switch (m_zone) {
+    case BandZone::Band:
+      // Memory rule 1: on entering the band, turn hard against the turn that brought the robot in.
+      if (m_previous == BandZone::Inner) {
+        command.turn = m_config.max_turn;
+      } else if (m_previous == BandZone::Outer) {
+        command.turn = -m_config.max_turn;
+      } else {
+        command.turn = m_config.speed / m_config.radius;  // (6): the circle's own turn radius
+      }
+      break;
+    case BandZone::Inner:
+      command.turn = -m_config.inner_turn;  // (5): slightly right, outwards for counterclockwise travel
+      break;
+    case BandZone::Outer: {
+      if (m_config.approach_rate > 0.0 && derivative && *derivative <= -m_config.approach_rate) {
+        command.turn = 0.0;  // robust: already closing in on P, go straight instead of looping
+        break;
+      }
+      // (7) with memory rule 2: a tighter left turn for the first crossings, easing towards r.
+      const double k = static_cast<double>(m_crossings);
+      const double fraction = m_config.outer_fraction + (1.0 - m_config.outer_fraction) * k / (k + 2.0);
+      command.turn = std::min(m_config.max_turn, m_config.speed / (fraction * m_config.radius));
+      break;
+    }
+  }
+  m_lastCommand = command;
+  return command;
+}
+
+std::optional<Message> CircleController::Communicate(const Perception& perception) {
+  std::uint8_t flags = 0;
+  if (m_haveZone && m_zone == BandZone::Band) flags |= kInBand;
+  if (m_partTwo) flags |= kPartTwo;
+  if (m_linkA != 0 && m_linkB != 0) flags |= kHasLinks;
+  if (m_consistent) flags |= kConsistent;
+  if (m_aware) flags |= kAware;
+  if (m_probeLeft > 0) flags |= kProbing;
+  if (m_ripplePending) flags |= kRipplePending;
+  PayloadWriter writer(WireKind::Circle, m_config.max_bytes);
+  if (!m_partTwo) {
+    writer.Put(flags);
+    return writer.Finish();
+  }
+  // Part 2: links and the nearest robots with their distances (this round's readings), so
+  // that a neighbour can find its second neighbour by comparing lists.
+  std::vector<std::pair<double, Uid>> readings;
+  for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
+    const Uid other = perception.NeighborAt(i);
+    if (const auto d = perception.Distance(other)) readings.emplace_back(*d, other);
+  }
+  std::sort(readings.begin(), readings.end());
+  writer.Put(flags);
+  writer.Put(static_cast<std::uint16_t>(m_linkA));
+  writer.Put(static_cast<std::uint16_t>(m_linkB));
+  const std::size_t count = std::min(readings.size(), m_config.list_entries);
+  for (std::size_t i = 0; i < count; ++i) {
+    writer.Put(static_cast<std::uint16_t>(readings[i].second));
+    writer.Put(QuantizeDistance(readings[i].first));
+  }
+  return writer.Finish();
+}
+
+void CircleController::DropLinks() {
+  m_linkA = 0;
+  m_linkB = 0;
+  m_consistent = false;
+  m_aware = false;
+  m_probeLeft = 0;
+  m_linkAge = 0;
+}
+
+void CircleController::Discover(const Perception& perception, const std::map<Uid, Heard>& heard) {
+  std::vector<std::pair<double, Uid>> readings;
+  for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
+    const Uid other = perception.NeighborAt(i);
+    if (const auto d = perception.Distance(other)) readings.emplace_back(*d, other);
+  }
+  if (readings.size() < 2) return;
+  std::sort(readings.begin(), readings.end());
+  // The nearest robot must be a neighbour on the circle.
+  const Uid nearest = readings.front().second;
+  const auto it = heard.find(nearest);
+  if (it == heard.end() || (it->second.flags & kPartTwo) == 0) return;  // its list has not arrived yet
+  const std::map<Uid, double>& list = it->second.nearest;
+  // The other neighbour lies on this robot's far side from the nearest one: the closest
+  // robot that is farther from the nearest robot than from this one. A robot missing from
+  // the nearest robot's list is farther from it than everything listed.
+  Uid second = 0;
+  for (std::size_t i = 1; i < readings.size(); ++i) {
+    const Uid candidate = readings[i].second;
+    const auto entry = list.find(candidate);
+    const double fromNearest = entry == list.end() ? std::numeric_limits<double>::infinity() : entry->second;
+    if (fromNearest > readings[i].first) {
+      second = candidate;
+      break;
+    }
+  }
+  if (second == 0) return;
+  m_linkA = nearest;
+  m_linkB = second;
+  m_consistent = !m_config.sanity_check;  // without the check, links are trusted as found
+  m_aware = false;
+  m_linkAge = 0;
+}
+
+Decision CircleController::Decide(const Perception& perception) {
+  std::map<Uid, Heard> heard;
+  for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
+    const Message& message = perception.InboxAt(i);
+    PayloadReader reader(message, WireKind::Circle);
+    const auto flags = reader.Get<std::uint8_t>();
+    if (!flags || message.sender == m_self) continue;
+    Heard entry;
+    entry.flags = *flags;
+    if ((*flags & kPartTwo) != 0) {
+      const auto a = reader.Get<std::uint16_t>();
+      const auto b = reader.Get<std::uint16_t>();
+      if (!a || !b) continue;
+      entry.linkA = *a;
+      entry.linkB = *b;
+      while (true) {
+        const auto uid = reader.Get<std::uint16_t>();
+        const auto quanta = reader.Get<std::uint16_t>();
+        if (!uid || !quanta) break;
+        entry.nearest[*uid] = DequantizeDistance(*quanta);
+      }
+    }
+    heard[message.sender] = std::move(entry);
+  }
+
+  // Part 2 starts when every robot has reported being in the band for settle_rounds rounds
+  // running (or when any robot says it has started, so late listeners follow).
+  const bool wasInBand = m_haveZone && m_zone == BandZone::Band;
+  if (!m_partTwo) {
+    bool all = wasInBand && heard.size() + 1 >= static_cast<std::size_t>(m_n);
+    for (const auto& [uid, entry] : heard) {
+      all = all && (entry.flags & kInBand) != 0;
+      if ((entry.flags & kPartTwo) != 0) m_partTwo = true;
+    }
+    m_allInBandRounds = all ? m_allInBandRounds + 1 : 0;
+    if (m_allInBandRounds >= m_config.settle_rounds) m_partTwo = true;
+  }
+
+  const std::optional<double> toP = perception.BeaconDistance(m_config.beacon);
+  const Command band = BandCommand(toP);
+  if (!m_partTwo || m_n < 3) {
+    return {band, m_zone == BandZone::Band ? Status::OnCircle : Status::Searching};
+  }
+
+  const Command stop{0.0, 0.0};
+  if (m_linkA == 0 || m_linkB == 0) {
+    Discover(perception, heard);
+  } else {
+    ++m_linkAge;
+    const auto a = heard.find(m_linkA);
+    const auto b = heard.find(m_linkB);
+    if (m_config.sanity_check && m_linkAge >= kLinkGraceRounds && a != heard.end() && b != heard.end()) {
+      const Heard& ha = a->second;
+      const Heard& hb = b->second;
+      const bool answered = (ha.flags & kHasLinks) != 0 && (hb.flags & kHasLinks) != 0;
+      const bool mutual = (ha.linkA == m_self || ha.linkB == m_self) && (hb.linkA == m_self || hb.linkB == m_self);
+      // With orientation known on both sides, my front must see me as its back and vice versa.
+      bool oriented = true;
+      if (m_aware && (ha.flags & kAware) != 0) oriented = oriented && ha.linkB == m_self;
+      if (m_aware && (hb.flags & kAware) != 0) oriented = oriented && hb.linkA == m_self;
+      if (answered && (!mutual || !oriented)) {
+        ++m_redos;
+        DropLinks();
+        Discover(perception, heard);
+      } else if (answered) {
+        m_consistent = true;
+      }
+    }
+  }
+
+  const bool linked = m_linkA != 0 && m_linkB != 0 && m_consistent;
+  if (linked && !m_aware && m_probeLeft == 0) {
+    // The ripple: a neighbour that knows its orientation tells me mine by elimination.
+    for (const Uid neighbour : {m_linkA, m_linkB}) {
+      const auto it = heard.find(neighbour);
+      if (m_aware || it == heard.end() || (it->second.flags & kAware) == 0) continue;
+      const Uid other = neighbour == m_linkA ? m_linkB : m_linkA;
+      if (it->second.linkB == m_self) {  // I am its back, so it is my front
+        m_linkA = neighbour;
+        m_linkB = other;
+        m_aware = true;
+      } else if (it->second.linkA == m_self) {  // I am its front, so it is my back
+        m_linkA = other;
+        m_linkB = neighbour;
+        m_aware = true;
+      }
+    }
+  }
+  m_ripplePending = false;
+  if (linked && !m_aware && m_probeLeft == 0) {
+    // One robot at a time stands still to find its front: the lowest UID among linked,
+    // unaware robots that no ripple is about to reach.
+    bool pending = false;
+    for (const Uid neighbour : {m_linkA, m_linkB}) {
+      const auto it = heard.find(neighbour);
+      pending = pending || (it != heard.end() && (it->second.flags & kAware) != 0);
+    }
+    m_ripplePending = pending;
+    bool lowest = !pending;
+    for (const auto& [uid, entry] : heard) {
+      if ((entry.flags & kProbing) != 0) lowest = false;
+      const bool eligible = (entry.flags & kConsistent) != 0 && (entry.flags & kAware) == 0 &&
+                            (entry.flags & kRipplePending) == 0;
+      if (eligible && uid < m_self) lowest = false;
+    }
+    const auto da = perception.Distance(m_linkA);
+    const auto db = perception.Distance(m_linkB);
+    if (lowest && da && db) {
+      m_probeLeft = m_config.probe_rounds;
+      m_probeStartA = *da;
+      m_probeStartB = *db;
+      ++m_probes;
+    }
+  }
+  if (m_probeLeft > 0) {
+    if (--m_probeLeft == 0) {
+      const auto da = perception.Distance(m_linkA);
+      const auto db = perception.Distance(m_linkB);
+      if (da && db) {
+        // Standing still, the robot ahead pulls away and the one behind closes in.
+        const double changeA = *da - m_probeStartA;
+        const double changeB = *db - m_probeStartB;
+        if (changeA - changeB > m_config.probe_min_change) {
+          m_aware = true;
+        } else if (changeB - changeA > m_config.probe_min_change) {
+          std::swap(m_linkA, m_linkB);
+          m_aware = true;
+        }
+      }
+    }
+    return {stop, Status::Unaware};
+  }
+  if (m_aware) {
+    // Spacing: stand for the round when the gap ahead is the smaller one.
+    const auto front = perception.Distance(m_linkA);
+    const auto back = perception.Distance(m_linkB);
+    if (front && back && *front < *back) return {stop, Status::Aware};
+    return {band, Status::Aware};
+  }
+  return {band, Status::Unaware};
+}
+
+std::vector<std::pair<std::string, std::int64_t>> CircleController::Counters() const {
+  return {{"crossings", m_crossings}, {"redos", m_redos}, {"probes", m_probes}};
+}
+
+std::vector<ParamSpec> CircleParams() {
+  return {
+      VariantParam(),
+      {"beacon", ParamType::Text, std::string("P"), 0, 0, {}, "name of the potential-field beacon at the circle's centre"},
+      {"radius", ParamType::Real, 3.0, 0.1, 100.0, {}, "circle radius r (room units); 3 fits a 10 x 10 room with 2 units to spare"},
+      {"band", ParamType::Real, 0.5, 0.01, 100.0, {},
+       "band width Delta of Eqns (5)-(7) (room units); the paper gives none: 0.5 = two diameters"},
+      {"wide_band", ParamType::Real, 1.0, 0.0, 100.0, {},
+       "robust: band width used instead of `band` (room units; 0 = off); the paper widened Delta for noise and "
+       "1.0 measured 92% in band at sigma 0 against 75% for 0.5"},
+      {"inner_turn_deg", ParamType::Real, 2.0, 0.0, 180.0, {},
+       "(5): the slight right turn (degrees/round); 2 curves out over about 3 room units"},
+      {"outer_fraction", ParamType::Real, 0.5, 0.05, 1.0, {},
+       "(7): turn radius r*(f+(1-f)k/(k+2)) after k crossings (6)->(7); f = 0.5 corrects hard at first, then eases to r"},
+      {"edge_debounce_rounds", ParamType::Int, std::int64_t{2}, 1, 100, {},
+       "robust: a zone change counts only when read this many rounds running (literal: 1); 2 filters single noisy "
+       "flickers that the hard-turn rule would turn into 10-degree kicks"},
+      {"outer_approach_rate", ParamType::Real, 0.05, 0.0, 1.0, {},
+       "robust: in (7), go straight while d_iP falls by at least this (room units/round; 0 = off), so a robot far "
+       "outside does not loop forever on its tight left turn"},
+      {"settle_rounds", ParamType::Int, std::int64_t{20}, 1, 100000, {},
+       "part 2 starts after all robots report in band this many rounds running; 20 rounds = a sixth of a lap"},
+      {"probe_rounds", ParamType::Int, std::int64_t{5}, 1, 1000, {},
+       "rounds the probing robot stands to tell front from back; 5 rounds move the others 0.5, far above noise"},
+      {"probe_min_change", ParamType::Real, 0.1, 0.0, 100.0, {},
+       "the neighbours' distance changes during a probe must differ by this (room units), else the probe is retried"},
+      {"sanity_check", ParamType::Bool, true, 0, 0, {},
+       "robust: drop neighbour links that are not mutual (or whose front/back disagree) and redo them (paper's results)"},
+      {"list_entries", ParamType::Int, std::int64_t{4}, 2, 14, {},
+       "nearest robots listed per part-2 broadcast (4 bytes each, capped by the radio); 4 covers both neighbours twice"},
+  };
+}
+
+CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& params) {
+  CircleConfig config;
+  config.beacon = params.Text("beacon");
+  config.radius = params.Real("radius");
+  const double wide = RobustAmount(params, "wide_band");
+  config.band = wide > 0.0 ? wide : params.Real("band");
+  config.speed = context.limits.max_step;
+  config.max_turn = context.limits.max_turn;
+  config.inner_turn = std::min(DegreesToRadians(params.Real("inner_turn_deg")), context.limits.max_turn);
+  config.outer_fraction = params.Real("outer_fraction");
+  config.debounce_rounds = IsRobust(params) ? static_cast<int>(params.Int("edge_debounce_rounds")) : 1;
+  config.approach_rate = RobustAmount(params, "outer_approach_rate");
+  config.settle_rounds = static_cast<int>(params.Int("settle_rounds"));
+  config.probe_rounds = static_cast<int>(params.Int("probe_rounds"));
+  config.probe_min_change = params.Real("probe_min_change");
+  config.sanity_check = RobustFlag(params, "sanity_check");
+  config.list_entries = static_cast<std::size_t>(params.Int("list_entries"));
+  config.max_bytes = context.max_message_bytes;
+  return config;
+}
+
+}  // namespace bristle

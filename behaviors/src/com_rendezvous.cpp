@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: MIT
+#include "bristle/behaviors/com_rendezvous.h"
+
+#include <cmath>
+#include <limits>
+
+#include "bristle/behaviors/variant.h"
+#include "bristle/behaviors/wire.h"
+
+namespace bristle {
+
+ComRendezvousController::ComRendezvousController(Uid self, int n, const ComRendezvousConfig& config)
+    : m_self(self), m_n(n), m_config(config), m_seeker(config.seeker) {}
+
+std::optional<double> ComRendezvousController::SumOfDistances(const Perception& perception) const {
+  // Eqn (8). A robot that cannot read every other robot this round has no comparable
+  // D_i: it skips the round's derivative rather than mixing sums of different terms.
+  if (perception.NeighborCount() + 1 < static_cast<std::size_t>(m_n)) return std::nullopt;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
+    const std::optional<double> d = perception.Distance(perception.NeighborAt(i));
+    if (!d) return std::nullopt;
+    sum += *d;
+  }
+  return sum;
+}
+
+std::optional<Message> ComRendezvousController::Communicate(const Perception& perception) {
+  m_sentSum = SumOfDistances(perception);
+  PayloadWriter writer(WireKind::Centroid, m_config.max_bytes);
+  writer.Put(static_cast<std::uint8_t>((m_stopped ? 1U : 0U) | (m_sentSum ? 2U : 0U)));
+  writer.Put(static_cast<float>(m_sentSum.value_or(0.0)));
+  return writer.Finish();
+}
+
+Decision ComRendezvousController::Decide(const Perception& perception) {
+  const double others = static_cast<double>(std::max(1, m_n - 1));
+  // Leader election: lowest D_i among this round's broadcasts and the robot's own (ties: lower UID).
+  Uid leader = 0;
+  double leaderSum = std::numeric_limits<double>::infinity();
+  bool leaderStopped = false;
+  if (m_sentSum) {
+    leader = m_self;
+    leaderSum = *m_sentSum;
+    leaderStopped = m_stopped;
+  }
+  std::vector<Uid> stoppedOthers;
+  for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
+    const Message& message = perception.InboxAt(i);
+    PayloadReader reader(message, WireKind::Centroid);
+    const std::optional<std::uint8_t> flags = reader.Get<std::uint8_t>();
+    const std::optional<float> sum = reader.Get<float>();
+    if (!flags || !sum || message.sender == m_self) continue;
+    if ((*flags & 1U) != 0) stoppedOthers.push_back(message.sender);
+    if ((*flags & 2U) == 0) continue;
+    const double value = static_cast<double>(*sum);
+    if (value < leaderSum || (value == leaderSum && message.sender < leader)) {
+      leader = message.sender;
+      leaderSum = value;
+      leaderStopped = (*flags & 1U) != 0;
+    }
+  }
+  m_leader = leader;
+  const bool iLead = leader == m_self && leader != 0;
+  const double leaderMean = leaderSum / others;
+
+  if (m_stopped) {
+    // "If the leader's D_i rises again, restart": a stopped robot resumes when the
+    // current leader's mean distance is back above the (hysteresis-scaled) threshold.
+    if (leader != 0 && leaderMean > m_config.restart_factor * m_config.stop_mean_distance) {
+      m_stopped = false;
+      ++m_resumes;
+      m_seeker.ForgetHistory();
+      m_seeker.Restart();
+    } else {
+      return {{0.0, 0.0}, iLead ? Status::Leader : Status::Close};
+    }
+  }
+
+  if (iLead && leaderMean < m_config.stop_mean_distance) {
+    m_stopped = true;
+    return {{0.0, 0.0}, Status::Leader};
+  }
+  // Close to the leader (if it has stopped) or to any stopped robot: stop and call it close.
+  const bool goalSmall = m_config.touch_goal_factor <= 0.0 ||
+                         (m_sentSum && *m_sentSum / others < m_config.touch_goal_factor * m_config.stop_mean_distance);
+  if (goalSmall) {
+    const double touch = m_config.diameter + m_config.touch_gap;
+    bool touching = false;
+    if (leaderStopped && !iLead) {
+      const std::optional<double> d = perception.Distance(leader);
+      touching = d && *d < touch;
+    }
+    for (const Uid other : stoppedOthers) {
+      if (touching) break;
+      const std::optional<double> d = perception.Distance(other);
+      touching = d && *d < touch;
+    }
+    if (touching) {
+      m_stopped = true;
+      return {{0.0, 0.0}, Status::Close};
+    }
+  }
+  const Command command = m_seeker.Step(m_sentSum);
+  return {command, iLead ? Status::Leader : Status::Searching};
+}
+
+std::vector<std::pair<std::string, std::int64_t>> ComRendezvousController::Counters() const {
+  return {{"restarts", m_seeker.Restarts()}, {"minima", m_seeker.Minima()}, {"resumes", m_resumes}};
+}
+
+std::vector<ParamSpec> ComRendezvousParams() {
+  return {
+      VariantParam(),
+      {"stop_mean_distance", ParamType::Real, 1.0, 0.01, 100.0, {},
+       "the leader stops when D_L/(n-1) is below this (room units); the paper gives no value: 1.0 = 4 diameters, "
+       "the mean distance in a loose cluster of about 16 robots (used as is by literal, or when stop_scale is 0)"},
+      {"stop_scale", ParamType::Real, 0.25, 0.0, 10.0, {},
+       "robust: stop threshold = stop_scale * sqrt(n) instead of a constant, since a cluster's mean distance grows "
+       "with sqrt(n); 0.25 measured best (0.15 never stopped with noise, 0.5 stopped loose)"},
+      {"correction_rounds", ParamType::Int, std::int64_t{1}, 0, 36, {},
+       "rounds of opposite turn after the minimum: the test fires one round late, so one round undoes the overshoot"},
+      {"min_depth_per_robot", ParamType::Real, 0.05, 0.0, 1.0, {},
+       "robust: accept a minimum only if dD_i/dt <= -min_depth_per_robot * (n-1) (room units/round): half a "
+       "full-speed approach for each of the n-1 terms"},
+      {"restart_on_no_progress", ParamType::Bool, true, 0, 0, {},
+       "robust: restart the search when dD_i/dt >= 0, not only > 0 (a robot blocked head-on sees exactly 0)"},
+      {"touch_gap", ParamType::Real, 0.02, 0.0, 1.0, {},
+       "'directly next to' = measured centre distance below diameter + touch_gap (room units); 0.02 keeps false "
+       "touches rare"},
+      {"touch_goal_factor", ParamType::Real, 2.0, 0.0, 100.0, {},
+       "robust: a touch counts only while D_i/(n-1) < touch_goal_factor * stop threshold, so that false or "
+       "far-out touches cannot spread the stopped set; 0 = off"},
+      {"restart_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
+       "stopped robots restart when the leader's D_L/(n-1) exceeds restart_factor * stop threshold; robust uses "
+       "1.2 so noise alone does not restart, literal uses 1 (the threshold itself)"},
+  };
+}
+
+ComRendezvousConfig MakeComRendezvousConfig(const ControllerContext& context, const Params& params) {
+  ComRendezvousConfig config;
+  const double others = static_cast<double>(std::max(1, context.robot_count - 1));
+  const double scale = RobustAmount(params, "stop_scale");
+  config.stop_mean_distance =
+      scale > 0.0 ? scale * std::sqrt(static_cast<double>(context.robot_count)) : params.Real("stop_mean_distance");
+  config.restart_factor = IsRobust(params) ? params.Real("restart_factor") : 1.0;
+  config.touch_gap = params.Real("touch_gap");
+  config.touch_goal_factor = RobustAmount(params, "touch_goal_factor");
+  config.diameter = context.limits.diameter;
+  config.max_bytes = context.max_message_bytes;
+  config.seeker.speed = context.limits.max_step;
+  config.seeker.turn = context.limits.max_turn;
+  config.seeker.min_depth = RobustAmount(params, "min_depth_per_robot") * others;
+  config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
+  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  return config;
+}
+
+}  // namespace bristle

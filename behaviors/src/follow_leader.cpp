@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+#include "bristle/behaviors/follow_leader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "bristle/behaviors/variant.h"
+#include "bristle/behaviors/wire.h"
+
+namespace bristle {
+namespace {
+double WrapAngle(double angle) {
+  while (angle > std::numbers::pi) angle -= 2.0 * std::numbers::pi;
+  while (angle <= -std::numbers::pi) angle += 2.0 * std::numbers::pi;
+  return angle;
+}
+}  // namespace
+
+Course::Course(CourseConfig config) : m_config(std::move(config)) {}
+
+Command Course::Next() {
+  Command command{m_config.speed, 0.0};
+  switch (m_config.kind) {
+    case CourseConfig::Kind::Circle:
+      command.turn = m_config.speed / m_config.radius;
+      break;
+    case CourseConfig::Kind::Waypoints: {
+      if (m_config.waypoints.empty()) break;
+      const auto& target = m_config.waypoints[m_leg % m_config.waypoints.size()];
+      if (std::hypot(target[0] - m_x, target[1] - m_y) < m_config.tolerance) {
+        m_leg = (m_leg + 1) % m_config.waypoints.size();
+      }
+      const auto& aim = m_config.waypoints[m_leg];
+      const double bearing = WrapAngle(std::atan2(aim[1] - m_y, aim[0] - m_x) - m_heading);
+      command.turn = std::clamp(bearing, -m_config.max_turn, m_config.max_turn);
+      break;
+    }
+    case CourseConfig::Kind::Program: {
+      if (m_config.program.empty()) break;
+      while (m_legRounds >= static_cast<std::int64_t>(m_config.program[m_leg][0])) {
+        m_legRounds = 0;
+        m_leg = (m_leg + 1) % m_config.program.size();
+      }
+      command.speed = m_config.program[m_leg][1];
+      command.turn = DegreesToRadians(m_config.program[m_leg][2]);
+      ++m_legRounds;
+      break;
+    }
+  }
+  // Dead reckoning along the commanded arc (mid-round heading), as the engine drives it.
+  const double mid = m_heading + 0.5 * command.turn;
+  m_x += command.speed * std::cos(mid);
+  m_y += command.speed * std::sin(mid);
+  m_heading = WrapAngle(m_heading + command.turn);
+  return command;
+}
+
+FollowLeaderController::FollowLeaderController(Uid self, const FollowLeaderConfig& config)
+    : m_self(self), m_config(config), m_seeker(config.seeker), m_course(config.course) {}
+
+std::optional<Message> FollowLeaderController::Communicate(const Perception& perception) {
+  (void)perception;
+  const bool leader = m_self == m_config.leader;
+  const bool close = leader || m_hop > 0;
+  const Command motion = leader ? m_sent : m_leaderMotion;
+  const bool haveMotion = leader || m_haveMotion;
+  PayloadWriter writer(WireKind::Follow, m_config.max_bytes);
+  writer.Put(static_cast<std::uint8_t>((close ? 1U : 0U) | (haveMotion ? 2U : 0U)));
+  writer.Put(static_cast<std::uint8_t>(leader ? 0 : std::clamp(m_hop, 0, 255)));
+  writer.Put(static_cast<std::uint16_t>(std::min<Uid>(m_parent, 65535)));
+  writer.Put(static_cast<float>(motion.speed));
+  writer.Put(static_cast<float>(motion.turn));
+  return writer.Finish();
+}
+
+Decision FollowLeaderController::Decide(const Perception& perception) {
+  if (m_self == m_config.leader) {
+    m_sent = m_course.Next();
+    return {m_sent, Status::Leader};
+  }
+  // Re-evaluated from scratch every round: directly close, else the shortest chain through a
+  // close robot that does not rely on this one (so two robots cannot hold each other close)
+  // and is shorter than max_hops (so longer loops count up and die out).
+  const bool wasClose = m_hop > 0;
+  int hop = 0;
+  Uid parent = 0;
+  const std::optional<double> toLeader = perception.Distance(m_config.leader);
+  if (toLeader && *toLeader < m_config.close_distance) {
+    hop = 1;
+    parent = m_config.leader;
+  }
+  bool heardLeader = false;
+  for (std::size_t i = 0; i < perception.InboxSize(); ++i) heardLeader = heardLeader || perception.InboxAt(i).sender == m_config.leader;
+  std::optional<Command> relayed;
+  for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
+    const Message& message = perception.InboxAt(i);
+    PayloadReader reader(message, WireKind::Follow);
+    const auto flags = reader.Get<std::uint8_t>();
+    const auto theirHop = reader.Get<std::uint8_t>();
+    const auto theirParent = reader.Get<std::uint16_t>();
+    const auto speed = reader.Get<float>();
+    const auto turn = reader.Get<float>();
+    if (!reader.Valid() || message.sender == m_self) continue;
+    const Command motion{static_cast<double>(*speed), static_cast<double>(*turn)};
+    const bool hasMotion = (*flags & 2U) != 0;
+    if (message.sender == m_config.leader) {
+      if (hasMotion) {
+        m_leaderMotion = motion;
+        m_haveMotion = true;
+      }
+      continue;
+    }
+    if (hop == 1 || (*flags & 1U) == 0) continue;
+    if (*theirParent == m_self || *theirHop + 1 > m_config.max_hops) continue;
+    const std::optional<double> gap = perception.Distance(message.sender);
+    if (!gap || *gap >= m_config.link_distance) continue;
+    if (hop == 0 || *theirHop + 1 < hop) {
+      hop = *theirHop + 1;
+      parent = message.sender;
+      if (hasMotion) relayed = motion;
+    }
+  }
+  // Out of the leader's radio range, the parent's relayed copy of its motion is used.
+  if (!heardLeader && relayed) {
+    m_leaderMotion = *relayed;
+    m_haveMotion = true;
+  }
+  if (hop > 0 && !m_haveMotion) hop = 0;  // close but never heard the leader's motion: cannot copy it
+  m_hop = hop;
+  m_parent = parent;
+  if (hop > 0) {
+    if (!wasClose) ++m_joins;
+    return {m_leaderMotion, Status::Close};
+  }
+  if (wasClose) {
+    // Left the zone: the rendezvous search starts afresh (its history is from copied motion).
+    ++m_drops;
+    m_seeker.ForgetHistory();
+    m_seeker.Restart();
+  }
+  return {m_seeker.Step(toLeader), Status::Searching};
+}
+
+std::vector<std::pair<std::string, std::int64_t>> FollowLeaderController::Counters() const {
+  return {{"restarts", m_seeker.Restarts()}, {"joins", m_joins}, {"drops", m_drops}};
+}
+
+std::vector<ParamSpec> FollowLeaderParams() {
+  return {
+      VariantParam(),
+      {"leader_uid", ParamType::Int, std::int64_t{1}, 1, 1.0e9, {}, "UID of the leader; robot 1 unless the scenario says otherwise"},
+      {"course", ParamType::Text, std::string("circle"), 0, 0, {"circle", "waypoints", "program"},
+       "the leader's pre-ordained course, in its own start frame (dead reckoning, no global position)"},
+      {"course_speed", ParamType::Real, 0.05, 0.0, 1.0, {},
+       "leader speed (room units/round); half of full speed so that followers at full speed can catch up"},
+      {"course_radius", ParamType::Real, 1.5, 0.1, 100.0, {},
+       "circle course: turn radius (room units); 1.5 keeps a circle started at the room centre 2 units from the walls"},
+      {"waypoints", ParamType::Table, ParamTable{{2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}, {0.0, 0.0}}, 0, 0, {},
+       "waypoints course: loop of rows [x, y] in the leader's start frame (x ahead, y to the left; room units)"},
+      {"waypoint_tolerance", ParamType::Real, 0.3, 0.01, 10.0, {},
+       "waypoints course: reached within this dead-reckoned distance (room units); above the 0.29 turn radius at "
+       "half speed so that a waypoint is never orbited"},
+      {"program", ParamType::Table, ParamTable{{60.0, 0.05, 0.0}, {30.0, 0.05, 3.0}}, 0, 0, {},
+       "program course: loop of rows [rounds, speed, turn_deg] (room units/round, degrees/round)"},
+      {"close_distance", ParamType::Real, 0.6, 0.0, 100.0, {},
+       "directly close: d_iL below this (room units); 0.6 holds a packed ring of about 8 robots around the leader"},
+      {"link_distance", ParamType::Real, 0.4, 0.0, 100.0, {},
+       "close through a close robot: measured distance below this (room units); 0.4 = within 0.15 of contact"},
+      {"max_hops", ParamType::Int, std::int64_t{0}, 0, 255, {},
+       "longest accepted chain of close links; 0 = n-1, the longest chain without a loop, so a lost loop dies out"},
+      {"correction_rounds", ParamType::Int, std::int64_t{1}, 0, 36, {},
+       "rounds of opposite turn after the minimum: the test fires one round late, so one round undoes the overshoot"},
+      {"min_depth", ParamType::Real, 0.025, 0.0, 1.0, {},
+       "robust: accept a minimum only if the derivative there is <= -min_depth (room units/round); 0.025 = half the "
+       "best closing speed on a leader moving at half speed"},
+      {"restart_on_no_progress", ParamType::Bool, true, 0, 0, {},
+       "robust: restart the search when the derivative is >= 0, not only > 0"},
+  };
+}
+
+FollowLeaderConfig MakeFollowLeaderConfig(const ControllerContext& context, const Params& params) {
+  FollowLeaderConfig config;
+  config.leader = static_cast<Uid>(params.Int("leader_uid"));
+  config.close_distance = params.Real("close_distance");
+  config.link_distance = params.Real("link_distance");
+  const std::int64_t hops = params.Int("max_hops");
+  config.max_hops = hops > 0 ? static_cast<int>(hops) : std::max(1, context.robot_count - 1);
+  config.max_bytes = context.max_message_bytes;
+  config.seeker.speed = context.limits.max_step;
+  config.seeker.turn = context.limits.max_turn;
+  config.seeker.min_depth = RobustAmount(params, "min_depth");
+  config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
+  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  CourseConfig& course = config.course;
+  const std::string& kind = params.Text("course");
+  course.kind = kind == "waypoints" ? CourseConfig::Kind::Waypoints
+                : kind == "program" ? CourseConfig::Kind::Program
+                                    : CourseConfig::Kind::Circle;
+  course.speed = std::min(params.Real("course_speed"), context.limits.max_step);
+  course.radius = params.Real("course_radius");
+  course.tolerance = params.Real("waypoint_tolerance");
+  course.max_turn = context.limits.max_turn;
+  course.waypoints = params.Table("waypoints");
+  course.program = params.Table("program");
+  for (const auto& row : course.waypoints) {
+    if (row.size() != 2) throw ParamError("waypoints", "behavior.params.waypoints rows must be [x, y]");
+  }
+  for (const auto& row : course.program) {
+    if (row.size() != 3 || row[0] < 1.0 || row[1] < 0.0) {
+      throw ParamError("program", "behavior.params.program rows must be [rounds >= 1, speed >= 0, turn_deg]");
+    }
+  }
+  if (course.kind == CourseConfig::Kind::Waypoints && course.waypoints.empty()) {
+    throw ParamError("waypoints", "behavior.params.waypoints must list at least one [x, y] for course = 'waypoints'");
+  }
+  if (course.kind == CourseConfig::Kind::Program && course.program.empty()) {
+    throw ParamError("program", "behavior.params.program must list at least one row for course = 'program'");
+  }
+  return config;
+}
+
+}  // namespace bristle

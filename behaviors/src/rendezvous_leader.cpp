@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+#include "bristle/behaviors/rendezvous_leader.h"
+
+#include <cmath>
+
+#include "bristle/behaviors/variant.h"
+#include "bristle/behaviors/wire.h"
+
+namespace bristle {
+
+double PackingRadius(int n, double diameter, double packing) {
+  return 0.5 * diameter * std::sqrt(static_cast<double>(n) / packing);
+}
+
+RendezvousLeaderController::RendezvousLeaderController(Uid self, const RendezvousLeaderConfig& config)
+    : m_self(self), m_config(config), m_seeker(config.seeker) {
+  m_stopped = self == config.leader;
+}
+
+std::optional<Message> RendezvousLeaderController::Communicate(const Perception& perception) {
+  (void)perception;
+  if (!m_config.touch_stop) return std::nullopt;
+  PayloadWriter writer(WireKind::Rendezvous, m_config.max_bytes);
+  writer.Put(static_cast<std::uint8_t>(m_stopped ? 1 : 0));
+  return writer.Finish();
+}
+
+Decision RendezvousLeaderController::Decide(const Perception& perception) {
+  if (m_self == m_config.leader) return {{0.0, 0.0}, Status::Leader};
+  if (m_stopped) return {{0.0, 0.0}, Status::Stopped};
+  const std::optional<double> toLeader = perception.Distance(m_config.leader);
+  if (toLeader && *toLeader < m_config.stop_radius) {
+    m_stopped = true;
+    return {{0.0, 0.0}, Status::Stopped};
+  }
+  if (m_config.touch_stop && toLeader && *toLeader < m_config.touch_goal_factor * m_config.stop_radius) {
+    for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
+      const Message& message = perception.InboxAt(i);
+      PayloadReader reader(message, WireKind::Rendezvous);
+      const std::optional<std::uint8_t> flags = reader.Get<std::uint8_t>();
+      if (!flags || (*flags & 1U) == 0) continue;
+      const std::optional<double> gap = perception.Distance(message.sender);
+      if (gap && *gap < m_config.diameter + m_config.touch_gap) {
+        m_stopped = true;
+        return {{0.0, 0.0}, Status::Stopped};
+      }
+    }
+  }
+  return {m_seeker.Step(toLeader), Status::Searching};
+}
+
+std::vector<std::pair<std::string, std::int64_t>> RendezvousLeaderController::Counters() const {
+  return {{"restarts", m_seeker.Restarts()}, {"minima", m_seeker.Minima()}};
+}
+
+std::vector<ParamSpec> RendezvousLeaderParams() {
+  return {
+      VariantParam(),
+      {"leader_uid", ParamType::Int, std::int64_t{1}, 1, 1.0e9, {},
+       "UID of the stationary leader (the paper's L); robot 1 unless the scenario says otherwise"},
+      {"stop_radius", ParamType::Real, 0.0, 0.0, 100.0, {},
+       "stop when d_iL is below this (room units); 0 = (diameter/2)*sqrt(n/packing_fraction), room for all n discs"},
+      {"packing_fraction", ParamType::Real, 0.5, 0.05, 0.9069, {},
+       "area fraction of the gathered crowd used for the derived stop radius; 0.5 leaves room for late arrivals"},
+      {"correction_rounds", ParamType::Int, std::int64_t{1}, 0, 36, {},
+       "rounds of opposite turn after the minimum: the test fires one round late, so one round undoes the overshoot"},
+      {"min_depth", ParamType::Real, 0.05, 0.0, 1.0, {},
+       "robust: accept a minimum only if the derivative there is <= -min_depth (room units/round); 0.05 = half a "
+       "full-speed approach, well above the noise of a derivative difference (pitfalls note)"},
+      {"restart_on_no_progress", ParamType::Bool, true, 0, 0, {},
+       "robust: restart the search when the derivative is >= 0, not only > 0 (a robot pushed head-on into a stopped "
+       "one sees exactly 0 and would push forever)"},
+      {"touch_stop", ParamType::Bool, true, 0, 0, {},
+       "robust: also stop when touching a stopped robot (needs a 2-byte broadcast), so the crowd can grow past the "
+       "stop radius"},
+      {"touch_gap", ParamType::Real, 0.02, 0.0, 1.0, {},
+       "robust: touching = measured centre distance below diameter + touch_gap (room units); 0.02 keeps false "
+       "touches rare"},
+      {"touch_goal_factor", ParamType::Real, 1.5, 1.0, 100.0, {},
+       "robust: a touch counts only while d_iL < touch_goal_factor * stop radius, so touches far from the leader "
+       "cannot grow a one-sided crowd"},
+  };
+}
+
+RendezvousLeaderConfig MakeRendezvousLeaderConfig(const ControllerContext& context, const Params& params) {
+  RendezvousLeaderConfig config;
+  config.leader = static_cast<Uid>(params.Int("leader_uid"));
+  config.diameter = context.limits.diameter;
+  config.stop_radius = params.Real("stop_radius") > 0.0
+                           ? params.Real("stop_radius")
+                           : PackingRadius(context.robot_count, context.limits.diameter, params.Real("packing_fraction"));
+  config.touch_stop = RobustFlag(params, "touch_stop");
+  config.touch_gap = params.Real("touch_gap");
+  config.touch_goal_factor = params.Real("touch_goal_factor");
+  config.max_bytes = context.max_message_bytes;
+  config.seeker.speed = context.limits.max_step;
+  config.seeker.turn = context.limits.max_turn;
+  config.seeker.min_depth = RobustAmount(params, "min_depth");
+  config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
+  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  return config;
+}
+
+}  // namespace bristle
