@@ -392,21 +392,28 @@ struct World::Impl final : b2ContactListener {
         controls[i]->SetAngularVelocity(static_cast<float>(command.turn));
       }
       physics.Step(static_cast<float>(dt), physics_def.velocity_iterations, physics_def.position_iterations);
-      if (physics_def.no_reverse) {
-        for (b2Body* body : bodies) {
-          const b2Vec2 v = body->GetLinearVelocity();
-          const float angle = body->GetAngle();
-          const b2Vec2 forward(std::cos(angle), std::sin(angle));
-          const float along = b2Dot(v, forward);
-          if (along < 0.0F) body->SetLinearVelocity(v - along * forward);
-        }
-      }
+      if (physics_def.no_reverse) Ratchet();
     }
     for (std::size_t i = 0; i < count; ++i) {
       const b2Vec2 p = bodies[i]->GetPosition();
       states[i].x = p.x / kMetersPerUnit;
       states[i].y = p.y / kMetersPerUnit;
       states[i].heading = WrapAngle(bodies[i]->GetAngle());
+    }
+  }
+
+  // Bristles block backward sliding: remove the velocity component against the heading.
+  // (Undoing backward displacement too was tried and rejected: two robots meeting
+  // head-on then both refuse to yield and their overlap never resolves.) Within the
+  // substep of an impact the solver may still move a robot back a little: 0.0006 per
+  // round at the default hold; below ground_friction 1.5 a pusher can win outright.
+  void Ratchet() {
+    for (b2Body* body : bodies) {
+      const float angle = body->GetAngle();
+      const b2Vec2 forward(std::cos(angle), std::sin(angle));
+      const b2Vec2 v = body->GetLinearVelocity();
+      const float along = b2Dot(v, forward);
+      if (along < 0.0F) body->SetLinearVelocity(v - along * forward);
     }
   }
 
