@@ -132,6 +132,9 @@ ViewerTrace::ViewerTrace(const WorldDef& def, std::size_t robots, ViewerOptions 
   m_lastX.assign(robots, 0);
   m_lastY.assign(robots, 0);
   m_lastHeading.assign(robots, 0);
+  m_prevX.assign(robots, 0);
+  m_prevY.assign(robots, 0);
+  m_prevHeading.assign(robots, 0);
   m_lastStatus.assign(robots, 0);
 }
 
@@ -163,16 +166,27 @@ void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robot
     const double turns = robots[i].heading / (2.0 * std::numbers::pi);
     h[i] = ((std::llround(turns * steps) % steps) + steps) % steps;
   }
-  for (std::size_t i = 0; i < m_robots; ++i) PutSigned(m_data, keyframe ? x[i] : x[i] - m_lastX[i]);
-  for (std::size_t i = 0; i < m_robots; ++i) PutSigned(m_data, keyframe ? y[i] : y[i] - m_lastY[i]);
+  // Between keyframes each value is predicted from the two rounds before (constant velocity and
+  // turn rate: robots drive arcs), and only the residual is stored; the round after a keyframe
+  // predicts "no motion", so a keyframe alone is enough to start decoding.
+  const bool velocity = !keyframe && m_frameIndex.size() % kKeyframeInterval != 1;
+  auto wrap = [steps](std::int64_t d) {  // the short way round
+    d %= steps;
+    if (d >= steps / 2) d -= steps;
+    if (d < -steps / 2) d += steps;
+    return d;
+  };
+  for (std::size_t i = 0; i < m_robots; ++i) {
+    PutSigned(m_data, keyframe ? x[i] : x[i] - m_lastX[i] - (velocity ? m_lastX[i] - m_prevX[i] : 0));
+  }
+  for (std::size_t i = 0; i < m_robots; ++i) {
+    PutSigned(m_data, keyframe ? y[i] : y[i] - m_lastY[i] - (velocity ? m_lastY[i] - m_prevY[i] : 0));
+  }
   for (std::size_t i = 0; i < m_robots; ++i) {
     if (keyframe) {
       PutVarint(m_data, static_cast<std::uint64_t>(h[i]));
     } else {
-      std::int64_t d = h[i] - m_lastHeading[i];  // the short way round
-      if (d >= steps / 2) d -= steps;
-      if (d < -steps / 2) d += steps;
-      PutSigned(m_data, d);
+      PutSigned(m_data, wrap(h[i] - m_lastHeading[i] - (velocity ? wrap(m_lastHeading[i] - m_prevHeading[i]) : 0)));
     }
   }
   if (keyframe) {
@@ -191,6 +205,9 @@ void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robot
       next = i + 1;
     }
   }
+  m_prevX.swap(m_lastX);
+  m_prevY.swap(m_lastY);
+  m_prevHeading.swap(m_lastHeading);
   for (std::size_t i = 0; i < m_robots; ++i) {
     m_lastX[i] = x[i];
     m_lastY[i] = y[i];

@@ -39,6 +39,9 @@
       this.y = new Int32Array(n);
       this.h = new Int32Array(n);
       this.status = new Uint8Array(n);
+      this.px = new Int32Array(n);  // the round before, for the prediction
+      this.py = new Int32Array(n);
+      this.ph = new Int32Array(n);
       this.frame = -1;
       this.p = 0;
     }
@@ -55,7 +58,9 @@
       const v = this.varint();
       return v % 2 ? -(v + 1) / 2 : v / 2;
     }
-    // Applies the robots section of frame f on top of frame f - 1 (or alone at a keyframe).
+    // Applies the robots section of frame f on top of frame f - 1 (or alone at a keyframe). Between
+    // keyframes the trace holds residuals from a constant-velocity, constant-turn prediction, except
+    // in the round after a keyframe, whose prediction is "no motion".
     apply(f) {
       this.p = this.index[f * 4];
       const key = f % K === 0;
@@ -66,9 +71,28 @@
         for (let i = 0; i < n; ++i) h[i] = this.varint();
         for (let i = 0; i < n; ++i) this.status[i] = this.data[this.p++];
       } else {
-        for (let i = 0; i < n; ++i) x[i] += this.signed();
-        for (let i = 0; i < n; ++i) y[i] += this.signed();
-        for (let i = 0; i < n; ++i) h[i] = (h[i] + this.signed() + steps) % steps;
+        const velocity = f % K !== 1;
+        const px = this.px, py = this.py, ph = this.ph;
+        for (let i = 0; i < n; ++i) {
+          const v = velocity ? x[i] - px[i] : 0;
+          px[i] = x[i];
+          x[i] += v + this.signed();
+        }
+        for (let i = 0; i < n; ++i) {
+          const v = velocity ? y[i] - py[i] : 0;
+          py[i] = y[i];
+          y[i] += v + this.signed();
+        }
+        const half = steps / 2;
+        for (let i = 0; i < n; ++i) {
+          let v = 0;
+          if (velocity) {
+            v = (((h[i] - ph[i]) % steps) + steps) % steps;
+            if (v >= half) v -= steps;
+          }
+          ph[i] = h[i];
+          h[i] = ((((h[i] + v + this.signed()) % steps) + steps) % steps);
+        }
         const changes = this.varint();
         let i = 0;
         for (let c = 0; c < changes; ++c) {

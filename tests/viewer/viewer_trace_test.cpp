@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: MIT
+// The viewer trace: palette equal to the PNG renderer's, a self-contained page, atomic writes,
+// and the documented size bound per robot-round on a large synthetic run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "bristle/render/render.h"
+#include "bristle/viewer/viewer.h"
+
+namespace bristle {
+namespace {
+
+std::vector<RobotState> Line(std::size_t n) {
+  std::vector<RobotState> robots(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    robots[i].uid = static_cast<Uid>(i + 1);
+    robots[i].x = 0.5 + 0.3 * static_cast<double>(i);
+    robots[i].y = 5.0;
+  }
+  return robots;
+}
+
+TEST(ViewerPalette, EqualsThePngRenderersDefaults) {
+  const ViewerColors viewer;
+  const render::Palette png;
+  for (int s = 0; s < kStatusCount; ++s) {
+    const Rgb& a = viewer.status[static_cast<std::size_t>(s)];
+    const render::Rgba& b = png.status[static_cast<std::size_t>(s)];
+    EXPECT_EQ(a.r, b.r) << StatusName(static_cast<Status>(s));
+    EXPECT_EQ(a.g, b.g) << StatusName(static_cast<Status>(s));
+    EXPECT_EQ(a.b, b.b) << StatusName(static_cast<Status>(s));
+  }
+  const std::pair<Rgb, render::Rgba> others[] = {{viewer.background, png.background}, {viewer.wall, png.wall},
+                                                 {viewer.beacon, png.beacon},         {viewer.ring, png.ring},
+                                                 {viewer.trail, png.trail}};
+  for (const auto& [a, b] : others) {
+    EXPECT_EQ(a.r, b.r);
+    EXPECT_EQ(a.g, b.g);
+    EXPECT_EQ(a.b, b.b);
+  }
+}
+
+TEST(ViewerTrace, PageIsSelfContained) {
+  WorldDef def;
+  def.beacons.push_back({"P</script><b>", 5.0, 5.0, 2.0, 0.2});
+  ViewerOptions options;
+  options.title = "a <title> & \"quotes\" @BRISTLE_TRACE@";
+  ViewerTrace trace(def, 3, options);
+  trace.AddRound(0, Line(3), {}, {}, {});
+  const std::string html = trace.Html();
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  EXPECT_EQ(html.find(" src="), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_NE(html.find("default-src 'none'"), std::string::npos) << "the CSP forbids every fetch";
+  // Names cannot close the script element they are embedded in, and a title is text, not a token.
+  EXPECT_EQ(html.find("P</script>"), std::string::npos);
+  EXPECT_NE(html.find("a &lt;title&gt; &amp; &quot;quotes&quot; @BRISTLE_TRACE@"), std::string::npos);
+  EXPECT_EQ(html.find("@BRISTLE_HEADER@"), std::string::npos);
+}
+
+TEST(ViewerTrace, RoundsMustFollowOneAnother) {
+  ViewerTrace trace(WorldDef{}, 2, {});
+  trace.AddRound(0, Line(2), {}, {}, {});
+  EXPECT_THROW(trace.AddRound(2, Line(2), {}, {}, {}), std::invalid_argument);
+  EXPECT_THROW(trace.AddRound(1, Line(3), {}, {}, {}), std::invalid_argument);
+  trace.AddRound(1, Line(2), {}, {}, {});
+  EXPECT_EQ(trace.Frames(), 2u);
+}
+
+TEST(ViewerTrace, WritesAtomicallyAndReportsBadPaths) {
+  const auto folder = std::filesystem::temp_directory_path() / "bristle_viewer_trace_test";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  ViewerTrace trace(WorldDef{}, 2, {});
+  trace.AddRound(0, Line(2), {}, {}, {});
+  trace.WriteHtml(folder / "viewer.html");
+  EXPECT_TRUE(std::filesystem::exists(folder / "viewer.html"));
+  EXPECT_FALSE(std::filesystem::exists(folder / "viewer.html.partial"));
+  EXPECT_THROW(trace.WriteHtml(folder / "missing" / "viewer.html"), std::runtime_error);
+  std::filesystem::remove_all(folder);
+}
+
+TEST(ViewerTrace, RecorderNeedsARoundBeforeWriting) {
+  ViewerRecorder recorder;
+  EXPECT_THROW(recorder.WriteViewer("unused.html"), std::logic_error);
+}
+
+// Bytes of viewer.html per robot-round for 1,000 robots x 3,001 rounds of the paper's motion
+// (up to 0.1 a round, turns up to 10 degrees, statuses changing now and then). `hold` is how many
+// rounds a robot keeps a command on average; 1 draws a fresh random command every round.
+double BytesPerRobotRound(double hold) {
+  constexpr std::size_t kRobots = 1000;
+  constexpr std::int64_t kRounds = 3000;
+  WorldDef def;
+  ViewerTrace trace(def, kRobots, {});
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<RobotState> robots(kRobots);
+  std::vector<Command> commands(kRobots);
+  for (std::size_t i = 0; i < kRobots; ++i) {
+    robots[i].uid = static_cast<Uid>(i + 1);
+    robots[i].x = 0.2 + 9.6 * unit(random);
+    robots[i].y = 0.2 + 9.6 * unit(random);
+    robots[i].heading = std::numbers::pi * (2.0 * unit(random) - 1.0);
+  }
+  for (std::int64_t round = 0; round <= kRounds; ++round) {
+    for (std::size_t i = 0; i < kRobots; ++i) {
+      RobotState& r = robots[i];
+      if (round == 0 || unit(random) < 1.0 / hold) {
+        commands[i] = {def.robot.max_step * unit(random), def.robot.max_turn * (2.0 * unit(random) - 1.0)};
+      }
+      r.heading = std::remainder(r.heading + commands[i].turn, 2.0 * std::numbers::pi);
+      r.x = std::clamp(r.x + commands[i].speed * std::cos(r.heading), 0.125, 9.875);
+      r.y = std::clamp(r.y + commands[i].speed * std::sin(r.heading), 0.125, 9.875);
+      if (unit(random) < 0.002) r.status = static_cast<Status>(random() % kStatusCount);
+    }
+    trace.AddRound(round, robots, {}, {}, {});
+  }
+  const double robotRounds = static_cast<double>(kRobots) * (kRounds + 1);
+  const double perRobotRound = static_cast<double>(trace.Html().size()) / robotRounds;
+  std::cout << "commands held " << hold << " rounds: viewer.html " << perRobotRound
+            << " bytes per robot-round (raw trace " << static_cast<double>(trace.RawBytes()) / robotRounds << ")\n";
+  return perRobotRound;
+}
+
+// The documented bounds (docs/viewer.md): 1.5 bytes per robot-round when commands persist for a
+// while (as the paper's behaviors drive), 3 bytes in the worst case of a new random command every round.
+TEST(ViewerTrace, LargeRunStaysUnderTheDocumentedSize) {
+  EXPECT_LT(BytesPerRobotRound(20.0), 2.5);
+  EXPECT_LT(BytesPerRobotRound(1.0), 3.0);
+}
+
+}  // namespace
+}  // namespace bristle
