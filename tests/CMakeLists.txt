@@ -9,7 +9,7 @@ function(bristle_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(_dir api engine behaviors metrics render scenarios app viewer)
+foreach(_dir api engine isolation behaviors metrics render scenarios app viewer examples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
     if(NOT BRISTLE_BUILD_APP AND _dir MATCHES "^(render|scenarios|app|viewer)$")
       continue()

@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+add_test(NAME examples.find_package_contact_test
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_BINARY_DIR}/example-install -DCMAKE_CTEST_COMMAND=${CMAKE_CTEST_COMMAND}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_build.cmake)
+set_tests_properties(examples.find_package_contact_test PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+# Scans behaviors/ for includes of anything but the controller API, its own headers and the
+# standard library. Box2D lives in /usr/include, so include paths alone cannot hide it.
+file(GLOB_RECURSE sources ${ROOT}/behaviors/*.h ${ROOT}/behaviors/*.cpp ${ROOT}/behaviors/*.hpp)
+set(bad)
+foreach(file IN LISTS sources)
+  file(STRINGS ${file} lines REGEX "^[ \t]*#[ \t]*include")
+  foreach(line IN LISTS lines)
+    if(line MATCHES "[<\"](box2d/|bristle/engine/|bristle/render/|bristle/scenarios/|bristle/metrics/|Eigen|GL/|png)")
+      list(APPEND bad "${file}: ${line}")
+    endif()
+  endforeach()
+endforeach()
+if(bad)
+  string(REPLACE ";" "\n" bad "${bad}")
+  message(FATAL_ERROR "behaviors/ reaches past the controller API:\n${bad}")
+endif()
+list(LENGTH sources count)
+if(count EQUAL 0)
+  message(FATAL_ERROR "no behavior sources found under ${ROOT}/behaviors")
+endif()
