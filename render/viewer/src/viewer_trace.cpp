@@ -118,6 +118,9 @@ std::string ColorJson(const Rgb& c) {
   return buffer;
 }
 
+constexpr int kCosBits = 14;  // the cosine table's fixed point
+constexpr std::int64_t kCosOne = std::int64_t{1} << kCosBits;
+
 template <std::size_t N>
 std::string_view Asset(const unsigned char (&bytes)[N]) {
   return {reinterpret_cast<const char*>(bytes), N};
@@ -132,6 +135,11 @@ ViewerTrace::ViewerTrace(const WorldDef& def, std::size_t robots, ViewerOptions 
   m_lastX.assign(robots, 0);
   m_lastY.assign(robots, 0);
   m_lastHeading.assign(robots, 0);
+  m_cosTable.resize(static_cast<std::size_t>(m_quanta.heading_steps));
+  for (std::size_t k = 0; k < m_cosTable.size(); ++k) {
+    const double angle = 2.0 * std::numbers::pi * static_cast<double>(k) / m_quanta.heading_steps;
+    m_cosTable[k] = static_cast<std::int32_t>(std::llround(kCosOne * std::cos(angle)));
+  }
   m_prevX.assign(robots, 0);
   m_prevY.assign(robots, 0);
   m_prevHeading.assign(robots, 0);
@@ -157,7 +165,7 @@ void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robot
   const int steps = m_quanta.heading_steps;
   std::array<std::uint32_t, 4> index{};
 
-  // Robots: planar (all x, then all y, then all headings) so deflate sees runs of like bytes.
+  // Robots: planar (all headings, then all x, then all y) so deflate sees runs of like bytes.
   index[0] = Offset(m_data.size());
   std::vector<std::int64_t> x(m_robots), y(m_robots), h(m_robots);
   for (std::size_t i = 0; i < m_robots; ++i) {
@@ -166,9 +174,11 @@ void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robot
     const double turns = robots[i].heading / (2.0 * std::numbers::pi);
     h[i] = ((std::llround(turns * steps) % steps) + steps) % steps;
   }
-  // Between keyframes each value is predicted from the two rounds before (constant velocity and
-  // turn rate: robots drive arcs), and only the residual is stored; the round after a keyframe
-  // predicts "no motion", so a keyframe alone is enough to start decoding.
+  // Between keyframes only residuals from a prediction are stored. Robots drive arcs: the heading
+  // is predicted to turn as much as the round before, and the robot to move as far as the round
+  // before along its new heading (integer arithmetic and a shipped cosine table, so that the page
+  // predicts bit for bit the same). The round after a keyframe predicts no motion, so that a
+  // keyframe alone is enough to start decoding.
   const bool velocity = !keyframe && m_frameIndex.size() % kKeyframeInterval != 1;
   auto wrap = [steps](std::int64_t d) {  // the short way round
     d %= steps;
@@ -177,18 +187,25 @@ void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robot
     return d;
   };
   for (std::size_t i = 0; i < m_robots; ++i) {
-    PutSigned(m_data, keyframe ? x[i] : x[i] - m_lastX[i] - (velocity ? m_lastX[i] - m_prevX[i] : 0));
-  }
-  for (std::size_t i = 0; i < m_robots; ++i) {
-    PutSigned(m_data, keyframe ? y[i] : y[i] - m_lastY[i] - (velocity ? m_lastY[i] - m_prevY[i] : 0));
-  }
-  for (std::size_t i = 0; i < m_robots; ++i) {
     if (keyframe) {
       PutVarint(m_data, static_cast<std::uint64_t>(h[i]));
     } else {
       PutSigned(m_data, wrap(h[i] - m_lastHeading[i] - (velocity ? wrap(m_lastHeading[i] - m_prevHeading[i]) : 0)));
     }
   }
+  std::vector<std::int64_t> predictX(m_robots, 0), predictY(m_robots, 0);
+  if (velocity) {
+    for (std::size_t i = 0; i < m_robots; ++i) {
+      const std::int64_t dx = m_lastX[i] - m_prevX[i], dy = m_lastY[i] - m_prevY[i];
+      const auto speed = static_cast<std::int64_t>(std::floor(std::sqrt(static_cast<double>(dx * dx + dy * dy)) + 0.5));
+      const std::int64_t cosine = m_cosTable[static_cast<std::size_t>(h[i])];
+      const std::int64_t sine = m_cosTable[static_cast<std::size_t>((h[i] - steps / 4 + steps) % steps)];
+      predictX[i] = (speed * cosine + kCosOne / 2) >> kCosBits;  // C++20: >> on negatives is a floor
+      predictY[i] = (speed * sine + kCosOne / 2) >> kCosBits;
+    }
+  }
+  for (std::size_t i = 0; i < m_robots; ++i) PutSigned(m_data, keyframe ? x[i] : x[i] - m_lastX[i] - predictX[i]);
+  for (std::size_t i = 0; i < m_robots; ++i) PutSigned(m_data, keyframe ? y[i] : y[i] - m_lastY[i] - predictY[i]);
   if (keyframe) {
     for (std::size_t i = 0; i < m_robots; ++i) m_data.push_back(static_cast<std::uint8_t>(robots[i].status));
   } else {
@@ -292,6 +309,12 @@ std::string ViewerTrace::HeaderJson(std::size_t compressedBytes) const {
   j += ",\"pos_quantum\":" + Number(m_quanta.position);
   j += ",\"heading_steps\":" + std::to_string(m_quanta.heading_steps);
   j += ",\"reading_quantum\":" + Number(m_quanta.reading);
+  j += ",\"cos_bits\":" + std::to_string(kCosBits) + ",\"cos_table\":[";
+  for (std::size_t k = 0; k < m_cosTable.size(); ++k) {
+    if (k) j += ',';
+    j += std::to_string(m_cosTable[k]);
+  }
+  j += ']';
   j += std::string(",\"readings\":") + (m_options.readings ? "true" : "false");
   j += std::string(",\"messages\":") + (m_options.messages ? "true" : "false");
   j += ",\"raw_bytes\":" + std::to_string(RawBytes());

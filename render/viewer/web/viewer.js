@@ -10,6 +10,8 @@
   const q = header.pos_quantum;
   const headingStep = 2 * Math.PI / header.heading_steps;
   const colors = header.colors;
+  const cosTable = Int32Array.from(header.cos_table);
+  const cosOne = 2 ** header.cos_bits, cosHalf = cosOne / 2;
   const contactFade = 15;   // rounds a contact mark stays visible after it began
   const trailLength = 40;   // rounds of trail behind each robot
   const wallNames = ['left', 'right', 'bottom', 'top'];
@@ -42,6 +44,7 @@
       this.px = new Int32Array(n);  // the round before, for the prediction
       this.py = new Int32Array(n);
       this.ph = new Int32Array(n);
+      this.predictY = new Int32Array(n);  // the y prediction, made while x still holds the round before
       this.frame = -1;
       this.p = 0;
     }
@@ -66,24 +69,13 @@
       const key = f % K === 0;
       const x = this.x, y = this.y, h = this.h, steps = header.heading_steps;
       if (key) {
+        for (let i = 0; i < n; ++i) h[i] = this.varint();
         for (let i = 0; i < n; ++i) x[i] = this.signed();
         for (let i = 0; i < n; ++i) y[i] = this.signed();
-        for (let i = 0; i < n; ++i) h[i] = this.varint();
         for (let i = 0; i < n; ++i) this.status[i] = this.data[this.p++];
       } else {
         const velocity = f % K !== 1;
-        const px = this.px, py = this.py, ph = this.ph;
-        for (let i = 0; i < n; ++i) {
-          const v = velocity ? x[i] - px[i] : 0;
-          px[i] = x[i];
-          x[i] += v + this.signed();
-        }
-        for (let i = 0; i < n; ++i) {
-          const v = velocity ? y[i] - py[i] : 0;
-          py[i] = y[i];
-          y[i] += v + this.signed();
-        }
-        const half = steps / 2;
+        const px = this.px, py = this.py, ph = this.ph, half = steps / 2, quarter = steps / 4;
         for (let i = 0; i < n; ++i) {
           let v = 0;
           if (velocity) {
@@ -92,6 +84,24 @@
           }
           ph[i] = h[i];
           h[i] = ((((h[i] + v + this.signed()) % steps) + steps) % steps);
+        }
+        // Moves as far as the round before, along the new heading: the encoder's integer arithmetic.
+        for (let i = 0; i < n; ++i) {
+          let predict = 0;
+          if (velocity) {
+            const dx = x[i] - px[i], dy = y[i] - py[i];
+            const speed = Math.floor(Math.sqrt(dx * dx + dy * dy) + 0.5);
+            this.predictY[i] = Math.floor((speed * (cosTable[(h[i] - quarter + steps) % steps]) + cosHalf) / cosOne);
+            predict = Math.floor((speed * cosTable[h[i]] + cosHalf) / cosOne);
+          } else {
+            this.predictY[i] = 0;
+          }
+          px[i] = x[i];
+          x[i] += predict + this.signed();
+        }
+        for (let i = 0; i < n; ++i) {
+          py[i] = y[i];
+          y[i] += this.predictY[i] + this.signed();
         }
         const changes = this.varint();
         let i = 0;

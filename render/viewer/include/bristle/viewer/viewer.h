@@ -116,6 +116,7 @@ class ViewerTrace {
   std::vector<std::int64_t> m_lastX;                        // previous round's quantized values
   std::vector<std::int64_t> m_lastY;
   std::vector<std::int64_t> m_lastHeading;
+  std::vector<std::int32_t> m_cosTable;                     // cos of each heading step, fixed point
   std::vector<std::int64_t> m_prevX;                        // and the round before that
   std::vector<std::int64_t> m_prevY;
   std::vector<std::int64_t> m_prevHeading;

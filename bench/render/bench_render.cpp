@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// Frames per second of the OSMesa renderer at 800 x 800 and 1600 x 1600, against PNG encoding
+// alone of the same pixels (and render + encode, the cost of one frame file without worker threads).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "bristle/render/render.h"
+
+namespace {
+
+using bristle::Status;
+using namespace bristle::render;
+
+/// A paper-sized swarm (20 robots, 0.25 diameter, 10 x 10 room) with trails and a target circle.
+Scene PaperScene() {
+  Scene scene;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> pos(0.5, 9.5);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+  scene.beacons.push_back({"P", 5.0, 5.0, 3.0, 0.4});
+  for (int i = 0; i < 20; ++i) {
+    const double x = pos(rng);
+    const double y = pos(rng);
+    const double h = angle(rng);
+    scene.robots.push_back({x, y, h, static_cast<Status>(i % 6)});
+    std::vector<Point> trail;
+    for (int k = 20; k > 0; --k) trail.push_back({x - 0.05 * k * std::cos(h), y - 0.05 * k * std::sin(h)});
+    scene.trails.push_back(trail);
+  }
+  scene.round = 1234;
+  return scene;
+}
+
+FrameStyle StyleOf(int size) {
+  FrameStyle style;
+  style.width = size;
+  style.height = size;
+  return style;
+}
+
+void BM_Render(benchmark::State& state) {
+  const Scene scene = PaperScene();
+  const FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
+  Renderer renderer;
+  Image image;
+  for (auto _ : state) {
+    renderer.RenderInto(scene, style, image);
+    benchmark::DoNotOptimize(image.pixels.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(renderer.GlInfo() + ", samples " + std::to_string(renderer.EffectiveSamples(style.antialias)));
+}
+BENCHMARK(BM_Render)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RenderNoAntialias(benchmark::State& state) {
+  const Scene scene = PaperScene();
+  FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
+  style.antialias = 1;
+  Renderer renderer;
+  Image image;
+  for (auto _ : state) {
+    renderer.RenderInto(scene, style, image);
+    benchmark::DoNotOptimize(image.pixels.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderNoAntialias)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// PNG encoding alone of a rendered frame, at compression level range(1).
+void BM_EncodePng(benchmark::State& state) {
+  const FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
+  const Image image = Renderer().Render(PaperScene(), style);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const auto png = EncodePng(image, static_cast<int>(state.range(1)));
+    bytes = png.size();
+    benchmark::DoNotOptimize(png.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["png_kB"] = static_cast<double>(bytes) / 1024.0;
+}
+BENCHMARK(BM_EncodePng)->Args({800, 1})->Args({1600, 1})->Args({800, 6})->Args({1600, 6})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Render then encode on one thread: a frame file's whole cost when nothing overlaps.
+void BM_RenderAndEncode(benchmark::State& state) {
+  const Scene scene = PaperScene();
+  const FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
+  Renderer renderer;
+  Image image;
+  for (auto _ : state) {
+    renderer.RenderInto(scene, style, image);
+    const auto png = EncodePng(image, style.png_compression);
+    benchmark::DoNotOptimize(png.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderAndEncode)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

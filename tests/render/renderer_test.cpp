@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: MIT
+// Pixel checks on small hand-made scenes: colours at known places, never whole-image comparisons.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <thread>
+
+#include "render_test_support.h"
+
+namespace bristle::render {
+namespace {
+
+using test::Near;
+using test::OneRobot;
+using test::PixelAt;
+using test::SmallStyle;
+
+TEST(render_Renderer, ArrowHasItsStatusColourAtTheRobot) {
+  const FrameStyle style = SmallStyle();
+  const Scene scene = OneRobot(0.0, Status::Leader);
+  Renderer renderer;
+  const Image image = renderer.Render(scene, style);
+  ASSERT_EQ(image.width, 200);
+  ASSERT_EQ(image.height, 200);
+  EXPECT_TRUE(Near(PixelAt(image, scene, style, 5.0, 5.0), style.palette.For(Status::Leader)));
+}
+
+class render_ArrowDirection : public ::testing::TestWithParam<double> {};
+
+TEST_P(render_ArrowDirection, TipIsColouredAndTailSideIsNot) {
+  const double heading = GetParam();
+  const FrameStyle style = SmallStyle();
+  const Scene scene = OneRobot(heading, Status::Searching);
+  Renderer renderer;
+  const Image image = renderer.Render(scene, style);
+  const Rgba arrow = style.palette.For(Status::Searching);
+  const double r = scene.robot_diameter / 2.0;
+  const double fx = std::cos(heading);
+  const double fy = std::sin(heading);
+  auto sample = [&](double forward, double left) {
+    return PixelAt(image, scene, style, 5.0 + r * (fx * forward - fy * left), 5.0 + r * (fy * forward + fx * left));
+  };
+  EXPECT_TRUE(Near(sample(0.7, 0.0), arrow)) << "tip";
+  // The head is wide and the shaft narrow: beside the axis, only the front half is coloured.
+  EXPECT_TRUE(Near(sample(0.25, 0.3), arrow)) << "head, left";
+  EXPECT_TRUE(Near(sample(0.25, -0.3), arrow)) << "head, right";
+  EXPECT_TRUE(Near(sample(-0.5, 0.45), style.palette.background, 40)) << "tail side, left";
+  EXPECT_TRUE(Near(sample(-0.5, -0.45), style.palette.background, 40)) << "tail side, right";
+  EXPECT_FALSE(Near(sample(-0.97, 0.0), arrow, 40)) << "behind the tail, only the faint body outline";
+}
+
+INSTANTIATE_TEST_SUITE_P(Headings, render_ArrowDirection,
+                         ::testing::Values(0.0, std::numbers::pi / 2, std::numbers::pi, -std::numbers::pi / 2, 0.7, -2.4));
+
+TEST(render_Renderer, WallColourAtTheBorderAndBackgroundElsewhere) {
+  const FrameStyle style;  // 800 x 800, the paper's room
+  Scene scene;
+  scene.robots.push_back({5.0, 5.0, 0.0, Status::Searching});
+  Renderer renderer;
+  const Image image = renderer.Render(scene, style);
+  for (const Point room : {Point{0.0, 5.0}, Point{10.0, 5.0}, Point{5.0, 0.0}, Point{5.0, 10.0}}) {
+    const Point p = RoomToPixel(scene, style, room);
+    // One pixel outside the room edge, away from the room's centre.
+    const int x = static_cast<int>(std::floor(p.x + (room.x == 0.0 ? -1.5 : room.x == 10.0 ? 1.0 : 0.0)));
+    const int y = static_cast<int>(std::floor(p.y + (room.y == 0.0 ? 1.0 : room.y == 10.0 ? -1.5 : 0.0)));
+    EXPECT_TRUE(Near(image.At(x, y), style.palette.wall)) << "wall at room (" << room.x << ", " << room.y << ")";
+  }
+  EXPECT_TRUE(Near(PixelAt(image, scene, style, 2.0, 7.0), style.palette.background, 0));
+  EXPECT_TRUE(Near(PixelAt(image, scene, style, 8.5, 1.5), style.palette.background, 0));
+  EXPECT_TRUE(Near(image.At(1, 1), style.palette.background, 0)) << "margin outside the walls";
+}
+
+TEST(render_Renderer, EveryStatusGetsItsPaletteColour) {
+  FrameStyle style = SmallStyle(400);
+  style.palette.For(Status::Leader) = *ParseColor("#00c0c0");
+  Scene scene;
+  scene.robot_diameter = 0.8;
+  for (int i = 0; i < kStatusCount; ++i) scene.robots.push_back({1.0 + i * 1.1, 5.0, 0.3, static_cast<Status>(i)});
+  Renderer renderer;
+  const Image image = renderer.Render(scene, style);
+  for (const SceneRobot& robot : scene.robots) {
+    EXPECT_TRUE(Near(PixelAt(image, scene, style, robot.x, robot.y), style.palette.For(robot.status)))
+        << "status " << StatusName(robot.status);
+  }
+}
+
+TEST(render_Renderer, CustomBackground) {
+  FrameStyle style = SmallStyle();
+  style.palette.background = Rgba{10, 20, 30, 255};
+  const Scene scene = OneRobot(0.0);
+  const Image image = Renderer().Render(scene, style);
+  EXPECT_TRUE(Near(PixelAt(image, scene, style, 1.5, 8.5), style.palette.background, 0));
+  EXPECT_EQ(image.At(100, 100 - 70).a, 255) << "opaque output";
+}
+
+TEST(render_Renderer, BeaconRingBandAndTrailsAreDrawn) {
+  FrameStyle style = SmallStyle(400);
+  Scene scene;
+  scene.robot_diameter = 0.5;
+  scene.beacons.push_back({"P", 5.0, 5.0, 3.0, 1.0});
+  scene.robots.push_back({2.0, 8.0, 0.0, Status::Searching});
+  scene.trails.push_back({{2.0, 2.0}, {3.0, 2.0}, {4.0, 2.0}, {4.5, 2.0}});
+  const Image image = Renderer().Render(scene, style);
+  EXPECT_TRUE(Near(PixelAt(image, scene, style, 5.0, 5.0), style.palette.beacon, 10)) << "beacon marker";
+  EXPECT_FALSE(Near(PixelAt(image, scene, style, 5.0, 8.0), style.palette.background, 3)) << "target circle";
+  const Rgba band = PixelAt(image, scene, style, 5.0, 8.4);
+  EXPECT_FALSE(Near(band, style.palette.background, 3)) << "band is tinted";
+  EXPECT_GT(band.r + band.g + band.b, 3 * 200) << "band is faint";
+  EXPECT_TRUE(Near(PixelAt(image, scene, style, 5.0, 5.0 + 1.9), style.palette.background, 0)) << "inside the band";
+  EXPECT_FALSE(Near(PixelAt(image, scene, style, 4.2, 2.0), style.palette.background, 10)) << "newest trail";
+}
+
+TEST(render_Renderer, RoundNumberIsWrittenOnlyWhenAsked) {
+  FrameStyle style = SmallStyle(400);
+  Scene scene;
+  scene.round = 1234;
+  auto darkPixels = [&](const Image& image) {
+    int dark = 0;
+    const Point corner = RoomToPixel(scene, style, {0.0, 10.0});
+    for (int y = static_cast<int>(corner.y); y < static_cast<int>(corner.y) + 25; ++y)
+      for (int x = static_cast<int>(corner.x); x < static_cast<int>(corner.x) + 120; ++x)
+        if (image.At(x, y).r < 100) ++dark;
+    return dark;
+  };
+  Renderer renderer;
+  EXPECT_EQ(darkPixels(renderer.Render(scene, style)), 0);
+  style.show_round = true;
+  EXPECT_GT(darkPixels(renderer.Render(scene, style)), 20);
+}
+
+TEST(render_Renderer, AntialiasingSoftensEdges) {
+  Renderer renderer;
+  EXPECT_GE(renderer.EffectiveSamples(4), 1);
+  EXPECT_EQ(renderer.EffectiveSamples(1), 1);
+  auto shades = [&](int samples) {
+    FrameStyle style = SmallStyle();
+    style.antialias = samples;
+    const Image image = renderer.Render(OneRobot(0.4), style);
+    std::set<std::uint32_t> distinct;
+    for (std::size_t i = 0; i < image.pixels.size(); i += 4)
+      distinct.insert(image.pixels[i] | image.pixels[i + 1] << 8 | image.pixels[i + 2] << 16);
+    return distinct.size();
+  };
+  const std::size_t aliased = shades(1);
+  if (renderer.EffectiveSamples(4) > 1) {
+    EXPECT_GT(shades(4), aliased + 2) << renderer.GlInfo();
+  }
+}
+
+TEST(render_Renderer, WorksWithoutADisplay) {
+  ::unsetenv("DISPLAY");
+  ::unsetenv("WAYLAND_DISPLAY");
+  // A fresh thread gets a fresh context, created with no display in the environment.
+  Image image;
+  std::string info;
+  std::thread worker([&] {
+    Renderer renderer;
+    info = renderer.GlInfo();
+    image = renderer.Render(OneRobot(0.0), SmallStyle());
+  });
+  worker.join();
+  EXPECT_FALSE(info.empty());
+  ASSERT_EQ(image.width, 200);
+  EXPECT_TRUE(Near(image.At(100, 100), Palette{}.For(Status::Leader)));
+}
+
+TEST(render_Renderer, ThreadsRenderIndependently) {
+  std::vector<Image> images(3);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < images.size(); ++i)
+    threads.emplace_back([&, i] {
+      FrameStyle style = SmallStyle(100 + 50 * static_cast<int>(i));
+      for (int k = 0; k < 5; ++k) images[i] = Renderer().Render(OneRobot(0.0, Status::Aware), style);
+    });
+  for (std::thread& t : threads) t.join();
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    EXPECT_EQ(images[i].width, 100 + 50 * static_cast<int>(i));
+    EXPECT_TRUE(Near(images[i].At(images[i].width / 2, images[i].height / 2), Palette{}.For(Status::Aware)));
+  }
+}
+
+TEST(render_Renderer, RejectsBadStyles) {
+  FrameStyle style = SmallStyle();
+  style.width = 3;
+  EXPECT_THROW(Renderer().Render(OneRobot(0.0), style), RenderError);
+  style = SmallStyle();
+  style.png_compression = 12;
+  EXPECT_THROW(Validate(style), RenderError);
+}
+
+TEST(render_ParseColor, AcceptsHexAndRejectsTheRest) {
+  EXPECT_EQ(ParseColor("#ff8000"), (Rgba{255, 128, 0, 255}));
+  EXPECT_EQ(ParseColor("#ff800040"), (Rgba{255, 128, 0, 64}));
+  EXPECT_FALSE(ParseColor("ff8000"));
+  EXPECT_FALSE(ParseColor("#ff80zz"));
+  EXPECT_FALSE(ParseColor("#fff"));
+}
+
+TEST(render_TrailBuffer, KeepsTheLastPositionsOldestFirst) {
+  TrailBuffer trails(3);
+  std::vector<RobotState> robots(2);
+  for (int round = 0; round < 5; ++round) {
+    robots[0].x = round;
+    robots[1].y = -round;
+    trails.Record(robots);
+  }
+  const auto kept = trails.Trails();
+  ASSERT_EQ(kept.size(), 2u);
+  ASSERT_EQ(kept[0].size(), 3u);
+  EXPECT_DOUBLE_EQ(kept[0][0].x, 2.0);
+  EXPECT_DOUBLE_EQ(kept[0][2].x, 4.0);
+  EXPECT_DOUBLE_EQ(kept[1][2].y, -4.0);
+  EXPECT_TRUE(TrailBuffer(0).Trails().empty());
+}
+
+}  // namespace
+}  // namespace bristle::render

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+// Video through ffmpeg: run only when ffmpeg is installed (the set-up script installs it).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "render_test_support.h"
+
+namespace bristle::render {
+namespace {
+
+/// Frames ffprobe counts in a video; -1 when ffprobe is missing or fails.
+int CountFrames(const std::filesystem::path& path) {
+  const std::string command = test::Cat("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames ",
+                                        "-of csv=p=0 '", path.string(), "' 2>/dev/null");
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  int frames = -1;
+  if (std::fscanf(pipe, "%d", &frames) != 1) frames = -1;
+  ::pclose(pipe);
+  return frames;
+}
+
+void WriteVideo(const std::filesystem::path& path, int frames) {
+  FrameStyle style = test::SmallStyle(120);
+  style.height = 90;
+  VideoSink sink({path, 10.0}, style.width, style.height);
+  Renderer renderer;
+  for (int i = 0; i < frames; ++i) sink.Push(renderer.Render(test::OneRobot(0.3 * i), style));
+  sink.Finish();
+  EXPECT_EQ(sink.Frames(), frames);
+}
+
+TEST(render_Video, WritesMp4AndGifThroughAPipe) {
+  if (!FindFfmpeg()) GTEST_SKIP() << "ffmpeg is not on PATH; install it (apt-get install ffmpeg) to test video";
+  const auto dir = std::filesystem::temp_directory_path() / test::Cat("bristle_video_", ::getpid());
+  std::filesystem::remove_all(dir);
+  for (const char* name : {"run.mp4", "run.gif"}) {
+    const auto path = dir / name;
+    WriteVideo(path, 12);
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    EXPECT_GT(std::filesystem::file_size(path), 100u);
+    EXPECT_FALSE(std::filesystem::exists(dir / test::Cat(".", name, ".part")));
+    const int frames = CountFrames(path);
+    if (frames >= 0) {
+      EXPECT_EQ(frames, 12) << name;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(render_Video, MissingFfmpegIsAClearError) {
+  EXPECT_FALSE(FindFfmpeg("/nonexistent/ffmpeg"));
+  try {
+    VideoSink sink({"/tmp/never.mp4", 30.0, 20, "/nonexistent/ffmpeg"}, 64, 64);
+    FAIL() << "expected RenderError";
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("ffmpeg not found"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(VideoSink({"/tmp/never.avi"}, 64, 64), RenderError);
+  EXPECT_EQ(VideoFormatFor("a/b.GIF"), VideoFormat::Gif);
+  EXPECT_FALSE(VideoFormatFor("a/b.webm"));
+}
+
+TEST(render_Video, WrongFrameSizeIsRejected) {
+  if (!FindFfmpeg()) GTEST_SKIP() << "ffmpeg is not on PATH; install it (apt-get install ffmpeg) to test video";
+  const auto path = std::filesystem::temp_directory_path() / test::Cat("bristle_bad_", ::getpid(), ".mp4");
+  VideoSink sink({path}, 64, 64);
+  EXPECT_THROW(sink.Push(Image::Filled(32, 32, Rgba{})), RenderError);
+  EXPECT_THROW(sink.Finish(), RenderError) << "no frames: nothing written";
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+}  // namespace
+}  // namespace bristle::render
