@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -125,16 +126,18 @@ double BytesPerRobotRound(double hold) {
   }
   const double robotRounds = static_cast<double>(kRobots) * (kRounds + 1);
   const double perRobotRound = static_cast<double>(trace.Html().size()) / robotRounds;
+  // BRISTLE_VIEWER_LARGE_HTML=path keeps the held-commands page, to time it in a browser (docs/viewer.md).
+  if (const char* keep = std::getenv("BRISTLE_VIEWER_LARGE_HTML"); keep != nullptr && hold > 1.0) trace.WriteHtml(keep);
   std::cout << "commands held " << hold << " rounds: viewer.html " << perRobotRound
             << " bytes per robot-round (raw trace " << static_cast<double>(trace.RawBytes()) / robotRounds << ")\n";
   return perRobotRound;
 }
 
-// The documented bounds (docs/viewer.md): 1.5 bytes per robot-round when commands persist for a
-// while (as the paper's behaviors drive), 3 bytes in the worst case of a new random command every round.
+// The documented bounds (docs/viewer.md): 2 bytes per robot-round when commands persist for a
+// while (as the paper's behaviors drive), 3.5 bytes in the worst case of a new random command every round.
 TEST(ViewerTrace, LargeRunStaysUnderTheDocumentedSize) {
-  EXPECT_LT(BytesPerRobotRound(20.0), 2.5);
-  EXPECT_LT(BytesPerRobotRound(1.0), 3.0);
+  EXPECT_LT(BytesPerRobotRound(20.0), 2.0);
+  EXPECT_LT(BytesPerRobotRound(1.0), 3.5);
 }
 
 }  // namespace

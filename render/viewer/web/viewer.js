@@ -231,7 +231,8 @@
   }
 
   function drawTrails(v) {
-    ctx.lineWidth = Math.max(1, header.diameter * v.scale * 0.12);
+    // Hairlines for big swarms: a software canvas strokes 40,000 one-pixel segments in a few ms, wide ones in 200.
+    ctx.lineWidth = n > 100 ? 1 : Math.max(1, header.diameter * v.scale * 0.12);
     ctx.strokeStyle = colors.trail;
     const buckets = 4;  // a few strokes of falling opacity instead of one stroke per segment
     for (let b = 0; b < buckets; ++b) {
