@@ -3,6 +3,9 @@
 #include "bristle/scenarios/scenario.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -78,8 +81,10 @@ std::string NodeTypeWord(const toml::node& node) {
 
 // ---- the key table -------------------------------------------------------------------------
 
+// Defaults of world keys are read from WorldDef, so the table never disagrees with the engine.
 std::vector<KeySpec> MakeKeys() {
-  const std::string big = "1e9";
+  const WorldDef d;
+  const auto N = [](double value) { return FormatNumber(value); };
   return {
       {"name", KeyType::Text, "the file name without .toml", "any text", "", "scenario name: output folder and summary"},
       {"description", KeyType::Text, "\"\"", "any text", "", "one line shown by `bristle list`"},
@@ -89,31 +94,31 @@ std::vector<KeySpec> MakeKeys() {
       {"seed", KeyType::Int, "1", "0 .. 9223372036854775807", "", "seeds the distance noise and (by default) the placement"},
       {"behavior.name", KeyType::Text, "\"rendezvous_leader\"", "a registered behavior (`bristle list`)", "",
        "the controller every robot runs"},
-      {"room.size", KeyType::Real, "10.0", "> 0 .. 10000", "room units", "side of the square walled room (paper: 10)"},
-      {"robot.diameter", KeyType::Real, "0.25", "> 0 .. room.size / 2", "room units", "body diameter (paper: 0.25)"},
-      {"robot.max_step", KeyType::Real, "0.1", "0 .. 4 x robot.diameter", "room units per round",
+      {"room.size", KeyType::Real, N(d.room_size), "> 0 .. 10000", "room units", "side of the square walled room (paper: 10)"},
+      {"robot.diameter", KeyType::Real, N(d.robot.diameter), "> 0 .. room.size / 2", "room units", "body diameter (paper: 0.25)"},
+      {"robot.max_step", KeyType::Real, N(d.robot.max_step), "0 .. 4 x robot.diameter", "room units per round",
        "largest forward distance in a round (paper: 0.10)"},
-      {"robot.max_turn_deg", KeyType::Real, "10.0", "0 .. 180", "degrees per round",
+      {"robot.max_turn_deg", KeyType::Real, N(d.robot.max_turn * kDegreesPerRadian), "0 .. 180", "degrees per round",
        "largest heading change in a round (paper: 10)"},
       {"sensing.noise", KeyType::Text, "\"gaussian\"", "\"gaussian\"", "",
        "distance error distribution: true distance + N(0, sigma^2), clamped at 0 (paper II.B)"},
-      {"sensing.sigma", KeyType::Real, "0.0", "0 .. 1e9", "room units", "standard deviation of each distance reading's error"},
-      {"sensing.range", KeyType::Real, "0.0", "0 .. 1e9 (0 = unlimited)", "room units",
+      {"sensing.sigma", KeyType::Real, N(d.sensing.sigma), "0 .. 1e9", "room units", "standard deviation of each distance reading's error"},
+      {"sensing.range", KeyType::Real, N(d.sensing.range), "0 .. 1e9 (0 = unlimited)", "room units",
        "robots farther than this (centre to centre) cannot be read"},
-      {"radio.range", KeyType::Real, "0.0", "0 .. 1e9 (0 = unlimited)", "room units",
+      {"radio.range", KeyType::Real, N(d.radio.range), "0 .. 1e9 (0 = unlimited)", "room units",
        "broadcasts reach only robots within this distance"},
-      {"radio.max_bytes", KeyType::Int, "64", "0 .. 64", "bytes", "payload cap of one broadcast"},
-      {"physics.substeps", KeyType::Int, "10", "1 .. 1000", "Box2D steps per round", "physics resolution of a round"},
-      {"physics.velocity_iterations", KeyType::Int, "8", "1 .. 100", "", "Box2D velocity solver iterations per substep"},
-      {"physics.position_iterations", KeyType::Int, "3", "1 .. 100", "", "Box2D position solver iterations per substep"},
-      {"physics.drive_force", KeyType::Real, "2.0", "> 0 .. 1e6", "robot masses x room units / round^2",
+      {"radio.max_bytes", KeyType::Int, N(static_cast<double>(d.radio.max_bytes)), "0 .. 64", "bytes", "payload cap of one broadcast"},
+      {"physics.substeps", KeyType::Int, N(d.physics.substeps), "1 .. 1000", "Box2D steps per round", "physics resolution of a round"},
+      {"physics.velocity_iterations", KeyType::Int, N(d.physics.velocity_iterations), "1 .. 100", "", "Box2D velocity solver iterations per substep"},
+      {"physics.position_iterations", KeyType::Int, N(d.physics.position_iterations), "1 .. 100", "", "Box2D position solver iterations per substep"},
+      {"physics.drive_force", KeyType::Real, N(d.physics.drive_force), "> 0 .. 1e6", "robot masses x room units / round^2",
        "most force the bristles exert to track the command"},
-      {"physics.drive_torque", KeyType::Real, "0.3", "> 0 .. 1e6", "robot masses x room units^2 / round^2",
+      {"physics.drive_torque", KeyType::Real, N(d.physics.drive_torque), "> 0 .. 1e6", "robot masses x room units^2 / round^2",
        "most torque the bristles exert to track the turn"},
-      {"physics.ground_friction", KeyType::Real, "1.0", "0 .. 1000", "x drive_force",
-       "hold of a robot standing still; below 1 a pushing robot can shove it"},
-      {"physics.contact_friction", KeyType::Real, "0.1", "0 .. 10", "", "Coulomb friction between bodies"},
-      {"physics.no_reverse", KeyType::Bool, "true", "true, false", "", "bristles block sliding backwards"},
+      {"physics.ground_friction", KeyType::Real, N(d.physics.ground_friction), "0 .. 1000", "x drive_force",
+       "hold of a robot standing still; below about 1.5 a driving robot can shove it"},
+      {"physics.contact_friction", KeyType::Real, N(d.physics.contact_friction), "0 .. 10", "", "Coulomb friction between bodies"},
+      {"physics.no_reverse", KeyType::Bool, d.physics.no_reverse ? "true" : "false", "true, false", "", "bristles block sliding backwards"},
       {"placement.seed", KeyType::Int, "the value of seed", "0 .. 9223372036854775807", "",
        "seed of the random placement (set it to vary noise and placement separately)"},
       {"field.enabled", KeyType::Bool, "true for behavior circle, else false", "true, false", "",
@@ -122,7 +127,7 @@ std::vector<KeySpec> MakeKeys() {
       {"field.y", KeyType::Real, "room.size / 2", "0 .. room.size", "room units", "position of P"},
       {"field.radius", KeyType::Real, "the behavior's radius parameter, else 0", "0 .. room.size", "room units",
        "target circle around P, drawn in frames"},
-      {"field.band", KeyType::Real, "the behavior's band parameter, else 0", "0 .. room.size", "room units",
+      {"field.band", KeyType::Real, "the band the behavior steers for (behavior.params.band; wide_band in the robust circle), else 0", "0 .. room.size", "room units",
        "width of the band around the circle, drawn in frames"},
       {"render.width", KeyType::Int, "800", "16 .. 8192", "pixels", "frame width"},
       {"render.height", KeyType::Int, "800", "16 .. 8192", "pixels", "frame height"},
@@ -569,21 +574,21 @@ class Loader {
     // move or redraw it, so the default follows behavior.params.radius / band.
     beacon.ring_radius = ParamNumber(scenario, "radius").value_or(0.0);
     beacon.ring_band = ParamNumber(scenario, "band").value_or(0.0);
+    // The robust circle steers for wide_band instead of band (behaviors/src/circle.cpp).
+    const auto wide = ParamNumber(scenario, "wide_band");
+    if (wide && *wide > 0.0 && scenario.params.Has("variant") && scenario.params.Text("variant") == "robust") {
+      beacon.ring_band = *wide;
+    }
     if (auto value = Real(scenario, "field.x", 0.0, size)) beacon.x = *value;
     if (auto value = Real(scenario, "field.y", 0.0, size)) beacon.y = *value;
     if (auto value = Real(scenario, "field.radius", 0.0, size)) beacon.ring_radius = *value;
     if (auto value = Real(scenario, "field.band", 0.0, size)) beacon.ring_band = *value;
-    for (const char* name : {"radius", "band"}) {
-      const std::string field_key = std::string("field.") + name;
-      const std::string param_key = std::string("behavior.params.") + name;
-      const auto param = ParamNumber(scenario, name);
-      const double drawn = std::string_view(name) == "radius" ? beacon.ring_radius : beacon.ring_band;
-      if (param && scenario.sources.count(field_key) != 0 && std::abs(*param - drawn) > 1e-12) {
-        throw ErrorAt(field_key, Node(field_key),
-                      field_key + " = " + FormatNumber(drawn) + " differs from " + param_key + " = " + FormatNumber(*param) +
-                          ", so the drawn circle would not be the one robots steer for",
-                      "leave " + field_key + " out (it follows " + param_key + ") or make them equal");
-      }
+    if (const auto param = ParamNumber(scenario, "radius");
+        param && scenario.sources.count("field.radius") != 0 && std::abs(*param - beacon.ring_radius) > 1e-12) {
+      throw ErrorAt("field.radius", Node("field.radius"),
+                    "field.radius = " + FormatNumber(beacon.ring_radius) + " differs from behavior.params.radius = " +
+                        FormatNumber(*param) + ", so the drawn circle would not be the one robots steer for",
+                    "leave field.radius out (it follows behavior.params.radius) or make them equal");
     }
     if (enabled) scenario.world.beacons.push_back(beacon);
   }
@@ -770,6 +775,86 @@ toml::table ResolvedTable(const Scenario& s) {
   };
 }
 
+// A small TOML writer: toml++'s formatter prints doubles with 17 digits (0.10000000000000001)
+// in this build, which makes `bristle validate` hard to read; shortest round-trip digits are exact too.
+std::string TomlNumber(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  std::string text(buffer, result.ptr);
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+  return text;
+}
+
+std::string TomlString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
+      out += escaped;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string TomlKey(std::string_view key) {
+  const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
+  });
+  return bare ? std::string(key) : TomlString(std::string(key));
+}
+
+std::string TomlInline(const toml::node& node) {
+  if (const auto* v = node.as_string()) return TomlString(v->get());
+  if (const auto* v = node.as_integer()) return std::to_string(v->get());
+  if (const auto* v = node.as_floating_point()) return TomlNumber(v->get());
+  if (const auto* v = node.as_boolean()) return v->get() ? "true" : "false";
+  if (const auto* array = node.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < array->size(); ++i) out += (i > 0 ? ", " : "") + TomlInline(*array->get(i));
+    return out + "]";
+  }
+  if (const auto* table = node.as_table()) {
+    std::string out = "{";
+    bool first = true;
+    for (auto&& [key, value] : *table) {
+      out += (first ? " " : ", ") + TomlKey(key.str()) + " = " + TomlInline(value);
+      first = false;
+    }
+    return out + (first ? "}" : " }");
+  }
+  return "\"\"";
+}
+
+bool IsTableArray(const toml::node& node) {
+  const toml::array* array = node.as_array();
+  return array != nullptr && !array->empty() && array->is_array_of_tables();
+}
+
+void EmitTable(const toml::table& table, const std::string& prefix, std::string& out) {
+  for (auto&& [key, value] : table) {
+    if (value.is_table() || IsTableArray(value)) continue;
+    out += TomlKey(key.str()) + " = " + TomlInline(value) + "\n";
+  }
+  for (auto&& [key, value] : table) {
+    const std::string path = prefix.empty() ? TomlKey(key.str()) : prefix + "." + TomlKey(key.str());
+    if (const toml::table* sub = value.as_table()) {
+      out += "\n[" + path + "]\n";
+      EmitTable(*sub, path, out);
+    } else if (IsTableArray(value)) {
+      for (const toml::node& item : *value.as_array()) {
+        out += "\n[[" + path + "]]\n";
+        EmitTable(*item.as_table(), path, out);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 ScenarioError::ScenarioError(std::string where, std::string file, int line, int column, std::string key,
@@ -824,9 +909,9 @@ Scenario LoadScenarioFile(const std::filesystem::path& file, std::span<const Ove
 }
 
 std::string ResolvedToml(const Scenario& scenario) {
-  std::ostringstream out;
-  out << toml::toml_formatter{ResolvedTable(scenario)} << '\n';
-  return out.str();
+  std::string out;
+  EmitTable(ResolvedTable(scenario), "", out);
+  return out;
 }
 
 std::string ResolvedJson(const Scenario& scenario) {

@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: MIT
+#include "figures.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <fmt/format.h>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bristle/render/render.h"
+#include "bristle/scenarios/scenario.h"
+#include "files.h"
+#include "run.h"
+
+namespace bristle::app {
+namespace {
+
+struct FigureJob {
+  const char* scenario;  // shipped scenario name
+  const char* title;     // heading on the index page
+  const char* caption;   // what the panels show (after the paper's caption)
+};
+
+// The paper's figures, in its order; each scenario file sets its own panels and render settings.
+constexpr FigureJob kFigures[] = {
+    {"fig1_rendezvous_leader", "Fig. 1: rendezvous with a stationary leader (n = 15, no noise)",
+     "(a) random placement at the start; (b) all robots gathered around the leader (red). Searching robots are black."},
+    {"fig2_follow_leader", "Fig. 2: follow the leader (n = 8, no noise)",
+     "(a) initial random placement; (b) shortly before the robots first become close; (c) the first time all are "
+     "close; (d) the end of the run. Leader red, far robots black, close robots green."},
+    {"fig3_circle", "Fig. 3: equidistant circular travel (n = 15, no noise)",
+     "(a) initial random placement; (b) the circle begins to take shape; (c) the swarm formed; (d) the end. Black: "
+     "searching, green: in the band (Eqn. 6); in part 2 blue: aware of its neighbours, red: unaware."},
+    {"fig4_com_rendezvous", "Fig. 4: center-of-mass rendezvous (n = 20, no noise)",
+     "(a) initial random placement; (b) robots heading for the center of mass; (c) the rendezvous reached; (d) the "
+     "end. Current leader red, searching black, close green."},
+};
+
+struct FigureResult {
+  const FigureJob* job = nullptr;
+  std::string folder;
+  RunReport report;
+  std::string error;
+};
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string FormatValue(double value) {
+  if (!std::isfinite(value)) return "n/a";
+  if (value == std::floor(value) && std::abs(value) < 1e12) return fmt::format("{}", static_cast<long long>(value));
+  return fmt::format("{:.4g}", value);
+}
+
+std::string IndexHtml(const std::vector<FigureResult>& results, double total_seconds, bool have_video) {
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Bristle: the paper's figures</title>\n"
+      "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
+      "img,video{max-width:100%;border:1px solid #ccc}table{border-collapse:collapse;margin:.5em 0 2em}"
+      "td,th{border:1px solid #ccc;padding:.2em .6em;text-align:left}th{background:#f3f3f3}"
+      "code{background:#f3f3f3;padding:0 .2em}</style></head><body>\n"
+      "<h1>Bristle: Figs. 1-4 of the paper, reproduced</h1>\n";
+  html += fmt::format("<p>Made by <code>bristle figures</code> (version {}) in {:.1f} s. Each figure is one run of the "
+                      "shipped scenario named below; <code>bristle run NAME</code> repeats it.{}</p>\n",
+                      kVersion, total_seconds,
+                      have_video ? "" : " ffmpeg was not found, so each animation is a folder of PNG frames.");
+  for (const FigureResult& result : results) {
+    html += "<h2>" + Escape(result.job->title) + "</h2>\n";
+    if (!result.error.empty()) {
+      html += "<p><strong>This figure failed:</strong> " + Escape(result.error) + "</p>\n";
+      continue;
+    }
+    const RunReport& report = result.report;
+    html += "<p>" + Escape(result.job->caption) + "</p>\n";
+    if (report.figure) html += fmt::format("<p><img src=\"{}/figure.png\" alt=\"{}\"></p>\n", result.folder, Escape(result.job->title));
+    if (report.video) {
+      const std::string name = report.video->filename().string();
+      html += fmt::format("<p><video src=\"{0}/{1}\" controls loop muted playsinline width=\"480\"></video><br>"
+                          "<a href=\"{0}/{1}\">animation</a></p>\n",
+                          result.folder, name);
+    } else if (report.frames) {
+      html += fmt::format("<p>Animation: <a href=\"{0}/frames/\">{0}/frames/</a> (PNG frames)</p>\n", result.folder);
+    }
+    const nlohmann::json& summary = report.summary;
+    html += "<table><tr><th>scenario</th><td><code>" + Escape(summary["scenario"].get<std::string>()) + "</code> (" +
+            Escape(summary["behavior"].get<std::string>()) + ", seed " + std::to_string(summary["seed"].get<std::uint64_t>()) +
+            ")</td></tr>\n";
+    html += fmt::format("<tr><th>success</th><td>{}</td></tr>\n",
+                        report.outcome.success ? fmt::format("yes, at round {}", report.outcome.success_round.value_or(-1))
+                                               : std::string("no"));
+    html += fmt::format("<tr><th>rounds run</th><td>{}</td></tr>\n", report.rounds);
+    for (const auto& [name, value] : report.outcome.metrics) {
+      html += "<tr><th>" + Escape(name) + "</th><td>" + FormatValue(value) + "</td></tr>\n";
+    }
+    html += fmt::format("<tr><th>contacts</th><td>{} robot-robot, {} robot-wall</td></tr>\n",
+                        summary["contacts"]["robot_robot"].get<std::int64_t>(),
+                        summary["contacts"]["robot_wall"].get<std::int64_t>());
+    html += fmt::format("<tr><th>bytes per robot per round</th><td>{:.3g}</td></tr>\n",
+                        summary["bytes_per_robot_round"].get<double>());
+    html += fmt::format("<tr><th>wall time</th><td>{:.2f} s</td></tr>\n", report.wall_seconds);
+    html += fmt::format("<tr><th>files</th><td><a href=\"{0}/summary.json\">summary.json</a>, "
+                        "<a href=\"{0}/trace.csv\">trace.csv</a>, <a href=\"{0}/contacts.csv\">contacts.csv</a></td></tr>"
+                        "</table>\n",
+                        result.folder);
+  }
+  html += "</body></html>\n";
+  return html;
+}
+
+}  // namespace
+
+int RunFigures(const FiguresOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool have_video = render::FindFfmpeg().has_value();
+  std::vector<Scenario> scenarios;
+  std::vector<FigureResult> results(std::size(kFigures));
+  // Load all four first: a broken scenario file stops everything before any output is written.
+  for (std::size_t i = 0; i < std::size(kFigures); ++i) {
+    const auto file = FindScenarioFile(kFigures[i].scenario);
+    if (!file) {
+      throw UsageError(fmt::format("shipped scenario '{}' not found in {} (set BRISTLE_SCENARIOS to the scenarios folder)",
+                                   kFigures[i].scenario, ShippedScenarioDir().string()));
+    }
+    std::vector<Override> overrides = {
+        {"output.figure", "true", "bristle figures"},
+        {"output.trace", "true", "bristle figures"},
+        {"output.contacts", "true", "bristle figures"},
+    };
+    if (have_video) {
+      overrides.push_back({"output.video", "\"animation.mp4\"", "bristle figures"});
+    } else {
+      overrides.push_back({"output.frames", "true", "bristle figures"});
+    }
+    scenarios.push_back(LoadScenarioFile(*file, overrides));
+    results[i].job = &kFigures[i];
+    results[i].folder = scenarios.back().name;
+  }
+  PrepareOutputDir(options.out_dir);
+  if (!have_video && !options.quiet) {
+    std::fputs("bristle: ffmpeg not found; animations are written as PNG frames (install ffmpeg for MP4)\n", stderr);
+  }
+
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < scenarios.size(); i = next++) {
+      FigureResult& result = results[i];
+      try {
+        RunOptions run;
+        run.out_dir = options.out_dir / result.folder;
+        run.quiet = options.quiet;
+        result.report = ExecuteRun(scenarios[i], run);
+      } catch (const std::exception& error) {
+        result.error = error.what();
+      }
+      if (!options.quiet) {
+        const std::lock_guard lock(print);
+        if (result.error.empty()) {
+          const Outcome& outcome = result.report.outcome;
+          std::fputs(fmt::format("bristle: {}: {} after {} rounds ({:.1f} s)\n", result.folder,
+                                 outcome.success ? fmt::format("success at round {}", outcome.success_round.value_or(-1))
+                                                 : std::string("no success"),
+                                 result.report.rounds, result.report.wall_seconds)
+                         .c_str(),
+                     stderr);
+        } else {
+          std::fputs(fmt::format("bristle: {}: failed: {}\n", result.folder, result.error).c_str(), stderr);
+        }
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(scenarios.size())));
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (std::thread& thread : threads) thread.join();
+
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WriteFileAtomic(options.out_dir / "index.html", IndexHtml(results, seconds, have_video));
+  bool failed = false;
+  for (const FigureResult& result : results) failed = failed || !result.error.empty();
+  std::fputs(fmt::format("{}{}\n", (options.out_dir / "index.html").string(),
+                         failed ? " (some figures failed; see above)" : "")
+                 .c_str(),
+             stdout);
+  return failed ? 1 : 0;
+}
+
+}  // namespace bristle::app

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#include "files.h"
+
+#include <unistd.h>
+
+#include <fstream>
+
+namespace bristle::app {
+
+void PrepareOutputDir(const std::filesystem::path& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw UsageError("cannot create output folder '" + dir.string() + "': " + error.message());
+  if (!std::filesystem::is_directory(dir, error)) {
+    throw UsageError("output path '" + dir.string() + "' exists and is not a folder");
+  }
+  const std::filesystem::path probe = TempPathFor(dir / "write-check");
+  {
+    std::ofstream out(probe);
+    if (!out) throw UsageError("output folder '" + dir.string() + "' is not writable");
+  }
+  std::filesystem::remove(probe, error);
+}
+
+std::filesystem::path TempPathFor(const std::filesystem::path& target) {
+  // Built by appending: GCC 12 raises a false -Wrestrict on "." + std::string at -O3.
+  std::string name(1, '.');
+  name.append(target.filename().string());
+  name.append(".partial-");
+  name.append(std::to_string(::getpid()));
+  return target.parent_path() / name;
+}
+
+void WriteFileAtomic(const std::filesystem::path& target, std::string_view text) {
+  const std::filesystem::path temp = TempPathFor(target);
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw RunFailure("cannot write '" + target.string() + "'");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temp, target, error);
+  if (error) {
+    std::filesystem::remove(temp, error);
+    throw RunFailure("cannot rename the finished file to '" + target.string() + "'");
+  }
+}
+
+PendingOutputs::~PendingOutputs() {
+  for (const Entry& entry : m_entries) {
+    if (entry.done) continue;
+    std::error_code ignored;
+    std::filesystem::remove_all(entry.temp, ignored);
+  }
+}
+
+std::filesystem::path PendingOutputs::Add(const std::filesystem::path& temp, const std::filesystem::path& target) {
+  m_entries.push_back({temp, target, false});
+  return temp;
+}
+
+void PendingOutputs::Commit() {
+  for (Entry& entry : m_entries) {
+    std::error_code error;
+    if (!std::filesystem::exists(entry.temp, error)) {
+      entry.done = true;  // nothing was produced (for example a video when ffmpeg is missing)
+      continue;
+    }
+    // A folder (frames/) cannot be renamed over a non-empty one: drop the older run's first.
+    if (std::filesystem::is_directory(entry.temp, error)) std::filesystem::remove_all(entry.target, error);
+    std::filesystem::rename(entry.temp, entry.target, error);
+    if (error) throw RunFailure("cannot rename finished output to '" + entry.target.string() + "': " + error.message());
+    entry.done = true;
+  }
+}
+
+}  // namespace bristle::app

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// Output files that are either whole or absent: written under a temporary name, then renamed.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace bristle::app {
+
+/// Bad usage or input (exit code 2): the message says what and where.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A failure writing or running (exit code 1).
+class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Creates `dir` (and parents) and checks a file can be written there; throws UsageError saying why not.
+void PrepareOutputDir(const std::filesystem::path& dir);
+
+/// A name beside `target` for writing it before the rename (hidden, with the process id).
+std::filesystem::path TempPathFor(const std::filesystem::path& target);
+
+/// Writes `text` to `target` through a temporary file and a rename; throws RunFailure.
+void WriteFileAtomic(const std::filesystem::path& target, std::string_view text);
+
+/// Temporary outputs of one run: removed on destruction unless committed (renamed to their targets).
+class PendingOutputs {
+ public:
+  PendingOutputs() = default;
+  PendingOutputs(const PendingOutputs&) = delete;
+  PendingOutputs& operator=(const PendingOutputs&) = delete;
+  /// Removes every temporary not yet committed.
+  ~PendingOutputs();
+  /// Registers `temp` (file or folder) to become `target` on Commit; returns `temp`.
+  std::filesystem::path Add(const std::filesystem::path& temp, const std::filesystem::path& target);
+  /// Renames every temporary to its target (replacing an older one); throws RunFailure.
+  void Commit();
+
+ private:
+  struct Entry {
+    std::filesystem::path temp;
+    std::filesystem::path target;
+    bool done = false;
+  };
+  std::vector<Entry> m_entries;
+};
+
+}  // namespace bristle::app

@@ -1,0 +1,245 @@
+// SPDX-License-Identifier: MIT
+// bristle: run a scenario, render the paper's figures, validate a file, list what is available.
+// Exit codes: 0 success, 2 bad usage or bad input (with the message), 1 any other failure.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <fmt/format.h>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "bristle/behaviors/registry.h"
+#include "bristle/scenarios/scenario.h"
+#include "bristle/scenarios/setup.h"
+#include "figures.h"
+#include "files.h"
+#include "progress.h"
+#include "run.h"
+
+namespace bristle::app {
+namespace {
+
+constexpr int kExitUsage = 2;
+constexpr int kExitFailure = 1;
+
+struct RunArgs {
+  std::string scenario;
+  std::string seed, noise, robots, rounds, every, size, video, out;
+  std::vector<std::string> sets;
+  bool frames = false, trace = false, contacts = false, figure = false, quiet = false;
+};
+
+std::filesystem::path ResolveScenarioPath(const std::string& given) {
+  if (const auto file = FindScenarioFile(given)) return *file;
+  throw UsageError(fmt::format("scenario '{}' not found: not a file, and not a shipped scenario in {} (see `bristle list`)",
+                               given, ShippedScenarioDir().string()));
+}
+
+std::vector<Override> SetOverrides(const std::vector<std::string>& sets) {
+  std::vector<Override> overrides;
+  for (const std::string& set : sets) overrides.push_back(ParseSetOption(set));
+  return overrides;
+}
+
+// Command-line options become overrides, so their values are checked (and reported) like the file's.
+std::vector<Override> RunOverrides(const RunArgs& args) {
+  std::vector<Override> overrides = SetOverrides(args.sets);
+  auto add = [&](const std::string& value, const char* key, const char* option) {
+    if (!value.empty()) overrides.push_back({key, value, std::string(option) + " " + value});
+  };
+  add(args.seed, "seed", "--seed");
+  add(args.noise, "sensing.sigma", "--noise");
+  add(args.robots, "robots", "--robots");
+  add(args.rounds, "rounds", "--rounds");
+  add(args.every, "render.every", "--every");
+  if (!args.size.empty()) {
+    const std::size_t x = args.size.find_first_of("xX");
+    if (x == std::string::npos || x == 0 || x + 1 == args.size.size()) {
+      throw UsageError("--size " + args.size + ": expected WIDTHxHEIGHT in pixels, such as 800x800");
+    }
+    overrides.push_back({"render.width", args.size.substr(0, x), "--size " + args.size});
+    overrides.push_back({"render.height", args.size.substr(x + 1), "--size " + args.size});
+  }
+  if (!args.video.empty()) overrides.push_back({"output.video", "\"" + args.video + "\"", "--video " + args.video});
+  if (args.frames) overrides.push_back({"output.frames", "true", "--frames"});
+  if (args.trace) overrides.push_back({"output.trace", "true", "--trace"});
+  if (args.contacts) overrides.push_back({"output.contacts", "true", "--contacts"});
+  if (args.figure) overrides.push_back({"output.figure", "true", "--figure"});
+  if (!args.out.empty()) overrides.push_back({"output.dir", "\"" + args.out + "\"", "--out " + args.out});
+  return overrides;
+}
+
+int CommandRun(const RunArgs& args) {
+  const Scenario scenario = LoadScenarioFile(ResolveScenarioPath(args.scenario), RunOverrides(args));
+  RunOptions options;
+  options.out_dir = scenario.output.dir.empty() ? DefaultOutDir(scenario) : std::filesystem::path(scenario.output.dir);
+  options.progress = !args.quiet && StderrIsTerminal();
+  options.quiet = args.quiet;
+  options.render_threads = 2;
+  const RunReport report = ExecuteRun(scenario, options);
+  std::cout << fmt::format("{}: {} after {} rounds; wrote {}\n", scenario.name,
+                           report.outcome.success
+                               ? fmt::format("success at round {}", report.outcome.success_round.value_or(-1))
+                               : std::string("no success"),
+                           report.rounds, (options.out_dir / "summary.json").string());
+  return 0;
+}
+
+int CommandValidate(const std::string& given, const std::vector<std::string>& sets) {
+  const std::filesystem::path file = ResolveScenarioPath(given);
+  const Scenario scenario = LoadScenarioFile(file, SetOverrides(sets));
+  // Building the world checks what only the engine can: that the swarm can be placed, and the
+  // behavior's own checks made when controllers are built.
+  BuildWorld(scenario);
+  std::cout << fmt::format("# {}: valid ({} robots, behavior {}, up to {} rounds)\n", file.string(), scenario.robots,
+                           scenario.behavior, scenario.rounds)
+            << ResolvedToml(scenario);
+  return 0;
+}
+
+std::string ParamDefault(const ParamValue& value) {
+  return std::visit(
+      [](const auto& typed) -> std::string {
+        using T = std::decay_t<decltype(typed)>;
+        if constexpr (std::is_same_v<T, bool>) {
+          return typed ? "true" : "false";
+        } else if constexpr (std::is_same_v<T, std::int64_t>) {
+          return std::to_string(typed);
+        } else if constexpr (std::is_same_v<T, double>) {
+          return fmt::format("{}", typed);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          return "\"" + typed + "\"";
+        } else {
+          std::string text = "[";
+          for (std::size_t r = 0; r < typed.size(); ++r) {
+            text += (r > 0 ? ", [" : "[");
+            for (std::size_t c = 0; c < typed[r].size(); ++c) text += (c > 0 ? ", " : "") + fmt::format("{}", typed[r][c]);
+            text += "]";
+          }
+          return text + "]";
+        }
+      },
+      value);
+}
+
+// The scenario key reference as a Markdown table (docs/scenarios.md embeds it).
+int CommandListKeys() {
+  std::cout << "| key | type | default | allowed | unit | meaning |\n|---|---|---|---|---|---|\n";
+  static constexpr const char* kTypes[] = {"bool", "int", "real", "text", "array"};
+  for (const KeySpec& key : ScenarioKeys()) {
+    std::cout << fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", key.path, kTypes[static_cast<int>(key.type)],
+                             key.default_text, key.allowed, key.unit, key.doc);
+  }
+  return 0;
+}
+
+int CommandList() {
+  std::cout << "Behaviors (behavior.name) and their parameters (behavior.params.*):\n";
+  for (const BehaviorInfo& behavior : Behaviors()) {
+    std::cout << fmt::format("\n  {}: {}\n", behavior.name, behavior.summary);
+    for (const ParamSpec& spec : behavior.params) {
+      std::string range;
+      if (spec.type == ParamType::Int || spec.type == ParamType::Real) range = fmt::format(" in [{}, {}]", spec.min, spec.max);
+      if (!spec.choices.empty()) {
+        range = " one of";
+        for (const std::string& choice : spec.choices) range += " " + choice;
+      }
+      std::cout << fmt::format("    {} ({}{}) = {}\n        {}\n", spec.name, ParamTypeName(spec.type), range,
+                               ParamDefault(spec.default_value), spec.doc);
+    }
+  }
+  std::cout << fmt::format("\nShipped scenarios ({}):\n", ShippedScenarioDir().string());
+  std::vector<std::filesystem::path> files;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(ShippedScenarioDir(), error)) {
+    if (entry.path().extension() == ".toml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    try {
+      const Scenario scenario = LoadScenarioFile(file);
+      std::cout << fmt::format("  {:<28} {} (n = {}, {})\n", file.stem().string(), scenario.description, scenario.robots,
+                               scenario.behavior);
+    } catch (const ScenarioError& problem) {
+      std::cout << fmt::format("  {:<28} INVALID: {}\n", file.stem().string(), problem.what());
+    }
+  }
+  std::cout << "\nRun one with `bristle run NAME`; every scenario key is in docs/scenarios.md.\n";
+  return 0;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"bristle: a headless Box2D sandbox for swarms of distance-only bristle bots"};
+  app.set_version_flag("--version", std::string("bristle ") + kVersion);
+  app.require_subcommand(1);
+
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "run a scenario and write summary.json (and more on request)");
+  run->add_option("scenario", run_args.scenario, "scenario file, or the name of a shipped scenario")->required();
+  run->add_option("--seed", run_args.seed, "seed of noise and placement (sets seed)");
+  run->add_option("--noise", run_args.noise, "distance noise standard deviation, room units (sets sensing.sigma)");
+  run->add_option("--robots", run_args.robots, "number of robots (sets robots)");
+  run->add_option("--rounds", run_args.rounds, "round limit (sets rounds)");
+  run->add_option("--set", run_args.sets, "set any scenario key: --set key.path=value (repeatable)");
+  run->add_option("--out", run_args.out, "output folder (default out/<scenario>/seed-<seed>/)");
+  run->add_flag("--frames", run_args.frames, "write frames/frame_NNNNNN.png");
+  run->add_option("--every", run_args.every, "a frame every K rounds (sets render.every)");
+  run->add_option("--size", run_args.size, "frame size WIDTHxHEIGHT in pixels (sets render.width, render.height)");
+  run->add_option("--video", run_args.video, "write a video (.mp4 or .gif; needs ffmpeg)");
+  run->add_flag("--figure", run_args.figure, "write figure.png with the panels of render.panels");
+  run->add_flag("--trace", run_args.trace, "write trace.csv (round,uid,x,y,heading,status)");
+  run->add_flag("--contacts", run_args.contacts, "write contacts.csv (begin_round,end_round,a,b,kind,peak_impulse)");
+  run->add_flag("--quiet", run_args.quiet, "no progress bar or notes on standard error");
+
+  FiguresOptions figures_options;
+  CLI::App* figures = app.add_subcommand("figures", "render the paper's Figs. 1-4, an animation of each, and index.html");
+  std::string figures_out = figures_options.out_dir.string();
+  figures->add_option("--out", figures_out, "output folder")->capture_default_str();
+  figures->add_option("--jobs", figures_options.jobs, "figures run at the same time")->capture_default_str()->check(
+      CLI::Range(1, 16));
+  figures->add_flag("--quiet", figures_options.quiet, "no progress lines on standard error");
+
+  std::string validate_file;
+  std::vector<std::string> validate_sets;
+  CLI::App* validate = app.add_subcommand("validate", "check a scenario file and print the resolved scenario");
+  validate->add_option("scenario", validate_file, "scenario file, or the name of a shipped scenario")->required();
+  validate->add_option("--set", validate_sets, "set any scenario key: --set key.path=value (repeatable)");
+
+  CLI::App* list = app.add_subcommand("list", "list behaviors with their parameters, and the shipped scenarios");
+  bool list_keys = false;
+  list->add_flag("--keys", list_keys, "print every scenario key (default, allowed range, unit) as a Markdown table");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : kExitUsage;
+  }
+
+  try {
+    if (*run) return CommandRun(run_args);
+    if (*figures) {
+      figures_options.out_dir = figures_out;
+      return RunFigures(figures_options);
+    }
+    if (*validate) return CommandValidate(validate_file, validate_sets);
+    if (*list) return list_keys ? CommandListKeys() : CommandList();
+  } catch (const ScenarioError& error) {
+    std::fputs(fmt::format("bristle: {}\n", error.what()).c_str(), stderr);
+    return kExitUsage;
+  } catch (const UsageError& error) {
+    std::fputs(fmt::format("bristle: {}\n", error.what()).c_str(), stderr);
+    return kExitUsage;
+  } catch (const std::exception& error) {
+    std::fputs(fmt::format("bristle: error: {}\n", error.what()).c_str(), stderr);
+    return kExitFailure;
+  }
+  return kExitUsage;
+}
+
+}  // namespace
+}  // namespace bristle::app
+
+int main(int argc, char** argv) { return bristle::app::Main(argc, argv); }

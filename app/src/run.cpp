@@ -1,0 +1,257 @@
+// SPDX-License-Identifier: MIT
+#include "run.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <memory>
+#include <vector>
+
+#include "bristle/engine/trace.h"
+#include "bristle/metrics/evaluators.h"
+#include "bristle/render/render.h"
+#include "bristle/scenarios/setup.h"
+#include "files.h"
+#include "progress.h"
+
+namespace bristle::app {
+namespace {
+
+// Keeps the scenes of the figure panels in the order the scenario lists them; "success"
+// is caught the round the evaluator first reports it, "end" at the finish.
+class PanelRecorder final : public Observer {
+ public:
+  PanelRecorder(const Scenario& scenario, const Evaluator& evaluator)
+      : m_panels(scenario.render.panels), m_evaluator(evaluator), m_trails(scenario.render.trail),
+        m_scenes(m_panels.size()) {
+    for (const PanelSpec& panel : m_panels) m_wantSuccess = m_wantSuccess || panel.kind == PanelSpec::Kind::Success;
+  }
+
+  void OnStart(const World& world) override {
+    m_trails.Record(world.Robots());
+    Take(world, false);
+  }
+  void OnRound(const World& world) override {
+    m_trails.Record(world.Robots());
+    bool success_now = false;
+    if (m_wantSuccess && !m_successSeen) {
+      const Outcome outcome = m_evaluator.Result();
+      success_now = outcome.success_round.has_value();
+      m_successSeen = success_now;
+    }
+    Take(world, success_now);
+  }
+  void OnFinish(const World& world) override {
+    for (std::size_t i = 0; i < m_panels.size(); ++i) {
+      const bool end = m_panels[i].kind == PanelSpec::Kind::End || m_panels[i].kind == PanelSpec::Kind::Success ||
+                       m_panels[i].kind == PanelSpec::Kind::Round;
+      // A panel whose round never came (the run ended first) shows the end, and says so in its caption.
+      if (end && !m_scenes[i]) Keep(i, world, m_panels[i].kind == PanelSpec::Kind::End ? "end" : "end, not reached");
+    }
+  }
+
+  render::Image Compose(const Scenario& scenario) const {
+    render::FrameStyle style;
+    style.width = scenario.render.width;
+    style.height = scenario.render.height;
+    style.trail_length = scenario.render.trail;
+    render::Renderer renderer;
+    std::vector<render::Image> images;
+    render::FigureOptions options;
+    options.columns = m_panels.size() > 4 ? 4 : 0;
+    for (std::size_t i = 0; i < m_panels.size(); ++i) {
+      images.push_back(renderer.Render(*m_scenes[i], style));
+      options.captions.push_back(m_captions[i]);
+    }
+    return render::ComposeFigure(images, options);
+  }
+
+ private:
+  void Take(const World& world, bool success_now) {
+    for (std::size_t i = 0; i < m_panels.size(); ++i) {
+      if (m_scenes[i]) continue;
+      const PanelSpec& panel = m_panels[i];
+      if ((panel.kind == PanelSpec::Kind::Start && world.Round() == 0) ||
+          (panel.kind == PanelSpec::Kind::Round && world.Round() == panel.round)) {
+        Keep(i, world, "");
+      } else if (panel.kind == PanelSpec::Kind::Success && success_now) {
+        Keep(i, world, "success");
+      }
+    }
+  }
+  void Keep(std::size_t i, const World& world, const std::string& note) {
+    m_scenes[i] = render::SceneFromWorld(world, &m_trails);
+    if (m_captions.size() < m_panels.size()) m_captions.resize(m_panels.size());
+    m_captions[i] = note.empty() ? fmt::format("round {}", world.Round()) : fmt::format("round {} ({})", world.Round(), note);
+  }
+
+  std::vector<PanelSpec> m_panels;
+  const Evaluator& m_evaluator;
+  render::TrailBuffer m_trails;
+  std::vector<std::optional<render::Scene>> m_scenes;
+  std::vector<std::string> m_captions;
+  bool m_wantSuccess = false;
+  bool m_successSeen = false;
+};
+
+nlohmann::json MetricsJson(const MetricList& metrics) {
+  nlohmann::json object = nlohmann::json::object();
+  // NaN (a metric with no data, such as a mean over no robots) becomes null: JSON has no NaN.
+  for (const auto& [name, value] : metrics) object[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+  return object;
+}
+
+}  // namespace
+
+std::filesystem::path DefaultOutDir(const Scenario& scenario) {
+  return std::filesystem::path("out") / scenario.name / ("seed-" + std::to_string(scenario.world.seed));
+}
+
+namespace {
+RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
+  // Everything that can reject the input happens before the output folder is touched.
+  std::unique_ptr<World> world = BuildWorld(scenario);
+  std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
+  const std::filesystem::path& dir = options.out_dir;
+  std::optional<std::filesystem::path> video_target;
+  if (!scenario.output.video.empty()) {
+    const std::filesystem::path video(scenario.output.video);
+    video_target = video.is_absolute() ? video : dir / video;
+  }
+  PrepareOutputDir(dir);
+  if (video_target) PrepareOutputDir(video_target->parent_path());
+
+  PendingOutputs pending;
+  std::vector<Observer*> observers{evaluator.get()};
+
+  std::ofstream trace_file;
+  std::unique_ptr<TraceWriter> trace;
+  if (scenario.output.trace) {
+    trace_file.open(pending.Add(TempPathFor(dir / "trace.csv"), dir / "trace.csv"), std::ios::binary);
+    if (!trace_file) throw RunFailure("cannot write '" + (dir / "trace.csv").string() + "'");
+    trace = std::make_unique<TraceWriter>(trace_file);
+    observers.push_back(trace.get());
+  }
+
+  std::unique_ptr<render::FrameWriter> frames;
+  if (scenario.output.frames || video_target) {
+    render::FrameWriterOptions frame_options;
+    if (scenario.output.frames) frame_options.folder = pending.Add(TempPathFor(dir / "frames"), dir / "frames");
+    frame_options.every = static_cast<int>(std::min<std::int64_t>(scenario.render.every, 1'000'000'000));
+    frame_options.style.width = scenario.render.width;
+    frame_options.style.height = scenario.render.height;
+    frame_options.style.trail_length = scenario.render.trail;
+    frame_options.threads = std::max(1, options.render_threads);
+    if (video_target) {
+      render::VideoOptions video;
+      video.output = *video_target;
+      video.fps = scenario.render.fps;
+      frame_options.video = video;
+    }
+    const bool quiet = options.quiet;
+    frame_options.on_message = [quiet](const std::string& note) {
+      if (!quiet) std::fputs(("bristle: " + note + "\n").c_str(), stderr);
+    };
+    try {
+      frames = std::make_unique<render::FrameWriter>(std::move(frame_options));
+    } catch (const render::RenderError& error) {
+      throw RunFailure(std::string("renderer: ") + error.what());
+    }
+    observers.push_back(frames.get());
+  }
+
+  std::unique_ptr<PanelRecorder> panels;
+  if (scenario.output.figure) {
+    panels = std::make_unique<PanelRecorder>(scenario, *evaluator);
+    observers.push_back(panels.get());  // after the evaluator, so "success" is seen the round it happens
+  }
+
+  ProgressBar progress(options.label.empty() ? scenario.name : options.label, scenario.rounds, options.progress);
+  observers.push_back(&progress);
+
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    RunRounds(*world, scenario.rounds, observers);
+  } catch (const ControllerError& error) {
+    throw RunFailure(fmt::format("robot {} broke the controller contract in round {}: {}", error.Robot(), error.Round(),
+                                 error.what()));
+  } catch (const render::RenderError& error) {
+    throw RunFailure(std::string("renderer: ") + error.what());
+  }
+
+  RunReport report;
+  report.rounds = world->Round();
+  report.outcome = evaluator->Result();
+
+  if (trace) {
+    trace_file.flush();
+    if (!trace_file) throw RunFailure("cannot write '" + (dir / "trace.csv").string() + "'");
+    trace_file.close();
+  }
+  if (scenario.output.contacts) {
+    std::ofstream out(pending.Add(TempPathFor(dir / "contacts.csv"), dir / "contacts.csv"), std::ios::binary);
+    WriteContactsCsv(world->Contacts(), out);
+    out.flush();
+    if (!out) throw RunFailure("cannot write '" + (dir / "contacts.csv").string() + "'");
+  }
+  if (panels) {
+    try {
+      render::WritePng(dir / "figure.png", panels->Compose(scenario));
+    } catch (const render::RenderError& error) {
+      throw RunFailure(std::string("figure: ") + error.what());
+    }
+    report.figure = dir / "figure.png";
+  }
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  pending.Commit();
+  if (scenario.output.frames) report.frames = dir / "frames";
+  if (video_target && std::filesystem::exists(*video_target) && frames && frames->VideoActive()) report.video = *video_target;
+
+  const ContactLog& contacts = world->Contacts();
+  const double robot_rounds = static_cast<double>(scenario.robots) * static_cast<double>(report.rounds);
+  nlohmann::json files = nlohmann::json::array();
+  if (trace) files.push_back("trace.csv");
+  if (scenario.output.contacts) files.push_back("contacts.csv");
+  if (report.frames) files.push_back("frames/");
+  if (report.figure) files.push_back("figure.png");
+  if (report.video) files.push_back(std::filesystem::relative(*report.video, dir).string());
+  report.summary = {
+      {"scenario", scenario.name},
+      {"behavior", scenario.behavior},
+      {"robots", scenario.robots},
+      {"seed", scenario.world.seed},
+      {"noise", scenario.world.sensing.sigma},
+      {"rounds", report.rounds},
+      {"round_limit", scenario.rounds},
+      {"success", report.outcome.success},
+      {"success_round", report.outcome.success_round ? nlohmann::json(*report.outcome.success_round) : nlohmann::json()},
+      {"metrics", MetricsJson(report.outcome.metrics)},
+      {"contacts", {{"robot_robot", contacts.RobotRobot()}, {"robot_wall", contacts.RobotWall()}}},
+      {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world->BytesSent()) / robot_rounds : 0.0},
+      {"wall_seconds", report.wall_seconds},
+      {"files", files},
+      {"resolved", nlohmann::json::parse(ResolvedJson(scenario))},
+      {"version", kVersion},
+  };
+  // Last, so that a summary.json on disk means every other output of the run is complete.
+  WriteFileAtomic(dir / "summary.json", report.summary.dump(2) + "\n");
+  return report;
+}
+}  // namespace
+
+RunReport ExecuteRun(const Scenario& scenario, const RunOptions& options) {
+  std::error_code error;
+  const bool existed = std::filesystem::exists(options.out_dir, error);
+  try {
+    return ExecuteRunIn(scenario, options);
+  } catch (...) {
+    // A failed run leaves nothing behind: not even the folder, when this run made it and it is empty.
+    if (!existed && std::filesystem::is_directory(options.out_dir, error) && std::filesystem::is_empty(options.out_dir, error)) {
+      std::filesystem::remove(options.out_dir, error);
+    }
+    throw;
+  }
+}
+
+}  // namespace bristle::app

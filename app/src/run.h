@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// One scenario run with its observers and outputs: the body of `bristle run` and of each figure.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "bristle/engine/observer.h"
+#include "bristle/scenarios/scenario.h"
+
+namespace bristle::app {
+
+/// The program version written into every summary.
+inline constexpr const char* kVersion = BRISTLE_VERSION;
+
+/// How a run reports and where it writes.
+struct RunOptions {
+  std::filesystem::path out_dir;  ///< folder for summary.json and the other outputs
+  bool progress = false;          ///< draw a progress bar on standard error
+  std::string label;              ///< progress bar label
+  int render_threads = 1;         ///< frame workers (rendering and PNG encoding overlap the simulation)
+  bool quiet = false;             ///< no notes on standard error (such as a missing ffmpeg)
+};
+
+/// What a run produced.
+struct RunReport {
+  Outcome outcome;                          ///< success, success round, metrics
+  std::int64_t rounds = 0;                  ///< rounds run
+  nlohmann::json summary;                   ///< summary.json as written
+  std::optional<std::filesystem::path> figure;  ///< figure.png when written
+  std::optional<std::filesystem::path> video;   ///< the video when written
+  std::optional<std::filesystem::path> frames;  ///< frames/ when written
+  double wall_seconds = 0.0;                ///< simulation and rendering time (seconds)
+};
+
+/// out/<name>/seed-<seed> under the working folder.
+std::filesystem::path DefaultOutDir(const Scenario& scenario);
+
+/// Builds the world (throws ScenarioError for bad input), creates the output folder (UsageError),
+/// runs, and writes every output through a temporary name; summary.json is written last.
+RunReport ExecuteRun(const Scenario& scenario, const RunOptions& options);
+
+}  // namespace bristle::app

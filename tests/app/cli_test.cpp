@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: MIT
+// The bristle command line, run as a user runs it: exit codes, messages, files written or not.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    m_dir = fs::temp_directory_path() / ("bristle-cli-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(m_dir);
+    fs::create_directories(m_dir);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(m_dir);
+  }
+
+  // Runs bristle with `args` (shell words) in the test folder; stdout and stderr captured apart.
+  Result Bristle(const std::string& args) {
+    const fs::path out = m_dir / "stdout.txt";
+    const fs::path err = m_dir / "stderr.txt";
+    const std::string command = "cd '" + m_dir.string() + "' && '" BRISTLE_BINARY "' " + args + " >'" + out.string() +
+                                "' 2>'" + err.string() + "'";
+    const int status = std::system(command.c_str());
+    Result result;
+    result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = ReadFile(out);
+    result.err = ReadFile(err);
+    fs::remove(out);
+    fs::remove(err);
+    return result;
+  }
+
+  fs::path Write(const std::string& name, const std::string& text) {
+    const fs::path path = m_dir / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  // True when nothing but the given files is in the test folder.
+  std::vector<std::string> Entries() {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::recursive_directory_iterator(m_dir)) names.push_back(fs::relative(entry.path(), m_dir).string());
+    return names;
+  }
+
+  fs::path m_dir;
+};
+
+const std::string kScripted = "behavior.name = \"scripted\"\nrobots = 4\nrounds = 30\n";
+
+TEST_F(CliTest, EveryShippedScenarioValidates) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(BRISTLE_SOURCE_DIR) / "scenarios")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++count;
+    const Result r = Bristle("validate '" + entry.path().string() + "'");
+    EXPECT_EQ(r.code, 0) << entry.path() << "\n" << r.err;
+    EXPECT_NE(r.out.find("valid"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("[behavior]"), std::string::npos) << r.out;
+  }
+  EXPECT_GE(count, 6);
+}
+
+TEST_F(CliTest, ShippedScenarioByName) {
+  const Result r = Bristle("validate fig1_rendezvous_leader");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("robots = 15"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, RunWritesTheDocumentedOutputs) {
+  const Result r = Bristle("run contact_demo --out run --trace --contacts --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // not a terminal: no progress bar
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "run" / "summary.json"));
+  for (const char* field : {"scenario", "behavior", "robots", "seed", "noise", "rounds", "success", "success_round", "metrics",
+                            "contacts", "bytes_per_robot_round", "wall_seconds", "resolved", "version"}) {
+    EXPECT_TRUE(summary.contains(field)) << field;
+  }
+  EXPECT_EQ(summary["scenario"], "contact_demo");
+  EXPECT_EQ(summary["behavior"], "scripted");
+  EXPECT_EQ(summary["robots"], 6);
+  EXPECT_EQ(summary["rounds"], 120);
+  EXPECT_TRUE(summary["metrics"].is_object());
+  EXPECT_GT(summary["contacts"]["robot_robot"].get<int>(), 0);
+  EXPECT_GT(summary["contacts"]["robot_wall"].get<int>(), 0);
+  EXPECT_EQ(summary["resolved"]["behavior"]["name"], "scripted");
+  const std::string trace = ReadFile(m_dir / "run" / "trace.csv");
+  EXPECT_EQ(trace.substr(0, trace.find('\n')), "round,uid,x,y,heading,status");
+  EXPECT_NE(trace.find("\n120,6,"), std::string::npos);
+  const std::string contacts = ReadFile(m_dir / "run" / "contacts.csv");
+  EXPECT_EQ(contacts.substr(0, contacts.find('\n')), "begin_round,end_round,a,b,kind,peak_impulse");
+  EXPECT_NE(contacts.find(",left,wall,"), std::string::npos) << contacts;
+  EXPECT_NE(contacts.find(",robot,"), std::string::npos) << contacts;
+  for (const std::string& name : Entries()) EXPECT_EQ(name.find(".partial"), std::string::npos) << name;
+}
+
+TEST_F(CliTest, DefaultOutputFolderIsNamedByScenarioAndSeed) {
+  Write("three.toml", kScripted);
+  const Result r = Bristle("run three.toml --seed 4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(m_dir / "out" / "three" / "seed-4" / "summary.json"));
+}
+
+TEST_F(CliTest, SetAndNoiseOverride) {
+  Write("three.toml", kScripted);
+  const Result r = Bristle("run three.toml --out o --noise 0.05 --set rounds=12 --set behavior.params.speed=0.04 --robots 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "o" / "summary.json"));
+  EXPECT_DOUBLE_EQ(summary["noise"].get<double>(), 0.05);
+  EXPECT_EQ(summary["rounds"], 12);
+  EXPECT_EQ(summary["robots"], 3);
+  EXPECT_DOUBLE_EQ(summary["resolved"]["behavior"]["params"]["speed"].get<double>(), 0.04);
+  EXPECT_DOUBLE_EQ(summary["resolved"]["sensing"]["sigma"].get<double>(), 0.05);
+}
+
+struct BadInput {
+  const char* name;
+  const char* file;    // scenario text
+  const char* args;    // extra arguments
+  const char* expect;  // text the message must contain
+};
+
+TEST_F(CliTest, BadInputExitsTwoNamesTheProblemAndWritesNothing) {
+  const BadInput cases[] = {
+      {"malformed", "robots = 3\n[room\n", "", "bad.toml:2:"},
+      {"unknown key", "behavior.name = \"scripted\"\n[robot]\ndiamter = 0.3\n", "", "did you mean 'robot.diameter'"},
+      {"wrong type", "behavior.name = \"scripted\"\nrobots = \"ten\"\n", "", "robots: must be an integer"},
+      {"n = 0", "behavior.name = \"scripted\"\n", "--robots 0", "--robots 0: robots: robots = 0 is out of range"},
+      {"too many", "behavior.name = \"scripted\"\n", "--robots 5000", "cannot fit"},
+      {"sigma < 0", "behavior.name = \"scripted\"\n", "--noise=-0.1", "sensing.sigma"},
+      {"bad param", "behavior.name = \"scripted\"\n[behavior.params]\nsped = 1\n", "", "did you mean 'speed'"},
+      {"unknown behavior", "behavior.name = \"circel\"\n", "", "did you mean 'circle'"},
+  };
+  for (const BadInput& c : cases) {
+    Write("bad.toml", c.file);
+    const Result r = Bristle(std::string("run bad.toml --out o --trace ") + c.args);
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(m_dir / "o")) << c.name;
+    if (std::string(c.args).empty()) {
+      EXPECT_EQ(Bristle("validate bad.toml").code, 2) << c.name;
+    }
+  }
+}
+
+TEST_F(CliTest, UnwritableOutExitsTwo) {
+  Write("three.toml", kScripted);
+  Write("plain-file", "x");
+  const Result r = Bristle("run three.toml --out plain-file/sub");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot create output folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(m_dir / "out"));
+}
+
+TEST_F(CliTest, BadUsageExitsTwo) {
+  EXPECT_EQ(Bristle("run").code, 2);
+  EXPECT_EQ(Bristle("run three.toml --no-such-option").code, 2);
+  EXPECT_EQ(Bristle("frobnicate").code, 2);
+  const Result missing = Bristle("run no_such_scenario");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("not found"), std::string::npos) << missing.err;
+  Write("three.toml", kScripted);
+  EXPECT_EQ(Bristle("run three.toml --size 800").code, 2);
+  EXPECT_EQ(Bristle("run three.toml --set robots").code, 2);
+  EXPECT_EQ(Bristle("--help").code, 0);
+}
+
+TEST_F(CliTest, SameSeedGivesIdenticalTrace) {
+  const std::string args = " --seed 5 --noise 0.05 --rounds 150 --trace --quiet";
+  ASSERT_EQ(Bristle("run fig1_rendezvous_leader --out a" + args).code, 0);
+  ASSERT_EQ(Bristle("run fig1_rendezvous_leader --out b" + args).code, 0);
+  const std::string a = ReadFile(m_dir / "a" / "trace.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, ReadFile(m_dir / "b" / "trace.csv"));
+  ASSERT_EQ(Bristle("run fig1_rendezvous_leader --out c --seed 6 --noise 0.05 --rounds 150 --trace --quiet").code, 0);
+  EXPECT_NE(a, ReadFile(m_dir / "c" / "trace.csv"));
+}
+
+TEST_F(CliTest, ListShowsBehaviorsParametersAndScenarios) {
+  const Result r = Bristle("list");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* word : {"scripted", "rendezvous_leader", "follow_leader", "circle", "com_rendezvous", "turn_deg",
+                           "fig1_rendezvous_leader", "contact_demo"}) {
+    EXPECT_NE(r.out.find(word), std::string::npos) << word;
+  }
+  EXPECT_EQ(r.out.find("INVALID"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, FramesAndFigure) {
+  Write("three.toml", kScripted + "[render]\nwidth = 64\nheight = 64\nevery = 10\npanels = [\"start\", 10, \"end\"]\n");
+  const Result r = Bristle("run three.toml --out o --frames --figure --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(m_dir / "o" / "frames" / "frame_000000.png"));
+  EXPECT_TRUE(fs::exists(m_dir / "o" / "frames" / "frame_000003.png"));
+  EXPECT_TRUE(fs::exists(m_dir / "o" / "figure.png"));
+}
+
+}  // namespace
