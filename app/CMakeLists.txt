@@ -8,7 +8,7 @@ add_executable(bristle
   src/run.cpp
   src/figures.cpp)
 target_link_libraries(bristle PRIVATE
-  bristle_scenarios bristle_metrics bristle_render bristle_behaviors bristle_engine
+  bristle_scenarios bristle_metrics bristle_render bristle_viewer bristle_behaviors bristle_engine
   CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(bristle PRIVATE BRISTLE_VERSION="${PROJECT_VERSION}")
 set_target_properties(bristle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -28,7 +28,7 @@ struct RunArgs {
   std::string scenario;
   std::string seed, noise, robots, rounds, every, size, video, out;
   std::vector<std::string> sets;
-  bool frames = false, trace = false, contacts = false, figure = false, quiet = false;
+  bool frames = false, trace = false, contacts = false, figure = false, quiet = false, viewer = false, viewer_detail = false;
 };
 
 std::filesystem::path ResolveScenarioPath(const std::string& given) {
@@ -78,6 +78,8 @@ int CommandRun(const RunArgs& args) {
   options.progress = !args.quiet && StderrIsTerminal();
   options.quiet = args.quiet;
   options.render_threads = 2;
+  options.viewer = args.viewer || args.viewer_detail;
+  options.viewer_detail = args.viewer_detail;
   const RunReport report = ExecuteRun(scenario, options);
   std::cout << fmt::format("{}: {} after {} rounds; wrote {}\n", scenario.name,
                            report.outcome.success
@@ -191,6 +193,8 @@ int Main(int argc, char** argv) {
   run->add_flag("--figure", run_args.figure, "write figure.png with the panels of render.panels");
   run->add_flag("--trace", run_args.trace, "write trace.csv (round,uid,x,y,heading,status)");
   run->add_flag("--contacts", run_args.contacts, "write contacts.csv (begin_round,end_round,a,b,kind,peak_impulse)");
+  run->add_flag("--viewer", run_args.viewer, "write viewer.html, a self-contained browser replay (docs/viewer.md)");
+  run->add_flag("--viewer-detail", run_args.viewer_detail, "--viewer, also recording every reading and message (larger file)");
   run->add_flag("--quiet", run_args.quiet, "no progress bar or notes on standard error");
 
   FiguresOptions figures_options;

@@ -12,6 +12,7 @@
 #include "bristle/metrics/evaluators.h"
 #include "bristle/render/render.h"
 #include "bristle/scenarios/setup.h"
+#include "bristle/viewer/viewer.h"
 #include "files.h"
 #include "progress.h"
 
@@ -167,6 +168,17 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     observers.push_back(panels.get());  // after the evaluator, so "success" is seen the round it happens
   }
 
+  std::unique_ptr<ViewerRecorder> viewer;
+  if (options.viewer) {
+    ViewerOptions viewer_options;
+    viewer_options.readings = options.viewer_detail;
+    viewer_options.messages = options.viewer_detail;
+    viewer_options.title = fmt::format("{} (seed {})", scenario.name, scenario.world.seed);
+    viewer = std::make_unique<ViewerRecorder>(std::move(viewer_options));
+    viewer->Prepare(*world);
+    observers.push_back(viewer.get());
+  }
+
   ProgressBar progress(options.label.empty() ? scenario.name : options.label, scenario.rounds, options.progress);
   observers.push_back(&progress);
 
@@ -203,6 +215,14 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     }
     report.figure = dir / "figure.png";
   }
+  if (viewer) {
+    try {
+      viewer->WriteViewer(pending.Add(TempPathFor(dir / "viewer.html"), dir / "viewer.html"));
+    } catch (const std::exception& error) {
+      throw RunFailure(std::string("viewer: ") + error.what());
+    }
+    report.viewer = dir / "viewer.html";
+  }
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   pending.Commit();
   if (scenario.output.frames) report.frames = dir / "frames";
@@ -215,6 +235,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
   if (scenario.output.contacts) files.push_back("contacts.csv");
   if (report.frames) files.push_back("frames/");
   if (report.figure) files.push_back("figure.png");
+  if (report.viewer) files.push_back("viewer.html");
   if (report.video) files.push_back(std::filesystem::relative(*report.video, dir).string());
   report.summary = {
       {"scenario", scenario.name},

@@ -23,6 +23,8 @@ struct RunOptions {
   std::string label;              ///< progress bar label
   int render_threads = 1;         ///< frame workers (rendering and PNG encoding overlap the simulation)
   bool quiet = false;             ///< no notes on standard error (such as a missing ffmpeg)
+  bool viewer = false;            ///< write viewer.html, the self-contained browser replay (docs/viewer.md)
+  bool viewer_detail = false;     ///< the viewer also records every reading asked for and every message (larger)
 };
 
 /// What a run produced.
@@ -33,6 +35,7 @@ struct RunReport {
   std::optional<std::filesystem::path> figure;  ///< figure.png when written
   std::optional<std::filesystem::path> video;   ///< the video when written
   std::optional<std::filesystem::path> frames;  ///< frames/ when written
+  std::optional<std::filesystem::path> viewer;  ///< viewer.html when written
   double wall_seconds = 0.0;                ///< simulation and rendering time (seconds)
 };
 

@@ -396,16 +396,12 @@ class Loader {
     } catch (const ParamError& error) {
       const std::string path = "behavior.params." + error.Key();
       std::vector<std::string> known;
-      std::string allowed_params;
-      for (const ParamSpec& spec : info->params) {
-        known.push_back(spec.name);
-        allowed_params += (allowed_params.empty() ? "" : ", ") + spec.name;
-      }
+      for (const ParamSpec& spec : info->params) known.push_back(spec.name);
       const bool unknown = std::find(known.begin(), known.end(), error.Key()) == known.end();
       const toml::node* node = Node(path);
       throw ErrorAt(path, node != nullptr ? node : Node("behavior.name"),
                     std::string(error.what()) + " (behavior " + scenario.behavior + ")",
-                    unknown ? "the parameters of " + scenario.behavior + ": " + allowed_params : "",
+                    "",  // ResolveParams' message already lists the known parameters
                     unknown ? NearestKey(error.Key(), known) : "");
     }
   }
