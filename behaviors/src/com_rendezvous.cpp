@@ -77,7 +77,10 @@ Decision ComRendezvousController::Decide(const Perception& perception) {
     }
   }
 
-  if (iLead && leaderMean < m_config.stop_mean_distance) {
+  // Robust: only the first stop may come from the leader rule; later leaders join the
+  // stopped cluster by touching it, so no second cluster nucleates elsewhere.
+  const bool nucleate = !m_config.single_nucleus || stoppedOthers.empty();
+  if (iLead && nucleate && leaderMean < m_config.stop_mean_distance) {
     m_stopped = true;
     return {{0.0, 0.0}, Status::Leader};
   }
@@ -131,6 +134,9 @@ std::vector<ParamSpec> ComRendezvousParams() {
       {"touch_goal_factor", ParamType::Real, 2.0, 0.0, 100.0, {},
        "robust: a touch counts only while D_i/(n-1) < touch_goal_factor * stop threshold, so that false or "
        "far-out touches cannot spread the stopped set; 0 = off"},
+      {"single_nucleus", ParamType::Bool, true, 0, 0, {},
+       "robust: the leader rule stops a robot only while no robot is stopped; a later leader joins by touching, so "
+       "the swarm cannot freeze as two clusters (measured: 1 run in 10 split at sigma 0 without it)"},
       {"restart_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "stopped robots restart when the leader's D_L/(n-1) exceeds restart_factor * stop threshold; robust uses "
        "1.2 so noise alone does not restart, literal uses 1 (the threshold itself)"},
@@ -143,6 +149,7 @@ ComRendezvousConfig MakeComRendezvousConfig(const ControllerContext& context, co
   const double scale = RobustAmount(params, "stop_scale");
   config.stop_mean_distance =
       scale > 0.0 ? scale * std::sqrt(static_cast<double>(context.robot_count)) : params.Real("stop_mean_distance");
+  config.single_nucleus = RobustFlag(params, "single_nucleus");
   config.restart_factor = IsRobust(params) ? params.Real("restart_factor") : 1.0;
   config.touch_gap = params.Real("touch_gap");
   config.touch_goal_factor = RobustAmount(params, "touch_goal_factor");

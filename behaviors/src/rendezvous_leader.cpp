@@ -29,22 +29,24 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
   if (m_self == m_config.leader) return {{0.0, 0.0}, Status::Leader};
   if (m_stopped) return {{0.0, 0.0}, Status::Stopped};
   const std::optional<double> toLeader = perception.Distance(m_config.leader);
-  if (toLeader && *toLeader < m_config.stop_radius) {
-    m_stopped = true;
-    return {{0.0, 0.0}, Status::Stopped};
-  }
-  if (m_config.touch_stop && toLeader && *toLeader < m_config.touch_goal_factor * m_config.stop_radius) {
-    for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
+  bool stopNow = toLeader && *toLeader < m_config.stop_radius;
+  if (!stopNow && m_config.touch_stop && toLeader &&
+      *toLeader < m_config.touch_goal_factor * m_config.stop_radius) {
+    for (std::size_t i = 0; i < perception.InboxSize() && !stopNow; ++i) {
       const Message& message = perception.InboxAt(i);
       PayloadReader reader(message, WireKind::Rendezvous);
       const std::optional<std::uint8_t> flags = reader.Get<std::uint8_t>();
       if (!flags || (*flags & 1U) == 0) continue;
       const std::optional<double> gap = perception.Distance(message.sender);
-      if (gap && *gap < m_config.diameter + m_config.touch_gap) {
-        m_stopped = true;
-        return {{0.0, 0.0}, Status::Stopped};
-      }
+      stopNow = gap && *gap < m_config.diameter + m_config.touch_gap;
     }
+  }
+  // A stop condition must hold confirm_rounds rounds running: one noisy reading alone
+  // does not end the search for good.
+  m_stopRounds = stopNow ? m_stopRounds + 1 : 0;
+  if (m_stopRounds >= m_config.confirm_rounds) {
+    m_stopped = true;
+    return {{0.0, 0.0}, Status::Stopped};
   }
   return {m_seeker.Step(toLeader), Status::Searching};
 }
@@ -73,12 +75,15 @@ std::vector<ParamSpec> RendezvousLeaderParams() {
       {"touch_stop", ParamType::Bool, true, 0, 0, {},
        "robust: also stop when touching a stopped robot (needs a 2-byte broadcast), so the crowd can grow past the "
        "stop radius"},
+      {"confirm_rounds", ParamType::Int, std::int64_t{2}, 1, 100, {},
+       "robust: a stop condition (goal or touch) must hold this many rounds running (literal: 1); 2 makes a stop "
+       "caused by one noisy reading rare"},
       {"touch_gap", ParamType::Real, 0.02, 0.0, 1.0, {},
        "robust: touching = measured centre distance below diameter + touch_gap (room units); 0.02 keeps false "
        "touches rare"},
-      {"touch_goal_factor", ParamType::Real, 1.5, 1.0, 100.0, {},
+      {"touch_goal_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "robust: a touch counts only while d_iL < touch_goal_factor * stop radius, so touches far from the leader "
-       "cannot grow a one-sided crowd"},
+       "cannot grow a one-sided crowd; 1.2 keeps touch-stops, even noisy ones, inside the rendezvous radius (stop radius + 1 diameter)"},
   };
 }
 
@@ -91,6 +96,7 @@ RendezvousLeaderConfig MakeRendezvousLeaderConfig(const ControllerContext& conte
                            : PackingRadius(context.robot_count, context.limits.diameter, params.Real("packing_fraction"));
   config.touch_stop = RobustFlag(params, "touch_stop");
   config.touch_gap = params.Real("touch_gap");
+  config.confirm_rounds = IsRobust(params) ? static_cast<int>(params.Int("confirm_rounds")) : 1;
   config.touch_goal_factor = params.Real("touch_goal_factor");
   config.max_bytes = context.max_message_bytes;
   config.seeker.speed = context.limits.max_step;

@@ -17,6 +17,7 @@ struct ComRendezvousConfig {
   double restart_factor = 1.0;       ///< stopped robots restart when D_L / (n - 1) exceeds restart_factor * stop_mean_distance
   double touch_gap = 0.02;           ///< touching = centre distance below diameter + touch_gap (room units)
   double touch_goal_factor = 0.0;    ///< robust: a touch counts only while D_i / (n - 1) < factor * stop_mean_distance; 0 = always
+  bool single_nucleus = false;       ///< robust: the leader rule applies only while no robot is stopped
   double diameter = 0.25;            ///< body diameter (room units)
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
   SeekerConfig seeker;               ///< the turn-until-minimum search on D_i

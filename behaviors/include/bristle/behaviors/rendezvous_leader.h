@@ -21,7 +21,8 @@ struct RendezvousLeaderConfig {
   double stop_radius = 0.68;   ///< stop when d_iL is below this (room units)
   bool touch_stop = false;     ///< robust: also stop on touching a stopped robot
   double touch_gap = 0.02;     ///< touching = centre distance below diameter + touch_gap (room units)
-  double touch_goal_factor = 1.5;  ///< a touch counts only while d_iL < touch_goal_factor * stop_radius
+  double touch_goal_factor = 1.2;  ///< a touch counts only while d_iL < touch_goal_factor * stop_radius
+  int confirm_rounds = 1;      ///< robust: a stop condition must hold this many rounds running
   double diameter = 0.25;      ///< body diameter (room units)
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
   SeekerConfig seeker;         ///< the turn-until-minimum search
@@ -48,6 +49,7 @@ class RendezvousLeaderController final : public Controller {
   RendezvousLeaderConfig m_config;
   DerivativeSeeker m_seeker;
   bool m_stopped = false;
+  int m_stopRounds = 0;  // rounds running in which a stop condition held
 };
 
 /// Parameters of `rendezvous_leader`.

@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: MIT
+// circle: the band rules (5)-(7) with both memory rules, and part 2's ripple, by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "bristle/api/static_perception.h"
+#include "bristle/behaviors/circle.h"
+#include "bristle/behaviors/registry.h"
+#include "bristle/behaviors/wire.h"
+
+namespace bristle {
+namespace {
+
+CircleConfig Config(const std::string& variant, int n = 15) {
+  ControllerContext context;
+  context.robot_count = n;
+  const BehaviorInfo* info = FindBehavior("circle");
+  return MakeCircleConfig(context, ResolveParams(info->params, {{"variant", variant}}));
+}
+
+TEST(Circle, BandRulesFiveSixSeven) {
+  const CircleConfig config = Config("literal");  // r = 3, Delta = 0.5, no debouncing
+  CircleController robot(1, 15, config);
+  EXPECT_LT(robot.BandCommand(2.0).turn, 0.0);  // (5) inside: slightly right
+  EXPECT_NEAR(robot.BandCommand(2.0).turn, -config.inner_turn, 1e-12);
+  // Entering the band from (5): hard left, once; then the circle's own turn radius.
+  EXPECT_NEAR(robot.BandCommand(3.0).turn, config.max_turn, 1e-12);
+  EXPECT_NEAR(robot.BandCommand(3.0).turn, config.speed / 3.0, 1e-12);
+  // (7) outside: left with a radius below r.
+  const double outer = robot.BandCommand(3.5).turn;
+  EXPECT_GT(outer, config.speed / 3.0);
+  EXPECT_EQ(robot.Crossings(), 1);
+  // Entering the band from (7): hard right.
+  EXPECT_NEAR(robot.BandCommand(3.1).turn, -config.max_turn, 1e-12);
+}
+
+TEST(Circle, OuterTurnRadiusGrowsWithCrossings) {
+  CircleController robot(1, 15, Config("literal"));
+  robot.BandCommand(3.0);
+  std::vector<double> turns;
+  for (int k = 0; k < 4; ++k) {
+    turns.push_back(robot.BandCommand(3.6).turn);  // cross (6) -> (7)
+    robot.BandCommand(3.0);                        // back into the band
+  }
+  EXPECT_EQ(robot.Crossings(), 4);
+  for (std::size_t i = 1; i < turns.size(); ++i) EXPECT_LT(turns[i], turns[i - 1]);  // gentler each time
+  EXPECT_GT(turns.back(), 0.1 / 3.0);  // but always tighter than the circle itself
+}
+
+TEST(Circle, RobustDebouncesEdgesAndWidensTheBand) {
+  const CircleConfig config = Config("robust");
+  EXPECT_DOUBLE_EQ(config.band, 1.0);
+  CircleController robot(1, 15, config);
+  robot.BandCommand(3.0);
+  robot.BandCommand(3.0);
+  // One noisy reading outside the band is not a crossing.
+  EXPECT_NEAR(robot.BandCommand(3.6).turn, config.speed / 3.0, 1e-12);
+  EXPECT_NEAR(robot.BandCommand(3.0).turn, config.speed / 3.0, 1e-12);
+  EXPECT_EQ(robot.Crossings(), 0);
+  robot.BandCommand(3.6);
+  robot.BandCommand(3.6);  // two rounds running: now it counts
+  EXPECT_EQ(robot.Crossings(), 1);
+  EXPECT_EQ(robot.Zone(), BandZone::Outer);
+}
+
+TEST(Circle, RobustGoesStraightWhileClosingInFromFarOutside) {
+  CircleController robot(1, 15, Config("robust"));
+  EXPECT_GT(robot.BandCommand(6.0).turn, 0.0);          // no derivative yet: turn left
+  EXPECT_DOUBLE_EQ(robot.BandCommand(5.92).turn, 0.0);  // closing in at 0.08 a round: straight
+  CircleController literal(1, 15, Config("literal"));
+  literal.BandCommand(6.0);
+  EXPECT_GT(literal.BandCommand(5.92).turn, 0.0);  // literal keeps looping left
+}
+
+// Payload of a part-2 circle message.
+Message PartTwo(Uid sender, std::uint8_t flags, Uid a, Uid b, std::vector<std::pair<Uid, double>> nearest) {
+  Message m;
+  m.sender = sender;
+  m.Append(static_cast<std::uint8_t>(WireKind::Circle));
+  m.Append(flags);
+  m.Append(static_cast<std::uint16_t>(a));
+  m.Append(static_cast<std::uint16_t>(b));
+  for (const auto& [uid, d] : nearest) {
+    m.Append(static_cast<std::uint16_t>(uid));
+    m.Append(QuantizeDistance(d));
+  }
+  return m;
+}
+
+constexpr std::uint8_t kInBand = 1, kPartTwo = 2, kHasLinks = 4, kConsistent = 8, kAware = 16;
+
+TEST(Circle, FindsNeighboursFromListsThenLearnsFrontFromTheRipple) {
+  // Robots 1..5 on a circle in counterclockwise order 1, 2, 3, 4, 5; robot 3 decides.
+  // Robot 3's readings: 2 at 1.0, 4 at 1.2, 1 and 5 farther.
+  const int n = 5;
+  CircleController robot(3, n, Config("robust", n));
+  StaticPerception p;
+  p.self = 3;
+  p.robot_count = n;
+  p.beacons = {{"P", 3.0}};
+  p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+  const std::uint8_t started = kInBand | kPartTwo;
+  // Everyone already in part 2; robot 2's list says 1 is near 2 and 3 is near 2, 4 is far.
+  auto inbox = [&](std::uint8_t flags2, Uid a2, Uid b2, std::uint8_t flags4, Uid a4, Uid b4) {
+    return std::vector<Message>{
+        PartTwo(1, started, 0, 0, {{2, 1.0}, {5, 1.1}}),
+        PartTwo(2, flags2, a2, b2, {{3, 1.0}, {1, 1.0}, {4, 2.0}}),
+        PartTwo(4, flags4, a4, b4, {{3, 1.2}, {5, 1.1}, {2, 2.0}}),
+        PartTwo(5, started, 0, 0, {{4, 1.1}, {1, 1.1}}),
+    };
+  };
+  p.inbox = inbox(started, 0, 0, started, 0, 0);
+  robot.Decide(p);
+  ASSERT_TRUE(robot.InPartTwo());
+  const auto links = robot.Links();
+  EXPECT_EQ(links.first, 2u);   // the nearest robot
+  EXPECT_EQ(links.second, 4u);  // 1 is nearer than 4 but closer to 2 than to 3: same side
+  EXPECT_FALSE(robot.Aware());
+  // Neighbours answer with links that include robot 3: consistent after the grace rounds.
+  const std::uint8_t linked = started | kHasLinks | kConsistent;
+  p.inbox = inbox(linked, 1, 3, linked, 3, 5);
+  robot.Decide(p);
+  robot.Decide(p);
+  EXPECT_TRUE(robot.Consistent());
+  // Robot 4 knows its orientation: front 5, back 3. So robot 3's front is 4 and back is 2.
+  p.inbox = inbox(linked, 1, 3, linked | kAware, 5, 3);
+  const Decision decision = robot.Decide(p);
+  EXPECT_TRUE(robot.Aware());
+  EXPECT_EQ(robot.Links().first, 4u);
+  EXPECT_EQ(robot.Links().second, 2u);
+  EXPECT_EQ(decision.status, Status::Aware);
+  // Spacing: the front gap (1.2) is larger than the back gap (1.0), so it keeps moving...
+  EXPECT_GT(decision.command.speed, 0.0);
+  // ...and stands for the round when the front gap is the smaller one.
+  p.distances[4] = 0.8;
+  EXPECT_DOUBLE_EQ(robot.Decide(p).command.speed, 0.0);
+}
+
+TEST(Circle, SanityCheckRedoesLinksThatAreNotMutual) {
+  const int n = 5;
+  CircleController robot(3, n, Config("robust", n));
+  StaticPerception p;
+  p.self = 3;
+  p.robot_count = n;
+  p.beacons = {{"P", 3.0}};
+  p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+  const std::uint8_t started = kInBand | kPartTwo;
+  const std::uint8_t linked = started | kHasLinks;
+  p.inbox = {PartTwo(2, started, 0, 0, {{3, 1.0}, {1, 1.0}}), PartTwo(4, started, 0, 0, {{3, 1.2}, {5, 1.1}})};
+  robot.Decide(p);
+  ASSERT_EQ(robot.Links().first, 2u);
+  // Robot 4 lists 5 and 1 as its neighbours, not robot 3: inconsistent.
+  p.inbox = {PartTwo(2, linked, 1, 3, {{3, 1.0}, {1, 1.0}}), PartTwo(4, linked, 5, 1, {{3, 1.2}, {5, 1.1}})};
+  robot.Decide(p);
+  robot.Decide(p);
+  EXPECT_EQ(robot.Counters()[1].second, 1);  // one redo
+  CircleController literal(3, n, Config("literal", n));
+  p.inbox = {PartTwo(2, started, 0, 0, {{3, 1.0}, {1, 1.0}}), PartTwo(4, started, 0, 0, {{3, 1.2}, {5, 1.1}})};
+  literal.Decide(p);
+  p.inbox = {PartTwo(2, linked, 1, 3, {{3, 1.0}, {1, 1.0}}), PartTwo(4, linked, 5, 1, {{3, 1.2}, {5, 1.1}})};
+  literal.Decide(p);
+  literal.Decide(p);
+  EXPECT_EQ(literal.Counters()[1].second, 0);  // literal never redoes
+}
+
+TEST(Circle, ProbingRobotStandsAndTellsFrontFromBack) {
+  const int n = 3;
+  CircleController robot(1, n, Config("robust", n));
+  StaticPerception p;
+  p.self = 1;
+  p.robot_count = n;
+  p.beacons = {{"P", 3.0}};
+  p.distances = {{2, 1.0}, {3, 1.5}};
+  const std::uint8_t started = kInBand | kPartTwo;
+  const std::uint8_t linked = started | kHasLinks | kConsistent;
+  p.inbox = {PartTwo(2, started, 0, 0, {{1, 1.0}, {3, 1.8}}), PartTwo(3, started, 0, 0, {{1, 1.5}, {2, 1.8}})};
+  robot.Decide(p);
+  p.inbox = {PartTwo(2, linked, 1, 3, {{1, 1.0}}), PartTwo(3, linked, 1, 2, {{1, 1.5}})};
+  robot.Decide(p);
+  const Decision probe = robot.Decide(p);  // robot 1 is the lowest linked, unaware UID: it probes
+  EXPECT_TRUE(robot.Probing());
+  EXPECT_DOUBLE_EQ(probe.command.speed, 0.0);
+  EXPECT_EQ(probe.status, Status::Unaware);
+  // While it stands, robot 3 pulls away (front) and robot 2 closes in (back).
+  for (int i = 1; i <= 5; ++i) {
+    p.distances = {{2, 1.0 - 0.1 * i}, {3, 1.5 + 0.1 * i}};
+    robot.Decide(p);
+  }
+  EXPECT_TRUE(robot.Aware());
+  EXPECT_EQ(robot.Links().first, 3u);
+  EXPECT_EQ(robot.Links().second, 2u);
+}
+
+TEST(Circle, RefusesARadioCapTooSmallForPartTwo) {
+  CircleConfig config = Config("robust");
+  config.max_bytes = 8;
+  EXPECT_THROW(CircleController(1, 15, config), std::length_error);
+}
+
+}  // namespace
+}  // namespace bristle

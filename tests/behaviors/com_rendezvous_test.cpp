@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// com_rendezvous: leader election, stopping and restarting, with hand-made perceptions.
+#include <gtest/gtest.h>
+
+#include "bristle/api/static_perception.h"
+#include "bristle/behaviors/com_rendezvous.h"
+#include "bristle/behaviors/registry.h"
+#include "bristle/behaviors/wire.h"
+
+namespace bristle {
+namespace {
+
+ComRendezvousConfig Config(int n, const std::string& variant = "robust") {
+  ControllerContext context;
+  context.robot_count = n;
+  const BehaviorInfo* info = FindBehavior("com_rendezvous");
+  return MakeComRendezvousConfig(context, ResolveParams(info->params, {{"variant", variant}}));
+}
+
+Message Broadcast(Uid sender, bool stopped, float sum) {
+  Message m;
+  m.sender = sender;
+  m.Append(static_cast<std::uint8_t>(WireKind::Centroid));
+  m.Append(static_cast<std::uint8_t>((stopped ? 1U : 0U) | 2U));
+  m.Append(sum);
+  return m;
+}
+
+StaticPerception Readings(Uid self, std::map<Uid, double> distances) {
+  StaticPerception p;
+  p.self = self;
+  p.robot_count = static_cast<int>(distances.size() + 1);
+  p.distances = std::move(distances);
+  return p;
+}
+
+TEST(ComRendezvous, ThresholdScalesWithSqrtNInRobustOnly) {
+  EXPECT_NEAR(Config(16).stop_mean_distance, 1.0, 1e-12);
+  EXPECT_NEAR(Config(25).stop_mean_distance, 1.25, 1e-12);
+  EXPECT_NEAR(Config(25, "literal").stop_mean_distance, 1.0, 1e-12);
+  EXPECT_NEAR(Config(25).seeker.min_depth, 0.05 * 24, 1e-12);
+  EXPECT_DOUBLE_EQ(Config(25, "literal").seeker.min_depth, 0.0);
+}
+
+TEST(ComRendezvous, BroadcastsItsSumAndElectsTheLowestSum) {
+  ComRendezvousController robot(2, 4, Config(4));
+  StaticPerception p = Readings(2, {{1, 3.0}, {3, 3.0}, {4, 3.0}});
+  const auto message = robot.Communicate(p);
+  ASSERT_TRUE(message.has_value());
+  EXPECT_EQ(message->size, 6);
+  EXPECT_FLOAT_EQ(*message->Read<float>(2), 9.0F);
+  // Robot 4's sum is the lowest: it is the leader; robot 2 is searching.
+  p.inbox = {Broadcast(1, false, 12.0F), Broadcast(3, false, 10.0F), Broadcast(4, false, 8.5F)};
+  const Decision decision = robot.Decide(p);
+  EXPECT_EQ(robot.ElectedLeader(), 4u);
+  EXPECT_EQ(decision.status, Status::Searching);
+  // Now robot 2's own sum (9) is the lowest.
+  ComRendezvousController other(2, 4, Config(4));
+  other.Communicate(p);
+  p.inbox = {Broadcast(1, false, 12.0F), Broadcast(3, false, 10.0F), Broadcast(4, false, 9.5F)};
+  EXPECT_EQ(other.Decide(p).status, Status::Leader);
+  EXPECT_EQ(other.ElectedLeader(), 2u);
+}
+
+TEST(ComRendezvous, TiesGoToTheLowerUid) {
+  ComRendezvousController robot(3, 3, Config(3));
+  StaticPerception p = Readings(3, {{1, 2.0}, {2, 2.0}});
+  robot.Communicate(p);  // own sum 4
+  p.inbox = {Broadcast(1, false, 4.0F), Broadcast(2, false, 4.0F)};
+  robot.Decide(p);
+  EXPECT_EQ(robot.ElectedLeader(), 1u);
+}
+
+TEST(ComRendezvous, LeaderStopsBelowThresholdThenNeighboursByTouch) {
+  // n = 4, threshold 0.25 * 2 = 0.5: mean distance 0.3 stops the leader.
+  ComRendezvousController leader(1, 4, Config(4));
+  StaticPerception p = Readings(1, {{2, 0.3}, {3, 0.3}, {4, 0.3}});
+  leader.Communicate(p);
+  p.inbox = {Broadcast(2, false, 1.2F), Broadcast(3, false, 1.2F), Broadcast(4, false, 1.2F)};
+  const Decision stop = leader.Decide(p);
+  EXPECT_EQ(stop.status, Status::Leader);
+  EXPECT_DOUBLE_EQ(stop.command.speed, 0.0);
+  EXPECT_TRUE(leader.Stopped());
+  // A robot touching the stopped leader stops and is close.
+  ComRendezvousController touching(2, 4, Config(4));
+  StaticPerception q = Readings(2, {{1, 0.26}, {3, 0.5}, {4, 0.5}});
+  touching.Communicate(q);
+  q.inbox = {Broadcast(1, true, 0.9F), Broadcast(3, false, 1.3F), Broadcast(4, false, 1.3F)};
+  EXPECT_EQ(touching.Decide(q).status, Status::Close);
+  // The stopped robot restarts when the leader's mean distance rises well above the threshold.
+  StaticPerception r = Readings(2, {{1, 3.0}, {3, 3.0}, {4, 3.0}});
+  touching.Communicate(r);
+  r.inbox = {Broadcast(1, true, 6.5F), Broadcast(3, false, 7.0F), Broadcast(4, false, 7.0F)};
+  EXPECT_EQ(touching.Decide(r).status, Status::Searching);
+  EXPECT_FALSE(touching.Stopped());
+}
+
+TEST(ComRendezvous, MissingReadingsOrMessagesDoNotCrash) {
+  ComRendezvousController robot(2, 4, Config(4));
+  StaticPerception p = Readings(2, {{1, 1.0}});  // two robots unreadable: no comparable D_i
+  const auto message = robot.Communicate(p);
+  ASSERT_TRUE(message.has_value());
+  EXPECT_EQ(*message->Read<std::uint8_t>(1) & 2U, 0U);  // says it has no sum
+  Message junk;
+  junk.sender = 3;
+  junk.Append(std::uint8_t{0xD1});  // truncated
+  p.inbox = {junk};
+  EXPECT_EQ(robot.Decide(p).status, Status::Searching);
+}
+
+}  // namespace
+}  // namespace bristle
