@@ -46,6 +46,20 @@ void Validate(const WorldDef& def) {
   RequireRange("radio.range", def.radio.range, 0.0, 1.0e9, "room units (0 = unlimited)");
   RequireRange("radio.max_bytes", static_cast<double>(def.radio.max_bytes), 0.0, static_cast<double>(kMaxPayloadBytes),
                "bytes");
+  RequireRange("sensing.outlier_fraction", def.sensing.outlier_fraction, 0.0, 1.0, "");
+  RequireRange("sensing.outlier_max", def.sensing.outlier_max, 0.0, 1.0e9, "room units (0 = the room's diagonal)");
+  RequireRange("sensing.bits", def.sensing.bits, 0, 32, "bits (0 = exact)");
+  RequireRange("sensing.period", def.sensing.period, 1, 1000000, "rounds");
+  RequireRange("sensing.max_neighbors", def.sensing.max_neighbors, 0, 1.0e7, "robots (0 = all)");
+  RequireRange("sensing.dropout", def.sensing.dropout, 0.0, 1.0, "");
+  RequireRange("radio.loss", def.radio.loss, 0.0, 1.0, "");
+  RequireRange("faults.speed_bias", def.faults.speed_bias, 0.0, 10.0, "");
+  RequireRange("faults.turn_bias_deg", def.faults.turn_bias * 180.0 / std::numbers::pi, 0.0, 180.0, "degrees per round");
+  RequireRange("faults.speed_noise", def.faults.speed_noise, 0.0, 10.0, "");
+  RequireRange("faults.turn_noise_deg", def.faults.turn_noise * 180.0 / std::numbers::pi, 0.0, 180.0, "degrees per round");
+  RequireRange("faults.dead_sensor_round", static_cast<double>(def.faults.dead_sensor_round), 1, 1e15, "");
+  RequireRange("faults.dead_radio_round", static_cast<double>(def.faults.dead_radio_round), 1, 1e15, "");
+  RequireRange("faults.stuck_round", static_cast<double>(def.faults.stuck_round), 1, 1e15, "");
   for (std::size_t i = 0; i < def.beacons.size(); ++i) {
     const BeaconDef& beacon = def.beacons[i];
     const std::string key = "beacons[" + std::to_string(i) + "]";

@@ -31,13 +31,34 @@ double NormalFromKey(std::uint64_t key) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
-double NoisyDistance(const SensingDef& sensing, double true_distance, std::uint64_t key) {
+std::uint64_t StreamKey(std::uint64_t key, KeyStream stream) {
+  return Mix64(key ^ (static_cast<std::uint64_t>(stream) * 0xD1B54A32D192ED03ULL));
+}
+
+double Quantize(double value, int bits, double full_scale) {
+  if (bits <= 0 || full_scale <= 0.0) return value;
+  const double levels = std::ldexp(1.0, bits) - 1.0;
+  const double step = full_scale / levels;
+  return std::round(std::clamp(value, 0.0, full_scale) / step) * step;
+}
+
+double NoisyDistance(const SensingDef& sensing, double true_distance, std::uint64_t key, double full_scale) {
+  double reading = true_distance;
   switch (sensing.noise) {
     case NoiseKind::Gaussian:
-      if (sensing.sigma == 0.0) return true_distance;
-      return std::max(0.0, true_distance + sensing.sigma * NormalFromKey(key));
+    case NoiseKind::Outlier:
+      if (sensing.sigma > 0.0) reading = true_distance + sensing.sigma * NormalFromKey(key);
+      break;
+    case NoiseKind::LogNormal:
+      if (sensing.sigma > 0.0) reading = true_distance * std::exp(sensing.sigma * NormalFromKey(key));
+      break;
   }
-  return true_distance;
+  if (sensing.noise == NoiseKind::Outlier && sensing.outlier_fraction > 0.0 &&
+      UniformFromKey(StreamKey(key, KeyStream::Outlier)) < sensing.outlier_fraction) {
+    const double top = sensing.outlier_max > 0.0 ? sensing.outlier_max : full_scale;
+    reading = top * UniformFromKey(StreamKey(key, KeyStream::OutlierValue));
+  }
+  return Quantize(std::max(0.0, reading), sensing.bits, full_scale);
 }
 
 }  // namespace bristle

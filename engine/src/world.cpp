@@ -75,17 +75,26 @@ struct World::Impl final : b2ContactListener {
   std::vector<b2Body*> controls;
   std::vector<b2FrictionJoint*> joints;
   std::vector<RobotState> states;
+  std::vector<Command> actuated;  // commands as the motors realize them this round (faults applied)
   std::vector<std::unique_ptr<Controller>> controllers;
   ContactLog contacts;
   std::unordered_map<const b2Contact*, std::size_t> open_contacts;
 
   // ---- per-round sensing and radio
-  std::vector<double> xs, ys;  // positions at the start of the round (sensing snapshot)
+  std::vector<double> xs, ys;  // positions at the start of the round (radio)
+  std::vector<double> sx, sy;  // sensing snapshot: positions at the last sensor refresh (sensing.period)
+  std::int64_t snap_round = 0; // round of the last sensor refresh (keys its noise)
+  double full_scale = 0.0;     // sensing range, or the room's diagonal: the quantizer's and outliers' scale
+  bool neighbor_lists = false; // readable robots come from neighbor_start/uids (range or max_neighbors)
+  bool inbox_lists = false;    // inboxes come from inbox_start/items (range, loss or dead radios)
   detail::UniformGrid sense_grid, radio_grid;
-  std::vector<std::uint32_t> neighbor_start, neighbor_uids;  // CSR, only with a sensing range
+  std::vector<std::uint32_t> neighbor_start, neighbor_uids;  // CSR of readable robots, ascending UID
   std::vector<Message> messages;                              // this round's broadcasts, ascending sender
   std::vector<std::int32_t> message_of;                       // robot index -> index in messages, or -1
-  std::vector<std::uint32_t> inbox_start, inbox_items;        // CSR, only with a radio range
+  std::vector<std::uint32_t> inbox_start, inbox_items;        // CSR of delivered message indices
+  // ---- faults (FaultDef), per robot
+  std::vector<std::uint8_t> sensor_dead, radio_dead, motor_stuck;
+  std::vector<double> speed_factor, turn_offset;
   std::vector<std::uint64_t> bytes_sent;
   std::uint64_t readings_taken = 0;
   bool record_readings = false;
@@ -103,58 +112,73 @@ struct World::Impl final : b2ContactListener {
     std::int64_t Round() const override { return m_impl.round; }
     int RobotCount() const override { return static_cast<int>(m_impl.count); }
     std::size_t NeighborCount() const override {
-      if (m_impl.def.sensing.range <= 0.0) return m_impl.count - 1;
+      if (m_impl.SensorDead(m_index)) return 0;
+      if (!m_impl.neighbor_lists) return m_impl.count - 1;
       return m_impl.neighbor_start[m_index + 1] - m_impl.neighbor_start[m_index];
     }
     Uid NeighborAt(std::size_t i) const override {
       if (i >= NeighborCount()) throw std::out_of_range("Perception::NeighborAt: index past NeighborCount()");
-      if (m_impl.def.sensing.range <= 0.0) return static_cast<Uid>(i < m_index ? i + 1 : i + 2);
+      if (!m_impl.neighbor_lists) return static_cast<Uid>(i < m_index ? i + 1 : i + 2);
       return m_impl.neighbor_uids[m_impl.neighbor_start[m_index] + i];
     }
     std::optional<double> Distance(Uid target) const override {
       if (target < 1 || target > m_impl.count || target == Self()) return std::nullopt;
       const std::size_t other = target - 1;
-      const double dx = m_impl.xs[other] - m_impl.xs[m_index];
-      const double dy = m_impl.ys[other] - m_impl.ys[m_index];
-      const double truth = std::sqrt(dx * dx + dy * dy);
-      return Read(truth, target, false, target);
+      bool readable = !m_impl.SensorDead(m_index);
+      if (readable && m_impl.neighbor_lists) {
+        const auto first = m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index];
+        const auto last = m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index + 1];
+        readable = std::binary_search(first, last, target);
+      }
+      const double dx = m_impl.sx[other] - m_impl.sx[m_index];
+      const double dy = m_impl.sy[other] - m_impl.sy[m_index];
+      return Read(std::sqrt(dx * dx + dy * dy), readable, target, false, target);
     }
     std::optional<double> BeaconDistance(std::string_view name) const override {
       const auto& beacons = m_impl.def.beacons;
       for (std::size_t b = 0; b < beacons.size(); ++b) {
         if (beacons[b].name != name) continue;
-        const double dx = beacons[b].x - m_impl.xs[m_index];
-        const double dy = beacons[b].y - m_impl.ys[m_index];
-        return Read(std::sqrt(dx * dx + dy * dy), BeaconTargetId(static_cast<std::uint32_t>(b)), true,
-                    static_cast<Uid>(b));
+        const double dx = beacons[b].x - m_impl.sx[m_index];
+        const double dy = beacons[b].y - m_impl.sy[m_index];
+        const double truth = std::sqrt(dx * dx + dy * dy);
+        const double range = m_impl.def.sensing.range;
+        const bool readable = !m_impl.SensorDead(m_index) && (range <= 0.0 || truth <= range);
+        return Read(truth, readable, BeaconTargetId(static_cast<std::uint32_t>(b)), true, static_cast<Uid>(b));
       }
       return std::nullopt;
     }
     std::size_t InboxSize() const override {
       if (!m_withInbox) return 0;
-      if (m_impl.def.radio.range > 0.0) return m_impl.inbox_start[m_index + 1] - m_impl.inbox_start[m_index];
+      if (m_impl.inbox_lists) return m_impl.inbox_start[m_index + 1] - m_impl.inbox_start[m_index];
       return m_impl.messages.size() - (m_impl.message_of[m_index] >= 0 ? 1 : 0);
     }
     const Message& InboxAt(std::size_t i) const override {
       if (i >= InboxSize()) throw std::out_of_range("Perception::InboxAt: index past InboxSize()");
-      if (m_impl.def.radio.range > 0.0) return m_impl.messages[m_impl.inbox_items[m_impl.inbox_start[m_index] + i]];
-      // Unlimited range: every message but the robot's own, which sits at message_of[index].
+      if (m_impl.inbox_lists) return m_impl.messages[m_impl.inbox_items[m_impl.inbox_start[m_index] + i]];
+      // Everyone hears everyone: every message but the robot's own, which sits at message_of[index].
       const std::int32_t own = m_impl.message_of[m_index];
       return m_impl.messages[own >= 0 && i >= static_cast<std::size_t>(own) ? i + 1 : i];
     }
 
    private:
-    std::optional<double> Read(double truth, std::uint32_t key_target, bool beacon, Uid logged_target) const {
-      const double range = m_impl.def.sensing.range;
+    std::optional<double> Read(double truth, bool readable, std::uint32_t key_target, bool beacon,
+                               Uid logged_target) const {
+      const SensingDef& sensing = m_impl.def.sensing;
+      const auto observer = static_cast<std::uint32_t>(m_index + 1);
       std::optional<double> value;
-      if (range <= 0.0 || truth <= range) {
+      if (readable && sensing.dropout > 0.0) {
+        const std::uint64_t drop_key = ReadingKey(m_impl.def.seed, m_impl.round, observer, key_target);
+        readable = UniformFromKey(StreamKey(drop_key, KeyStream::Dropout)) >= sensing.dropout;
+      }
+      if (readable) {
         ++m_impl.readings_taken;
-        value = NoisyDistance(m_impl.def.sensing, truth,
-                              ReadingKey(m_impl.def.seed, m_impl.round, static_cast<std::uint32_t>(m_index + 1), key_target));
+        // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
+        value = NoisyDistance(sensing, truth, ReadingKey(m_impl.def.seed, m_impl.snap_round, observer, key_target),
+                              m_impl.full_scale);
       }
       if (m_impl.record_readings) {
-        m_impl.reading_log.push_back({static_cast<Uid>(m_index + 1), logged_target, beacon,
-                                      value ? *value : std::numeric_limits<double>::quiet_NaN()});
+        m_impl.reading_log.push_back(
+            {static_cast<Uid>(observer), logged_target, beacon, value ? *value : std::numeric_limits<double>::quiet_NaN()});
       }
       return value;
     }
@@ -193,6 +217,23 @@ struct World::Impl final : b2ContactListener {
       fixture.userData.pointer = kWallTag | static_cast<std::uintptr_t>(wall.side);
       body->CreateFixture(&fixture);
     }
+  }
+
+  // Marks the robots named in the fault lists; a UID outside 1..n is a definition error.
+  void ApplyFaultLists() {
+    auto mark = [this](const std::vector<Uid>& uids, std::vector<std::uint8_t>& flags, const char* key) {
+      flags.assign(count, 0);
+      for (const Uid uid : uids) {
+        if (uid < 1 || uid > count) {
+          throw DefinitionError(key, std::string(key) + " names robot " + std::to_string(uid) +
+                                         ", but UIDs run from 1 to " + std::to_string(count));
+        }
+        flags[uid - 1] = 1;
+      }
+    };
+    mark(def.faults.dead_sensors, sensor_dead, "faults.dead_sensors");
+    mark(def.faults.dead_radios, radio_dead, "faults.dead_radios");
+    mark(def.faults.stuck, motor_stuck, "faults.stuck");
   }
 
   void CheckPoses(std::span<const Pose> poses) const {
@@ -267,36 +308,56 @@ struct World::Impl final : b2ContactListener {
     joints.push_back(joint);
   }
 
+  // ---- faults
+  bool SensorDead(std::size_t i) const { return sensor_dead[i] != 0 && round >= def.faults.dead_sensor_round; }
+  bool RadioDead(std::size_t i) const { return radio_dead[i] != 0 && round >= def.faults.dead_radio_round; }
+  bool MotorStuck(std::size_t i) const { return motor_stuck[i] != 0 && round >= def.faults.stuck_round; }
+
   // ---- the round
   void Sense() {
     for (std::size_t i = 0; i < count; ++i) {
       xs[i] = states[i].x;
       ys[i] = states[i].y;
     }
-    if (def.sensing.range > 0.0) {
-      sense_grid.Build(xs, ys);
-      BuildNeighbors(sense_grid, def.sensing.range, neighbor_start, neighbor_uids, [](std::uint32_t j) { return j + 1; });
-    }
+    // Synchronous sensor refresh every `period` rounds (round 1 always refreshes).
+    if ((round - 1) % def.sensing.period != 0) return;
+    sx = xs;
+    sy = ys;
+    snap_round = round;
+    if (neighbor_lists) BuildNeighbors();
   }
 
-  // Fills a CSR list of everything within `range` of each robot (self excluded), ascending.
-  template <class Value>
-  void BuildNeighbors(const detail::UniformGrid& grid, double range, std::vector<std::uint32_t>& start,
-                      std::vector<std::uint32_t>& items, Value&& value) {
-    start.assign(count + 1, 0);
-    items.clear();
-    const double range2 = range * range;
+  // Fills the CSR of readable robots: within range (grid) and, with max_neighbors, only the
+  // nearest ones (ties to the lower UID); each list in ascending UID.
+  void BuildNeighbors() {
+    const double range = def.sensing.range;
+    const auto limit = static_cast<std::size_t>(def.sensing.max_neighbors);
+    if (range > 0.0) sense_grid.Build(sx, sy);
+    neighbor_start.assign(count + 1, 0);
+    neighbor_uids.clear();
+    std::vector<std::pair<double, std::uint32_t>> candidates;
     for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t first = items.size();
-      grid.ForEachNear(xs[i], ys[i], range, [&](std::uint32_t j) {
+      candidates.clear();
+      auto consider = [&](std::uint32_t j) {
         if (j == i) return;
-        const double dx = xs[j] - xs[i];
-        const double dy = ys[j] - ys[i];
-        if (dx * dx + dy * dy <= range2) items.push_back(j);
-      });
-      std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
-      for (std::size_t k = first; k < items.size(); ++k) items[k] = value(items[k]);
-      start[i + 1] = static_cast<std::uint32_t>(items.size());
+        const double dx = sx[j] - sx[i];
+        const double dy = sy[j] - sy[i];
+        const double d2 = dx * dx + dy * dy;
+        if (range <= 0.0 || d2 <= range * range) candidates.emplace_back(d2, j);
+      };
+      if (range > 0.0) {
+        sense_grid.ForEachNear(sx[i], sy[i], range, consider);
+      } else {
+        for (std::uint32_t j = 0; j < count; ++j) consider(j);
+      }
+      if (limit > 0 && candidates.size() > limit) {
+        std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(limit), candidates.end());
+        candidates.resize(limit);
+      }
+      const std::size_t first = neighbor_uids.size();
+      for (const auto& candidate : candidates) neighbor_uids.push_back(candidate.second + 1);
+      std::sort(neighbor_uids.begin() + static_cast<std::ptrdiff_t>(first), neighbor_uids.end());
+      neighbor_start[i + 1] = static_cast<std::uint32_t>(neighbor_uids.size());
     }
   }
 
@@ -313,14 +374,20 @@ struct World::Impl final : b2ContactListener {
                               "broadcast of " + std::to_string(message->size) + " bytes exceeds radio.max_bytes = " +
                                   std::to_string(def.radio.max_bytes));
       }
+      if (RadioDead(i)) continue;  // the robot does not know; nothing goes on the air
       message->sender = static_cast<Uid>(i + 1);
       message_of[i] = static_cast<std::int32_t>(messages.size());
       messages.push_back(*message);
       states[i].message_bytes = message->size;
       bytes_sent[i] += message->size;
     }
-    if (def.radio.range > 0.0) {
-      // Radio uses its own grid: the ranges of sensing and radio differ in general.
+    if (inbox_lists) BuildInboxes();
+  }
+
+  // Fills the CSR of delivered messages: within radio range (grid), not lost, to live radios.
+  void BuildInboxes() {
+    const double range = def.radio.range;
+    if (range > 0.0) {
       std::vector<double> mx, my;
       mx.reserve(messages.size());
       my.reserve(messages.size());
@@ -329,22 +396,36 @@ struct World::Impl final : b2ContactListener {
         my.push_back(ys[m.sender - 1]);
       }
       radio_grid.Build(mx, my);
-      inbox_start.assign(count + 1, 0);
-      inbox_items.clear();
-      const double range2 = def.radio.range * def.radio.range;
-      for (std::size_t i = 0; i < count; ++i) {
-        const std::size_t first = inbox_items.size();
-        radio_grid.ForEachNear(xs[i], ys[i], def.radio.range, [&](std::uint32_t k) {
-          const std::size_t sender = messages[k].sender - 1;
-          if (sender == i) return;
+    }
+    inbox_start.assign(count + 1, 0);
+    inbox_items.clear();
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t first = inbox_items.size();
+      auto deliver = [&](std::uint32_t k) {
+        const std::size_t sender = messages[k].sender - 1;
+        if (sender == i) return;
+        if (range > 0.0) {
           const double dx = xs[sender] - xs[i];
           const double dy = ys[sender] - ys[i];
-          if (dx * dx + dy * dy <= range2) inbox_items.push_back(k);
-        });
-        // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
-        std::sort(inbox_items.begin() + static_cast<std::ptrdiff_t>(first), inbox_items.end());
-        inbox_start[i + 1] = static_cast<std::uint32_t>(inbox_items.size());
+          if (dx * dx + dy * dy > range * range) return;
+        }
+        if (def.radio.loss > 0.0) {
+          const std::uint64_t key = ReadingKey(def.seed, round, static_cast<std::uint32_t>(sender + 1),
+                                               static_cast<std::uint32_t>(i + 1));
+          if (UniformFromKey(StreamKey(key, KeyStream::RadioLoss)) < def.radio.loss) return;
+        }
+        inbox_items.push_back(k);
+      };
+      if (!RadioDead(i)) {
+        if (range > 0.0) {
+          radio_grid.ForEachNear(xs[i], ys[i], range, deliver);
+        } else {
+          for (std::uint32_t k = 0; k < messages.size(); ++k) deliver(k);
+        }
       }
+      // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
+      std::sort(inbox_items.begin() + static_cast<std::ptrdiff_t>(first), inbox_items.end());
+      inbox_start[i + 1] = static_cast<std::uint32_t>(inbox_items.size());
     }
   }
 
@@ -373,16 +454,17 @@ struct World::Impl final : b2ContactListener {
     const auto torque = static_cast<float>(physics_def.drive_torque * kMetersPerUnit * kMetersPerUnit);
     const auto hold = static_cast<float>(physics_def.ground_friction);
     for (std::size_t i = 0; i < count; ++i) {
-      const bool standing = states[i].command.speed == 0.0;
+      actuated[i] = Actuate(i);
+      const bool standing = actuated[i].speed == 0.0;
       joints[i]->SetMaxForce(standing ? force * hold : force);
-      joints[i]->SetMaxTorque(standing && states[i].command.turn == 0.0 ? torque * hold : torque);
+      joints[i]->SetMaxTorque(standing && actuated[i].turn == 0.0 ? torque * hold : torque);
       // The control body's position is irrelevant to the joint (anchors at the centres);
       // keeping it on the robot avoids float drift over very long runs.
       controls[i]->SetTransform(bodies[i]->GetPosition(), bodies[i]->GetAngle());
     }
     for (int step = 0; step < physics_def.substeps; ++step) {
       for (std::size_t i = 0; i < count; ++i) {
-        const Command& command = states[i].command;
+        const Command& command = actuated[i];
         // Aim along the heading at the middle of the substep: the polygon of substeps then
         // follows the commanded arc to second order.
         const double heading = bodies[i]->GetAngle() + 0.5 * command.turn * dt;
@@ -400,6 +482,27 @@ struct World::Impl final : b2ContactListener {
       states[i].y = p.y / kMetersPerUnit;
       states[i].heading = WrapAngle(bodies[i]->GetAngle());
     }
+  }
+
+  // What the motors really do with the command: faults (bias, noise, stuck motors), then
+  // the robot's limits again (a fast-biased motor cannot beat the hardware limit).
+  Command Actuate(std::size_t i) const {
+    const Command& asked = states[i].command;
+    if (MotorStuck(i)) return {};
+    const FaultDef& faults = def.faults;
+    if (faults.speed_bias == 0.0 && faults.turn_bias == 0.0 && faults.speed_noise == 0.0 && faults.turn_noise == 0.0) {
+      return asked;
+    }
+    double speed = asked.speed * speed_factor[i];
+    double turn = asked.turn + turn_offset[i];
+    const auto uid = static_cast<std::uint32_t>(i + 1);
+    if (faults.speed_noise > 0.0) {
+      speed *= 1.0 + faults.speed_noise * NormalFromKey(StreamKey(ReadingKey(def.seed, round, uid, 0), KeyStream::SpeedNoise));
+    }
+    if (faults.turn_noise > 0.0) {
+      turn += faults.turn_noise * NormalFromKey(StreamKey(ReadingKey(def.seed, round, uid, 0), KeyStream::TurnNoise));
+    }
+    return {std::clamp(speed, 0.0, def.robot.max_step), std::clamp(turn, -def.robot.max_turn, def.robot.max_turn)};
   }
 
   // Bristles block backward sliding: remove the velocity component against the heading.
@@ -473,12 +576,29 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   impl.BuildWalls();
   impl.count = poses.size();
   impl.states.resize(impl.count);
+  impl.actuated.resize(impl.count);
+  impl.sx.resize(impl.count);
+  impl.sy.resize(impl.count);
+  impl.full_scale = def.sensing.range > 0.0 ? def.sensing.range : std::sqrt(2.0) * def.room_size;
+  impl.neighbor_lists = def.sensing.range > 0.0 || def.sensing.max_neighbors > 0;
+  impl.inbox_lists = def.radio.range > 0.0 || def.radio.loss > 0.0 || !def.faults.dead_radios.empty();
+  impl.ApplyFaultLists();
   impl.xs.resize(impl.count);
   impl.ys.resize(impl.count);
   impl.message_of.assign(impl.count, -1);
   impl.bytes_sent.assign(impl.count, 0);
   impl.contacts.Reset(impl.count);
   if (def.sensing.range > 0.0) impl.sense_grid.Reset(def.room_size, def.sensing.range);
+  // Per-robot actuation biases, drawn once per robot from the seed.
+  impl.speed_factor.assign(impl.count, 1.0);
+  impl.turn_offset.assign(impl.count, 0.0);
+  for (std::size_t i = 0; i < impl.count; ++i) {
+    const std::uint64_t key = ReadingKey(def.seed, 0, static_cast<std::uint32_t>(i + 1), 0);
+    if (def.faults.speed_bias > 0.0) {
+      impl.speed_factor[i] = std::max(0.0, 1.0 + def.faults.speed_bias * NormalFromKey(StreamKey(key, KeyStream::SpeedBias)));
+    }
+    if (def.faults.turn_bias > 0.0) impl.turn_offset[i] = def.faults.turn_bias * NormalFromKey(StreamKey(key, KeyStream::TurnBias));
+  }
   if (def.radio.range > 0.0) impl.radio_grid.Reset(def.room_size, def.radio.range);
   ControllerContext context;
   context.robot_count = static_cast<int>(impl.count);

@@ -20,7 +20,7 @@ TEST(Noise, GaussianMeanAndStandardDeviationMatchSigma) {
   constexpr int kSamples = 200000;
   Eigen::ArrayXd samples(kSamples);
   for (int i = 0; i < kSamples; ++i) {
-    samples[i] = NoisyDistance(sensing, 5.0, ReadingKey(42, i / 100, static_cast<std::uint32_t>(i % 100), 7)) - 5.0;
+    samples[i] = NoisyDistance(sensing, 5.0, ReadingKey(42, i / 100, static_cast<std::uint32_t>(i % 100), 7), 14.0) - 5.0;
   }
   const double mean = samples.mean();
   const double sd = std::sqrt((samples - mean).square().sum() / (kSamples - 1));
@@ -36,7 +36,7 @@ TEST(Noise, ReadingsAreClampedAtZero) {
   sensing.sigma = 1.0;
   int clamped = 0;
   for (std::uint32_t i = 0; i < 10000; ++i) {
-    const double reading = NoisyDistance(sensing, 0.3, ReadingKey(1, 1, i, 2));
+    const double reading = NoisyDistance(sensing, 0.3, ReadingKey(1, 1, i, 2), 14.0);
     ASSERT_GE(reading, 0.0);
     clamped += reading == 0.0 ? 1 : 0;
   }
@@ -45,7 +45,7 @@ TEST(Noise, ReadingsAreClampedAtZero) {
 
 TEST(Noise, SigmaZeroIsExact) {
   const SensingDef sensing;
-  EXPECT_EQ(NoisyDistance(sensing, 3.25, ReadingKey(9, 9, 9, 9)), 3.25);
+  EXPECT_EQ(NoisyDistance(sensing, 3.25, ReadingKey(9, 9, 9, 9), 14.0), 3.25);
 }
 
 TEST(Noise, KeysDependOnEveryInput) {

@@ -33,19 +33,42 @@ struct PhysicsDef {
 /// The distribution of distance-reading errors.
 enum class NoiseKind : std::uint8_t {
   Gaussian,  ///< true distance + N(0, sigma^2), clamped at 0 (paper II.B)
+  LogNormal, ///< true distance x exp(N(0, sigma^2)): RSSI-like, the error grows with distance (sigma in log units)
+  Outlier,   ///< Gaussian, but a fraction outlier_fraction of readings is replaced by a uniform value in [0, outlier_max]
 };
 
-/// Distance sensing (paper II.A-B).
+/// Distance sensing (paper II.A-B), with the hardware limits a real sensor has (all off by default).
 struct SensingDef {
   NoiseKind noise = NoiseKind::Gaussian;  ///< error distribution
-  double sigma = 0.0;                     ///< standard deviation of the distance error (room units)
+  double sigma = 0.0;                     ///< standard deviation of the distance error (room units; log units for LogNormal)
   double range = 0.0;                     ///< readings only within this centre distance (room units); 0 = unlimited
+  double outlier_fraction = 0.0;          ///< Outlier: share of readings replaced by a uniform value (0 .. 1)
+  double outlier_max = 0.0;               ///< Outlier: upper end of the uniform value (room units); 0 = the room's diagonal
+  int bits = 0;                           ///< quantize readings to this many bits over [0, range or diagonal]; 0 = exact
+  int period = 1;                         ///< a fresh reading every `period` rounds; in between the last one is repeated
+  int max_neighbors = 0;                  ///< only the nearest this many robots are readable each round; 0 = all
+  double dropout = 0.0;                   ///< probability that a reading is missing in a round (0 .. 1)
 };
 
-/// The broadcast radio (paper II.B: digital, error-free).
+/// The broadcast radio (paper II.B: digital, error-free unless a loss is set).
 struct RadioDef {
   double range = 0.0;                          ///< delivery only within this centre distance (room units); 0 = unlimited
   std::size_t max_bytes = kMaxPayloadBytes;    ///< payload cap per message (bytes, 0 .. kMaxPayloadBytes)
+  double loss = 0.0;                           ///< probability that one delivery (one sender to one receiver) is lost (0 .. 1)
+};
+
+/// Hardware faults of cheap robots, all seeded and all off by default.
+struct FaultDef {
+  std::vector<Uid> dead_sensors;        ///< robots whose distance sensor gives nothing
+  std::int64_t dead_sensor_round = 1;   ///< first round the dead sensors are dead
+  std::vector<Uid> dead_radios;         ///< robots whose radio neither sends nor receives
+  std::int64_t dead_radio_round = 1;    ///< first round the dead radios are dead
+  std::vector<Uid> stuck;               ///< robots whose motors stop (they hold still whatever they command)
+  std::int64_t stuck_round = 1;         ///< first round the stuck robots stop
+  double speed_bias = 0.0;              ///< sd of a per-robot speed factor drawn once: speed x (1 + bias), bias ~ N(0, sd^2)
+  double turn_bias = 0.0;               ///< sd of a per-robot turn offset drawn once (radians per round)
+  double speed_noise = 0.0;             ///< sd of per-round multiplicative speed noise
+  double turn_noise = 0.0;              ///< sd of per-round additive turn noise (radians per round)
 };
 
 /// A fixed point robots can measure distance to, with no body (for example the potential field P).
@@ -72,6 +95,7 @@ struct WorldDef {
   SensingDef sensing;               ///< distance readings
   RadioDef radio;                   ///< broadcasts
   std::vector<BeaconDef> beacons;   ///< fixed points to measure (none by default)
+  FaultDef faults;                  ///< hardware faults (none by default)
   std::uint64_t seed = 1;           ///< seeds noise and random placement
 };
 

@@ -21,8 +21,20 @@ double UniformFromKey(std::uint64_t key);
 /// Standard normal number from a key (Box-Muller on two uniforms derived from it).
 double NormalFromKey(std::uint64_t key);
 
-/// The distance a sensor reports for `true_distance` (room units) under `sensing`; never negative.
-double NoisyDistance(const SensingDef& sensing, double true_distance, std::uint64_t key);
+/// The distance a sensor reports for `true_distance` (room units) under `sensing`: noise, then
+/// outliers, then quantization over [0, full_scale] (full_scale: the sensing range, or the
+/// room's diagonal when unlimited). Never negative.
+double NoisyDistance(const SensingDef& sensing, double true_distance, std::uint64_t key, double full_scale);
+
+/// Quantizes `value` to `bits` bits over [0, full_scale]: 2^bits levels, steps of
+/// full_scale / (2^bits - 1), values beyond full_scale read as full_scale; bits = 0 is exact.
+double Quantize(double value, int bits, double full_scale);
+
+/// Independent key streams derived from one key (so noise, outliers and dropouts never share bits).
+enum class KeyStream : std::uint64_t { Outlier = 1, OutlierValue = 2, Dropout = 3, RadioLoss = 4, SpeedBias = 5, TurnBias = 6, SpeedNoise = 7, TurnNoise = 8 };
+
+/// `key` moved to another stream.
+std::uint64_t StreamKey(std::uint64_t key, KeyStream stream);
 
 /// Target id under which a beacon's readings are keyed (beacon index with the top bit set).
 constexpr std::uint32_t BeaconTargetId(std::uint32_t beacon_index) { return 0x80000000U | beacon_index; }

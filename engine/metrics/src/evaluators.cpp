@@ -1,0 +1,498 @@
+// SPDX-License-Identifier: MIT
+// Success criteria and metrics of the paper's four algorithms. Each criterion is
+// documented in docs/behaviors.md; the numbers here are the ones described there.
+#include "bristle/metrics/evaluators.h"
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+#include <numeric>
+#include <string>
+
+namespace bristle {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Text parameter or a fallback when the behavior does not declare it.
+std::string TextOr(const Params& params, std::string_view name, const std::string& fallback) {
+  return params.Has(name) ? params.Text(name) : fallback;
+}
+double RealOr(const Params& params, std::string_view name, double fallback) {
+  return params.Has(name) ? params.Real(name) : fallback;
+}
+std::int64_t IntOr(const Params& params, std::string_view name, std::int64_t fallback) {
+  return params.Has(name) ? params.Int(name) : fallback;
+}
+bool Robust(const Params& params) { return TextOr(params, "variant", "robust") == "robust"; }
+
+std::int64_t CounterSum(const World& world, const std::string& name, std::int64_t* max = nullptr) {
+  std::int64_t sum = 0;
+  std::int64_t largest = 0;
+  for (const RobotState& robot : world.Robots()) {
+    for (const auto& [key, value] : world.CountersOf(robot.uid)) {
+      if (key != name) continue;
+      sum += value;
+      largest = std::max(largest, value);
+    }
+  }
+  if (max != nullptr) *max = largest;
+  return sum;
+}
+
+double Mean(const std::vector<double>& values) {
+  if (values.empty()) return kNaN;
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+// Shared bookkeeping: success round, contacts and bytes for every algorithm.
+class BaseEvaluator : public Evaluator {
+ public:
+  void OnStart(const World& world) override { Observe(world); }
+  void OnRound(const World& world) override {
+    m_rounds = world.Round();
+    m_robots = world.Robots().size();
+    m_robotRobot = world.Contacts().RobotRobot();
+    m_robotWall = world.Contacts().RobotWall();
+    m_bytes = world.BytesSent();
+    Observe(world);
+    const bool holds = m_hasCriterion && Criterion(world);
+    m_heldRounds = holds ? m_heldRounds + 1 : 0;
+    if (holds && m_heldRounds == 1) m_streakStart = world.Round();
+    if (!m_success && m_hasCriterion && m_heldRounds >= m_holdRounds) {
+      m_success = true;
+      m_successRound = m_streakStart;
+    }
+  }
+  bool WantsStop() const override { return m_success && m_stopOnSuccess; }
+  Outcome Result() const override {
+    Outcome outcome;
+    outcome.success = m_success;
+    outcome.success_round = m_successRound;
+    outcome.metrics = Metrics();
+    const double robotRounds = static_cast<double>(m_robots) * static_cast<double>(std::max<std::int64_t>(1, m_rounds));
+    outcome.metrics.emplace_back("contacts_robot_robot", static_cast<double>(m_robotRobot));
+    outcome.metrics.emplace_back("contacts_robot_wall", static_cast<double>(m_robotWall));
+    outcome.metrics.emplace_back("bytes_per_robot_round", static_cast<double>(m_bytes) / robotRounds);
+    return outcome;
+  }
+
+ protected:
+  // Global-view bookkeeping after every round (and round 0).
+  virtual void Observe(const World& world) { (void)world; }
+  // True when the algorithm's success condition holds this round.
+  virtual bool Criterion(const World& world) {
+    (void)world;
+    return false;
+  }
+  // The algorithm's own metrics, in a stable order.
+  virtual MetricList Metrics() const { return {}; }
+  std::int64_t Rounds() const { return m_rounds; }
+
+  bool m_hasCriterion = true;
+  bool m_stopOnSuccess = true;
+  std::int64_t m_holdRounds = 1;
+
+ private:
+  std::int64_t m_rounds = 0;
+  std::size_t m_robots = 0;
+  std::int64_t m_robotRobot = 0;
+  std::int64_t m_robotWall = 0;
+  std::uint64_t m_bytes = 0;
+  std::int64_t m_heldRounds = 0;
+  std::int64_t m_streakStart = 0;
+  bool m_success = false;
+  std::optional<std::int64_t> m_successRound;
+};
+
+// Behaviors without a criterion: contacts and bytes only, never success.
+class GenericEvaluator final : public BaseEvaluator {
+ public:
+  GenericEvaluator() {
+    m_hasCriterion = false;
+    m_stopOnSuccess = false;
+  }
+};
+
+// ---- A: rendezvous with a stationary leader ----------------------------------------
+// Success: every follower has stopped (status Stopped, speed 0) with its true distance to
+// the leader within the rendezvous radius R = (d/2) sqrt(n / packing) + d: the controllers'
+// derived stop radius (room for n discs at the packing fraction) plus one diameter for the
+// crowd's edge, where touch-stopped robots and noisy stops land.
+class RendezvousEvaluator final : public BaseEvaluator {
+ public:
+  RendezvousEvaluator(const Params& params, const WorldDef& def) : m_def(def) {
+    m_leader = static_cast<Uid>(IntOr(params, "leader_uid", 1));
+    m_stopRadius = RealOr(params, "stop_radius", 0.0);
+    m_packing = RealOr(params, "packing_fraction", 0.5);
+  }
+
+ protected:
+  void Observe(const World& world) override {
+    const auto robots = world.Robots();
+    if (m_last.empty()) {
+      const double n = static_cast<double>(robots.size());
+      const double stop = m_stopRadius > 0.0 ? m_stopRadius : 0.5 * m_def.robot.diameter * std::sqrt(n / m_packing);
+      m_radius = stop + m_def.robot.diameter;
+      m_path.assign(robots.size(), 0.0);
+      m_initial.resize(robots.size());
+      for (const RobotState& robot : robots) {
+        m_last.push_back({robot.x, robot.y});
+        m_initial[robot.uid - 1] = m_leader <= robots.size() ? world.TrueDistance(robot.uid, m_leader) : kNaN;
+      }
+      return;
+    }
+    for (const RobotState& robot : robots) {
+      const Eigen::Vector2d now(robot.x, robot.y);
+      m_path[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
+      m_last[robot.uid - 1] = now;
+    }
+    m_world = &world;
+  }
+  bool Criterion(const World& world) override {
+    if (m_leader > world.Robots().size()) return false;
+    for (const RobotState& robot : world.Robots()) {
+      if (robot.uid == m_leader) continue;
+      if (robot.status != Status::Stopped || robot.command.speed != 0.0) return false;
+      if (world.TrueDistance(robot.uid, m_leader) > m_radius) return false;
+    }
+    return true;
+  }
+  MetricList Metrics() const override {
+    std::vector<double> distances;
+    std::vector<double> ratios;
+    double restartsMean = kNaN;
+    double restartsMax = kNaN;
+    if (m_world != nullptr && m_leader <= m_world->Robots().size()) {
+      double sum = 0.0;
+      double largest = 0.0;
+      for (const RobotState& robot : m_world->Robots()) {
+        if (robot.uid == m_leader) continue;
+        distances.push_back(m_world->TrueDistance(robot.uid, m_leader));
+        if (m_initial[robot.uid - 1] > 0.0) ratios.push_back(m_path[robot.uid - 1] / m_initial[robot.uid - 1]);
+        for (const auto& [key, value] : m_world->CountersOf(robot.uid)) {
+          if (key != "restarts") continue;
+          sum += static_cast<double>(value);
+          largest = std::max(largest, static_cast<double>(value));
+        }
+      }
+      if (!distances.empty()) {
+        restartsMean = sum / static_cast<double>(distances.size());
+        restartsMax = largest;
+      }
+    }
+    return {
+        {"rendezvous_radius", m_radius},
+        {"final_mean_distance", Mean(distances)},
+        {"final_max_distance", distances.empty() ? kNaN : *std::max_element(distances.begin(), distances.end())},
+        {"restarts_mean", restartsMean},
+        {"restarts_max", restartsMax},
+        {"path_ratio_mean", Mean(ratios)},
+        {"path_ratio_max", ratios.empty() ? kNaN : *std::max_element(ratios.begin(), ratios.end())},
+    };
+  }
+
+ private:
+  WorldDef m_def;
+  Uid m_leader = 1;
+  double m_stopRadius = 0.0;
+  double m_packing = 0.5;
+  double m_radius = 0.0;
+  std::vector<Eigen::Vector2d> m_last;
+  std::vector<double> m_path;
+  std::vector<double> m_initial;
+  const World* m_world = nullptr;
+};
+
+// ---- B: follow the leader --------------------------------------------------------
+// Per round: fraction of followers Close, mean and max true distance to the leader.
+// Success (judged at the end, over the second half of the run): the mean follower
+// distance to the leader averages at most kFollowMeanDistance and the fraction close
+// averages at least kFollowCloseFraction, i.e. the group travels with the leader.
+constexpr double kFollowMeanDistance = 1.5;
+constexpr double kFollowCloseFraction = 0.3;
+
+class FollowEvaluator final : public BaseEvaluator {
+ public:
+  FollowEvaluator(const Params& params, std::int64_t maxRounds) : m_maxRounds(maxRounds) {
+    m_leader = static_cast<Uid>(IntOr(params, "leader_uid", 1));
+    m_stopOnSuccess = false;
+    m_hasCriterion = false;  // judged over the second half, in OnFinish
+  }
+  void OnFinish(const World& world) override {
+    m_finalRounds = world.Round();
+    (void)world;
+  }
+  Outcome Result() const override {
+    Outcome outcome = BaseEvaluator::Result();
+    const std::size_t half = m_close.size() / 2;
+    const double meanDistance = MeanFrom(m_meanDistance, half);
+    const double closeFraction = MeanFrom(m_close, half);
+    outcome.success = !m_close.empty() && meanDistance <= kFollowMeanDistance && closeFraction >= kFollowCloseFraction;
+    // The round the condition first held over the trailing window of the same length.
+    outcome.success_round.reset();
+    if (outcome.success) outcome.success_round = static_cast<std::int64_t>(m_close.size());
+    (void)m_maxRounds;
+    return outcome;
+  }
+
+ protected:
+  void Observe(const World& world) override {
+    const auto robots = world.Robots();
+    if (world.Round() == 0 || m_leader > robots.size()) {
+      m_joinRound.assign(robots.size(), -1);
+      m_wasClose.assign(robots.size(), false);
+      return;
+    }
+    double close = 0.0;
+    double sum = 0.0;
+    double largest = 0.0;
+    double followers = 0.0;
+    for (const RobotState& robot : robots) {
+      if (robot.uid == m_leader) continue;
+      followers += 1.0;
+      const double d = world.TrueDistance(robot.uid, m_leader);
+      sum += d;
+      largest = std::max(largest, d);
+      const bool isClose = robot.status == Status::Close;
+      if (isClose) close += 1.0;
+      if (isClose && m_joinRound[robot.uid - 1] < 0) m_joinRound[robot.uid - 1] = world.Round();
+      if (!isClose && m_wasClose[robot.uid - 1]) ++m_dropOuts;
+      m_wasClose[robot.uid - 1] = isClose;
+    }
+    if (followers == 0.0) return;
+    m_close.push_back(close / followers);
+    m_meanDistance.push_back(sum / followers);
+    m_maxDistance.push_back(largest);
+    m_contactsPerRound.push_back(static_cast<double>(world.Contacts().RobotRobot() + world.Contacts().RobotWall()));
+  }
+  MetricList Metrics() const override {
+    const std::size_t half = m_close.size() / 2;
+    std::vector<double> joins;
+    double joined = 0.0;
+    for (const std::int64_t round : m_joinRound) {
+      if (round < 0) continue;
+      joins.push_back(static_cast<double>(round));
+      joined += 1.0;
+    }
+    const double followers = m_joinRound.empty() ? 0.0 : static_cast<double>(m_joinRound.size() - 1);
+    const double rounds = static_cast<double>(std::max<std::size_t>(1, m_close.size()));
+    const double contacts = m_contactsPerRound.empty() ? 0.0 : m_contactsPerRound.back();
+    return {
+        {"close_fraction_final", m_close.empty() ? kNaN : m_close.back()},
+        {"close_fraction_second_half", MeanFrom(m_close, half)},
+        {"mean_distance_final", m_meanDistance.empty() ? kNaN : m_meanDistance.back()},
+        {"mean_distance_second_half", MeanFrom(m_meanDistance, half)},
+        {"max_distance_final", m_maxDistance.empty() ? kNaN : m_maxDistance.back()},
+        {"max_distance_second_half", MeanFrom(m_maxDistance, half)},
+        {"joined_fraction", followers > 0.0 ? joined / followers : kNaN},
+        {"join_round_mean", Mean(joins)},
+        {"join_round_max", joins.empty() ? kNaN : *std::max_element(joins.begin(), joins.end())},
+        {"drop_outs", static_cast<double>(m_dropOuts)},
+        {"contacts_per_round", contacts / rounds},
+    };
+  }
+
+ private:
+  static double MeanFrom(const std::vector<double>& values, std::size_t from) {
+    if (from >= values.size()) return kNaN;
+    return std::accumulate(values.begin() + static_cast<std::ptrdiff_t>(from), values.end(), 0.0) /
+           static_cast<double>(values.size() - from);
+  }
+  Uid m_leader = 1;
+  std::int64_t m_maxRounds = 0;
+  std::int64_t m_finalRounds = 0;
+  std::vector<double> m_close;
+  std::vector<double> m_meanDistance;
+  std::vector<double> m_maxDistance;
+  std::vector<double> m_contactsPerRound;
+  std::vector<std::int64_t> m_joinRound;
+  std::vector<bool> m_wasClose;
+  std::int64_t m_dropOuts = 0;
+};
+
+// ---- C: equidistant circular travel ---------------------------------------------
+// Success: every robot's true distance to P inside the band r +- Delta/2 and the angular-gap
+// coefficient of variation std(gaps) / (2 pi / n) below kCircleGapCv, both held for
+// kCircleHoldRounds rounds running; success_round is the first round of that stretch.
+constexpr double kCircleGapCv = 0.3;
+constexpr std::int64_t kCircleHoldRounds = 50;
+
+class CircleEvaluator final : public BaseEvaluator {
+ public:
+  CircleEvaluator(const Params& params, const WorldDef& def) {
+    const std::string beacon = TextOr(params, "beacon", "P");
+    for (const BeaconDef& b : def.beacons) {
+      if (b.name == beacon) m_centre = Eigen::Vector2d(b.x, b.y);
+    }
+    m_radius = RealOr(params, "radius", 3.0);
+    const double wide = Robust(params) ? RealOr(params, "wide_band", 0.0) : 0.0;
+    m_band = wide > 0.0 ? wide : RealOr(params, "band", 0.5);
+    m_holdRounds = kCircleHoldRounds;
+  }
+
+ protected:
+  void Observe(const World& world) override {
+    const auto robots = world.Robots();
+    const double n = static_cast<double>(robots.size());
+    std::vector<double> angles;
+    double squared = 0.0;
+    double inBand = 0.0;
+    std::complex<double> order = 0.0;
+    for (const RobotState& robot : robots) {
+      const Eigen::Vector2d offset = Eigen::Vector2d(robot.x, robot.y) - m_centre;
+      const double error = offset.norm() - m_radius;
+      squared += error * error;
+      if (std::abs(error) <= 0.5 * m_band) inBand += 1.0;
+      const double theta = std::atan2(offset.y(), offset.x());
+      angles.push_back(theta);
+      order += std::polar(1.0, n * theta);
+    }
+    std::sort(angles.begin(), angles.end());
+    std::vector<double> gaps;
+    for (std::size_t i = 0; i < angles.size(); ++i) {
+      const double next = i + 1 < angles.size() ? angles[i + 1] : angles.front() + 2.0 * std::numbers::pi;
+      gaps.push_back(next - angles[i]);
+    }
+    const double mean = 2.0 * std::numbers::pi / n;
+    double variance = 0.0;
+    for (const double gap : gaps) variance += (gap - mean) * (gap - mean);
+    variance /= n;
+    m_rmsError = std::sqrt(squared / n);
+    m_inBand = inBand / n;
+    m_gapCv = std::sqrt(variance) / mean;
+    m_order = std::abs(order) / n;
+    m_world = &world;
+  }
+  bool Criterion(const World& world) override {
+    (void)world;
+    return m_inBand == 1.0 && m_gapCv < kCircleGapCv;
+  }
+  MetricList Metrics() const override {
+    const double redos = m_world != nullptr ? static_cast<double>(CounterSum(*m_world, "redos")) : kNaN;
+    return {
+        {"radius_rms_error", m_rmsError}, {"fraction_in_band", m_inBand}, {"gap_cv", m_gapCv},
+        {"order_parameter", m_order},     {"neighbour_redos", redos},
+    };
+  }
+
+ private:
+  Eigen::Vector2d m_centre{5.0, 5.0};
+  double m_radius = 3.0;
+  double m_band = 0.5;
+  double m_rmsError = kNaN;
+  double m_inBand = 0.0;
+  double m_gapCv = kNaN;
+  double m_order = kNaN;
+  const World* m_world = nullptr;
+};
+
+// ---- D: center-of-mass rendezvous -----------------------------------------------
+// Success: every robot stands stopped (speed 0, status Close or Leader) and the largest
+// cluster of touching discs (centre distance <= diameter + kClusterGap) holds at least
+// kComClusterFraction of the robots.
+constexpr double kClusterGap = 0.05;
+constexpr double kComClusterFraction = 0.9;
+
+class ComEvaluator final : public BaseEvaluator {
+ public:
+  explicit ComEvaluator(const WorldDef& def) : m_diameter(def.robot.diameter) {}
+
+ protected:
+  void Observe(const World& world) override {
+    const auto robots = world.Robots();
+    if (m_last.empty()) {
+      for (const RobotState& robot : robots) m_last.push_back({robot.x, robot.y});
+      m_stoppedOnce.assign(robots.size(), false);
+      m_afterStop.assign(robots.size(), 0.0);
+      return;
+    }
+    Uid leader = 0;
+    for (const RobotState& robot : robots) {
+      const Eigen::Vector2d now(robot.x, robot.y);
+      if (m_stoppedOnce[robot.uid - 1]) m_afterStop[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
+      m_last[robot.uid - 1] = now;
+      if (IsStopped(robot)) m_stoppedOnce[robot.uid - 1] = true;
+      if (robot.status == Status::Leader && leader == 0) leader = robot.uid;
+    }
+    if (leader != 0 && m_leader != 0 && leader != m_leader) ++m_leaderChanges;
+    if (leader != 0) m_leader = leader;
+    // Radius of gyration and the largest cluster of touching discs (union-find).
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (const auto& p : m_last) centroid += p;
+    centroid /= static_cast<double>(m_last.size());
+    double spread = 0.0;
+    for (const auto& p : m_last) spread += (p - centroid).squaredNorm();
+    m_gyration = std::sqrt(spread / static_cast<double>(m_last.size()));
+    std::vector<std::size_t> parent(m_last.size());
+    std::iota(parent.begin(), parent.end(), std::size_t{0});
+    auto find = [&parent](std::size_t i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    for (std::size_t i = 0; i < m_last.size(); ++i) {
+      for (std::size_t j = i + 1; j < m_last.size(); ++j) {
+        if ((m_last[i] - m_last[j]).norm() <= m_diameter + kClusterGap) parent[find(i)] = find(j);
+      }
+    }
+    std::vector<std::size_t> size(m_last.size(), 0);
+    std::size_t largest = 0;
+    for (std::size_t i = 0; i < m_last.size(); ++i) largest = std::max(largest, ++size[find(i)]);
+    m_cluster = static_cast<double>(largest) / static_cast<double>(m_last.size());
+    bool all = true;
+    for (const RobotState& robot : robots) all = all && IsStopped(robot);
+    m_allStopped = all;
+    if (all && !m_allStoppedRound) m_allStoppedRound = world.Round();
+    m_world = &world;
+  }
+  bool Criterion(const World& world) override {
+    (void)world;
+    return m_allStopped && m_cluster >= kComClusterFraction;
+  }
+  MetricList Metrics() const override {
+    double moved = 0.0;
+    for (const double d : m_afterStop) moved += d;
+    const double restarts = m_world != nullptr ? static_cast<double>(CounterSum(*m_world, "restarts")) : kNaN;
+    return {
+        {"radius_of_gyration", m_gyration},
+        {"largest_cluster_fraction", m_cluster},
+        {"all_stopped_round", m_allStoppedRound ? static_cast<double>(*m_allStoppedRound) : kNaN},
+        {"leader_changes", static_cast<double>(m_leaderChanges)},
+        {"movement_after_stop_total", moved},
+        {"movement_after_stop_mean", m_afterStop.empty() ? kNaN : moved / static_cast<double>(m_afterStop.size())},
+        {"restarts_total", restarts},
+    };
+  }
+
+ private:
+  static bool IsStopped(const RobotState& robot) {
+    return robot.command.speed == 0.0 && (robot.status == Status::Close || robot.status == Status::Leader);
+  }
+  double m_diameter;
+  std::vector<Eigen::Vector2d> m_last;
+  std::vector<bool> m_stoppedOnce;
+  std::vector<double> m_afterStop;
+  Uid m_leader = 0;
+  std::int64_t m_leaderChanges = 0;
+  double m_gyration = kNaN;
+  double m_cluster = 0.0;
+  bool m_allStopped = false;
+  std::optional<std::int64_t> m_allStoppedRound;
+  const World* m_world = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<Evaluator> MakeEvaluator(std::string_view behavior, const Params& params, const WorldDef& def) {
+  if (behavior == "rendezvous_leader") return std::make_unique<RendezvousEvaluator>(params, def);
+  if (behavior == "follow_leader") return std::make_unique<FollowEvaluator>(params, 0);
+  if (behavior == "circle") return std::make_unique<CircleEvaluator>(params, def);
+  if (behavior == "com_rendezvous") return std::make_unique<ComEvaluator>(def);
+  return std::make_unique<GenericEvaluator>();
+}
+
+}  // namespace bristle
