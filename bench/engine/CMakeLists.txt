@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: MIT
+add_executable(bench_engine engine_bench.cpp)
+target_link_libraries(bench_engine PRIVATE bristle_engine bristle_behaviors box2d::box2d benchmark::benchmark)
+bristle_warnings(bench_engine)
