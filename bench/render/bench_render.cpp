@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Frames per second of the OSMesa renderer at 800 x 800 and 1600 x 1600, against PNG encoding
 // alone of the same pixels (and render + encode, the cost of one frame file without worker threads).
+// CPU time is the whole process, llvmpipe's own rasteriser threads included, because the shared
+// build machine makes wall time noisy.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -50,9 +52,24 @@ void BM_Render(benchmark::State& state) {
     benchmark::DoNotOptimize(image.pixels.data());
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(renderer.GlInfo() + ", samples " + std::to_string(renderer.EffectiveSamples(style.antialias)));
+  state.SetLabel(renderer.GlInfo() + ", samples " + std::to_string(renderer.EffectiveSamples(style)));
 }
-BENCHMARK(BM_Render)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Render)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+void BM_RenderMultisample(benchmark::State& state) {
+  const Scene scene = PaperScene();
+  FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
+  style.antialias_method = AntialiasMethod::Multisample;
+  Renderer renderer;
+  Image image;
+  for (auto _ : state) {
+    renderer.RenderInto(scene, style, image);
+    benchmark::DoNotOptimize(image.pixels.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel("samples " + std::to_string(renderer.EffectiveSamples(style)));
+}
+BENCHMARK(BM_RenderMultisample)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_RenderNoAntialias(benchmark::State& state) {
   const Scene scene = PaperScene();
@@ -66,7 +83,7 @@ void BM_RenderNoAntialias(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RenderNoAntialias)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderNoAntialias)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 /// PNG encoding alone of a rendered frame, at compression level range(1).
 void BM_EncodePng(benchmark::State& state) {
@@ -81,7 +98,7 @@ void BM_EncodePng(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["png_kB"] = static_cast<double>(bytes) / 1024.0;
 }
-BENCHMARK(BM_EncodePng)->Args({800, 1})->Args({1600, 1})->Args({800, 6})->Args({1600, 6})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EncodePng)->Args({800, 1})->Args({1600, 1})->Args({800, 6})->Args({1600, 6})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 /// Render then encode on one thread: a frame file's whole cost when nothing overlaps.
 void BM_RenderAndEncode(benchmark::State& state) {
@@ -96,7 +113,7 @@ void BM_RenderAndEncode(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RenderAndEncode)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderAndEncode)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 

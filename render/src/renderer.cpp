@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // OpenGL drawing into an OSMesa context (Mesa's llvmpipe: GL 4.5 compatibility profile, at most
-// 4 multisample samples on Debian 12). Geometry is built on the CPU as one triangle list in pixel
+// 4 multisample samples on Debian 12). Anti-aliasing by supersampling (draw larger, average on the
+// CPU) or by a multisample framebuffer; docs/rendering.md compares them. Geometry is built on the CPU as one triangle list in pixel
 // coordinates and drawn with client vertex arrays: one draw call and one glReadPixels per frame.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
@@ -37,6 +38,7 @@ class ThreadContext {
     MakeCurrent();
     glGetIntegerv(GL_MAX_SAMPLES, &m_maxSamples);
     m_maxSamples = std::max(m_maxSamples, 1);
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &m_maxSize);
   }
   ~ThreadContext() {
     if (m_context == nullptr) return;
@@ -53,7 +55,15 @@ class ThreadContext {
       throw RenderError("OSMesa: could not make the GL context current");
   }
 
+  /// Multisample samples for a request (llvmpipe caps them at GL_MAX_SAMPLES = 4).
   int Samples(int requested) const { return std::clamp(requested, 1, m_maxSamples); }
+
+  /// Supersampling factor per side for a request of `requested` samples per pixel at this size.
+  int Factor(int requested, int width, int height) const {
+    int factor = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(requested)))), 1, 4);
+    while (factor > 1 && (factor * width > m_maxSize || factor * height > m_maxSize)) --factor;
+    return factor;
+  }
 
   /// Binds framebuffers for a width x height frame with `samples` samples; returns the FBO to draw into.
   GLuint Prepare(int width, int height, int samples) {
@@ -84,8 +94,8 @@ class ThreadContext {
     return target;
   }
 
-  /// Resolves the multisample buffer (if any) and reads the frame once into `out`.
-  void Read(Image& out) {
+  /// Resolves the multisample buffer (if any) and reads the frame once into `out` (width*height*4 bytes).
+  void Read(std::uint8_t* out) {
     if (m_samples > 1) {
       glBindFramebuffer(GL_READ_FRAMEBUFFER, m_msFbo);
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m_resolveFbo);
@@ -93,7 +103,7 @@ class ThreadContext {
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m_resolveFbo);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, m_width, m_height, GL_RGBA, GL_UNSIGNED_BYTE, out.pixels.data());
+    glReadPixels(0, 0, m_width, m_height, GL_RGBA, GL_UNSIGNED_BYTE, out);
     const GLenum error = glGetError();
     if (error != GL_NO_ERROR) throw RenderError("OpenGL error " + std::to_string(error) + " while reading the frame");
   }
@@ -117,6 +127,7 @@ class ThreadContext {
   OSMesaContext m_context = nullptr;
   std::uint8_t m_dummy[4] = {0, 0, 0, 0};
   GLint m_maxSamples = 1;
+  GLint m_maxSize = 4096;
   GLuint m_msFbo = 0;
   GLuint m_msRb = 0;
   GLuint m_resolveFbo = 0;
@@ -186,6 +197,45 @@ class Mesh {
   }
   std::vector<Vertex> m_vertices;
 };
+
+/// Averages factor x factor blocks of `big` (rows of big_width pixels) into `out`.
+void Downsample(const std::vector<std::uint8_t>& big, int factor, Image& out) {
+  if (factor == 2) {
+    // The default 2x2 case with constant strides, which the compiler vectorises.
+    const std::size_t w = static_cast<std::size_t>(out.width);
+    for (std::size_t y = 0; y < static_cast<std::size_t>(out.height); ++y) {
+      const std::uint8_t* r0 = big.data() + 2 * y * w * 8;
+      const std::uint8_t* r1 = r0 + w * 8;
+      std::uint8_t* dst = out.pixels.data() + y * w * 4;
+      for (std::size_t x = 0; x < w; ++x)
+        for (std::size_t c = 0; c < 4; ++c)
+          dst[4 * x + c] = static_cast<std::uint8_t>(
+              (r0[8 * x + c] + r0[8 * x + 4 + c] + r1[8 * x + c] + r1[8 * x + 4 + c] + 2) >> 2);
+    }
+    return;
+  }
+  const std::size_t bigRow = static_cast<std::size_t>(out.width) * static_cast<std::size_t>(factor) * 4;
+  const unsigned area = static_cast<unsigned>(factor * factor);
+  std::vector<unsigned> sums(static_cast<std::size_t>(out.width) * 4);
+  for (int y = 0; y < out.height; ++y) {
+    std::fill(sums.begin(), sums.end(), 0u);
+    for (int k = 0; k < factor; ++k) {
+      const std::uint8_t* row = big.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(factor) + static_cast<std::size_t>(k)) * bigRow;
+      for (int x = 0; x < out.width; ++x) {
+        unsigned* sum = &sums[static_cast<std::size_t>(x) * 4];
+        const std::uint8_t* px = row + static_cast<std::size_t>(x) * static_cast<std::size_t>(factor) * 4;
+        for (int j = 0; j < factor; ++j, px += 4) {
+          sum[0] += px[0];
+          sum[1] += px[1];
+          sum[2] += px[2];
+          sum[3] += px[3];
+        }
+      }
+    }
+    std::uint8_t* dst = out.pixels.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width) * 4;
+    for (std::size_t i = 0; i < sums.size(); ++i) dst[i] = static_cast<std::uint8_t>((sums[i] + area / 2) / area);
+  }
+}
 
 Rgba WithAlpha(Rgba color, double factor) {
   color.a = static_cast<std::uint8_t>(std::clamp(color.a * factor, 0.0, 255.0));
@@ -277,15 +327,20 @@ Image Renderer::Render(const Scene& scene, const FrameStyle& style) {
 void Renderer::RenderInto(const Scene& scene, const FrameStyle& style, Image& out) {
   Validate(style);
   ThreadContext& context = CurrentContext();
-  const int samples = context.Samples(style.antialias);
-  context.Prepare(style.width, style.height, samples);
+  const bool multisample = style.antialias_method == AntialiasMethod::Multisample;
+  const int samples = multisample ? context.Samples(style.antialias) : 1;
+  const int factor = multisample ? 1 : context.Factor(style.antialias, style.width, style.height);
+  const int drawWidth = style.width * factor;
+  const int drawHeight = style.height * factor;
+  context.Prepare(drawWidth, drawHeight, samples);
 
   const detail::Layout layout = detail::MakeLayout(scene, style);
   thread_local Mesh mesh;
   mesh.Clear();
   BuildMesh(scene, style, layout, mesh);
 
-  glViewport(0, 0, style.width, style.height);
+  // Geometry stays in output pixels; a larger viewport is all supersampling needs.
+  glViewport(0, 0, drawWidth, drawHeight);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   // Pixel y grows downwards and maps straight to GL's row index, so glReadPixels (bottom row
@@ -319,7 +374,14 @@ void Renderer::RenderInto(const Scene& scene, const FrameStyle& style, Image& ou
   out.width = style.width;
   out.height = style.height;
   out.pixels.resize(static_cast<std::size_t>(style.width) * static_cast<std::size_t>(style.height) * 4);
-  context.Read(out);
+  if (factor == 1) {
+    context.Read(out.pixels.data());
+  } else {
+    thread_local std::vector<std::uint8_t> big;
+    big.resize(static_cast<std::size_t>(drawWidth) * static_cast<std::size_t>(drawHeight) * 4);
+    context.Read(big.data());
+    Downsample(big, factor, out);
+  }
 
   detail::DrawSceneText(out, scene, style, layout);
 }
@@ -331,6 +393,11 @@ std::string Renderer::GlInfo() {
   return std::string(version != nullptr ? version : "?") + ", " + (renderer != nullptr ? renderer : "?");
 }
 
-int Renderer::EffectiveSamples(int requested) { return CurrentContext().Samples(requested); }
+int Renderer::EffectiveSamples(const FrameStyle& style) {
+  ThreadContext& context = CurrentContext();
+  if (style.antialias_method == AntialiasMethod::Multisample) return context.Samples(style.antialias);
+  const int factor = context.Factor(style.antialias, style.width, style.height);
+  return factor * factor;
+}
 
 }  // namespace bristle::render

@@ -128,12 +128,20 @@ TEST(render_Renderer, RoundNumberIsWrittenOnlyWhenAsked) {
   EXPECT_GT(darkPixels(renderer.Render(scene, style)), 20);
 }
 
-TEST(render_Renderer, AntialiasingSoftensEdges) {
+class render_Antialias : public ::testing::TestWithParam<AntialiasMethod> {};
+
+TEST_P(render_Antialias, SoftensEdgesAndKeepsColours) {
   Renderer renderer;
-  EXPECT_GE(renderer.EffectiveSamples(4), 1);
-  EXPECT_EQ(renderer.EffectiveSamples(1), 1);
+  FrameStyle probe = SmallStyle();
+  probe.antialias_method = GetParam();
+  probe.antialias = 1;
+  EXPECT_EQ(renderer.EffectiveSamples(probe), 1);
+  probe.antialias = 4;
+  EXPECT_GE(renderer.EffectiveSamples(probe), 1);
+  const Scene scene = OneRobot(0.4);
+  EXPECT_TRUE(Near(PixelAt(renderer.Render(scene, probe), scene, probe, 5.0, 5.0), probe.palette.For(Status::Leader)));
   auto shades = [&](int samples) {
-    FrameStyle style = SmallStyle();
+    FrameStyle style = probe;
     style.antialias = samples;
     const Image image = renderer.Render(OneRobot(0.4), style);
     std::set<std::uint32_t> distinct;
@@ -142,10 +150,13 @@ TEST(render_Renderer, AntialiasingSoftensEdges) {
     return distinct.size();
   };
   const std::size_t aliased = shades(1);
-  if (renderer.EffectiveSamples(4) > 1) {
+  if (renderer.EffectiveSamples(probe) > 1) {
     EXPECT_GT(shades(4), aliased + 2) << renderer.GlInfo();
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Methods, render_Antialias,
+                         ::testing::Values(AntialiasMethod::Supersample, AntialiasMethod::Multisample));
 
 TEST(render_Renderer, WorksWithoutADisplay) {
   ::unsetenv("DISPLAY");

@@ -67,13 +67,20 @@ struct Palette {
   Rgba& For(Status s) { return status[static_cast<std::size_t>(s)]; }
 };
 
+/// How edges are anti-aliased (docs/rendering.md has the measurements behind the default).
+enum class AntialiasMethod : std::uint8_t {
+  Supersample,  ///< draw at sqrt(samples) times the size on each side, then average blocks on the CPU
+  Multisample,  ///< GL multisample framebuffer, resolved by glBlitFramebuffer (llvmpipe offers at most 4)
+};
+
 /// How a frame looks. The room fills the image, square, centred, inside a small margin.
 struct FrameStyle {
   int width = 800;                 ///< image width (pixels, 16 .. 8192)
   int height = 800;                ///< image height (pixels, 16 .. 8192)
   Palette palette;                 ///< colours; palette.background is the background
   int trail_length = 0;            ///< rounds of past positions drawn behind each robot (0 = no trails)
-  int antialias = 4;               ///< anti-aliasing samples per pixel (1 = off; 4 or 8 typical; clamped to what GL offers)
+  int antialias = 4;               ///< anti-aliasing samples per pixel (1 = off, 4 = 2x2, 9 = 3x3, 16 = 4x4; clamped to what GL offers)
+  AntialiasMethod antialias_method = AntialiasMethod::Supersample;  ///< how the samples are taken
   bool show_round = true;          ///< draw "round N" in the top-left corner
   int png_compression = 1;         ///< zlib level for PNG files (0 none .. 9 smallest; 1 is fast and good for flat frames)
   double wall_thickness = 0.0;     ///< wall line width (room units; 0 = 1% of the room side, at least 2 pixels)
@@ -171,8 +178,8 @@ class Renderer {
   void RenderInto(const Scene& scene, const FrameStyle& style, Image& out);
   /// GL_VERSION and GL_RENDERER of this thread's context, such as "4.5 (Compatibility Profile) Mesa 22.3.6, llvmpipe".
   std::string GlInfo();
-  /// Anti-aliasing samples actually used for a request of `requested` samples on this thread's context.
-  int EffectiveSamples(int requested);
+  /// Anti-aliasing samples per pixel actually used for `style` on this thread's context.
+  int EffectiveSamples(const FrameStyle& style);
 };
 
 /// Draws `text` onto `image` with its top-left corner at pixel (x, y); glyphs `pixel_height` pixels tall.
