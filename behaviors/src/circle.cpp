@@ -314,8 +314,7 @@ Decision CircleController::Decide(const Perception& perception) {
     // Spacing: stand for the round when the gap ahead is the smaller one.
     const auto front = perception.Distance(m_linkA);
     const auto back = perception.Distance(m_linkB);
-    const bool mayStop = !m_config.space_in_band_only || m_zone == BandZone::Band;
-    if (mayStop && front && back && *front < *back) return {stop, Status::Aware};
+    if (front && back && *front < *back) return {stop, Status::Aware};
     return {band, Status::Aware};
   }
   return {band, Status::Unaware};
@@ -353,9 +352,6 @@ std::vector<ParamSpec> CircleParams() {
        "the neighbours' distance changes during a probe must differ by this (room units), else the probe is retried"},
       {"sanity_check", ParamType::Bool, true, 0, 0, {},
        "robust: drop neighbour links that are not mutual (or whose front/back disagree) and redo them (paper's results)"},
-      {"space_in_band_only", ParamType::Bool, true, 0, 0, {},
-       "robust: the spacing stop applies only inside the band; outside it part 1 steers back first (a robot stopped "
-       "just outside the band by spacing otherwise never returns)"},
       {"list_entries", ParamType::Int, std::int64_t{4}, 2, 14, {},
        "nearest robots listed per part-2 broadcast (4 bytes each, capped by the radio); 4 covers both neighbours twice"},
   };
@@ -377,7 +373,6 @@ CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& pa
   config.probe_rounds = static_cast<int>(params.Int("probe_rounds"));
   config.probe_min_change = params.Real("probe_min_change");
   config.sanity_check = RobustFlag(params, "sanity_check");
-  config.space_in_band_only = RobustFlag(params, "space_in_band_only");
   config.list_entries = static_cast<std::size_t>(params.Int("list_entries"));
   config.max_bytes = context.max_message_bytes;
   return config;

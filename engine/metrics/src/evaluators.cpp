@@ -213,8 +213,8 @@ class RendezvousEvaluator final : public BaseEvaluator {
 // Success (judged at the end, over the second half of the run): the mean follower
 // distance to the leader averages at most kFollowMeanDistance and the fraction close
 // averages at least kFollowCloseFraction, i.e. the group travels with the leader.
-constexpr double kFollowMeanDistance = 1.5;
-constexpr double kFollowCloseFraction = 0.3;
+constexpr double kFollowMeanDistance = 1.2;
+constexpr double kFollowCloseFraction = 0.5;
 
 class FollowEvaluator final : public BaseEvaluator {
  public:

@@ -34,7 +34,6 @@ struct CircleConfig {
   int probe_rounds = 5;            ///< the probing robot stands this many rounds to tell front from back
   double probe_min_change = 0.1;   ///< the two neighbours' distance changes must differ by this to decide (room units)
   bool sanity_check = false;       ///< robust: drop inconsistent neighbour links and redo
-  bool space_in_band_only = false; ///< robust: the spacing stop applies only inside the band
   std::size_t list_entries = 4;    ///< nearest robots listed in each part-2 broadcast
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
 };
