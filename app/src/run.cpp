@@ -135,10 +135,12 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     observers.push_back(trace.get());
   }
 
+  // Without ffmpeg a requested video falls back to PNG frames, so the animation is never lost.
+  const bool write_frames = scenario.output.frames || (video_target && !render::FindFfmpeg());
   std::unique_ptr<render::FrameWriter> frames;
-  if (scenario.output.frames || video_target) {
+  if (write_frames || video_target) {
     render::FrameWriterOptions frame_options;
-    if (scenario.output.frames) frame_options.folder = pending.Add(TempPathFor(dir / "frames"), dir / "frames");
+    if (write_frames) frame_options.folder = pending.Add(TempPathFor(dir / "frames"), dir / "frames");
     frame_options.every = static_cast<int>(std::min<std::int64_t>(scenario.render.every, 1'000'000'000));
     frame_options.style.width = scenario.render.width;
     frame_options.style.height = scenario.render.height;
@@ -225,7 +227,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
   }
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   pending.Commit();
-  if (scenario.output.frames) report.frames = dir / "frames";
+  if (write_frames) report.frames = dir / "frames";
   if (video_target && std::filesystem::exists(*video_target) && frames && frames->VideoActive()) report.video = *video_target;
 
   const ContactLog& contacts = world->Contacts();
