@@ -157,6 +157,7 @@ FrameWriter::FrameWriter(FrameWriterOptions options) : m_impl(std::make_unique<I
 
 FrameWriter::~FrameWriter() {
   m_impl->Stop();
+  if (m_impl->video) m_impl->video->Abort();
 }
 
 void FrameWriter::OnStart(const World& world) {

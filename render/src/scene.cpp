@@ -23,6 +23,25 @@ std::optional<Rgba> ParseColor(std::string_view text) {
   return Rgba{channels[0], channels[1], channels[2], channels[3]};
 }
 
+Rgba* PaletteColor(Palette& palette, std::string_view name) {
+  if (const auto status = StatusFromName(name)) return &palette.For(*status);
+  if (name == "background") return &palette.background;
+  if (name == "wall") return &palette.wall;
+  if (name == "beacon") return &palette.beacon;
+  if (name == "ring") return &palette.ring;
+  if (name == "band") return &palette.band;
+  if (name == "trail") return &palette.trail;
+  if (name == "text") return &palette.text;
+  return nullptr;
+}
+
+std::vector<std::string> PaletteColorNames() {
+  std::vector<std::string> names;
+  for (int i = 0; i < kStatusCount; ++i) names.emplace_back(StatusName(static_cast<Status>(i)));
+  for (const char* name : {"background", "wall", "beacon", "ring", "band", "trail", "text"}) names.emplace_back(name);
+  return names;
+}
+
 void Validate(const FrameStyle& style) {
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw RenderError("frame style: " + what);

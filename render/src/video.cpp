@@ -107,13 +107,20 @@ VideoSink::VideoSink(const VideoOptions& options, int width, int height)
   m_pid = pid;
 }
 
-VideoSink::~VideoSink() {
+VideoSink::~VideoSink() { Abort(); }
+
+void VideoSink::Abort() {
   if (m_pid < 0) return;
-  try {
-    Finish();
-  } catch (const RenderError&) {
-    // A destructor cannot report; Finish already removed the partial file.
+  if (m_pipe >= 0) ::close(m_pipe);
+  m_pipe = -1;
+  // ffmpeg would otherwise finish a valid-looking file from a run that did not end.
+  ::kill(m_pid, SIGTERM);
+  int status = 0;
+  while (::waitpid(m_pid, &status, 0) < 0 && errno == EINTR) {
   }
+  m_pid = -1;
+  std::error_code ec;
+  std::filesystem::remove(m_temp, ec);
 }
 
 void VideoSink::Push(const Image& frame) {

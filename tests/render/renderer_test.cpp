@@ -207,6 +207,18 @@ TEST(render_ParseColor, AcceptsHexAndRejectsTheRest) {
   EXPECT_FALSE(ParseColor("#fff"));
 }
 
+TEST(render_Palette, ColoursByName) {
+  Palette palette;
+  ASSERT_NE(PaletteColor(palette, "on_circle"), nullptr);
+  *PaletteColor(palette, "on_circle") = Rgba{1, 2, 3, 255};
+  EXPECT_EQ(palette.For(Status::OnCircle), (Rgba{1, 2, 3, 255}));
+  EXPECT_EQ(PaletteColor(palette, "wall"), &palette.wall);
+  EXPECT_EQ(PaletteColor(palette, "walls"), nullptr);
+  const auto names = PaletteColorNames();
+  EXPECT_EQ(names.size(), static_cast<std::size_t>(kStatusCount) + 7);
+  for (const std::string& name : names) EXPECT_NE(PaletteColor(palette, name), nullptr) << name;
+}
+
 TEST(render_TrailBuffer, KeepsTheLastPositionsOldestFirst) {
   TrailBuffer trails(3);
   std::vector<RobotState> robots(2);

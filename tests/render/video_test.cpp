@@ -63,6 +63,17 @@ TEST(render_Video, MissingFfmpegIsAClearError) {
   EXPECT_FALSE(VideoFormatFor("a/b.webm"));
 }
 
+TEST(render_Video, AbortLeavesNoFile) {
+  if (!FindFfmpeg()) GTEST_SKIP() << "ffmpeg is not on PATH; install it (apt-get install ffmpeg) to test video";
+  const auto path = std::filesystem::temp_directory_path() / test::Cat("bristle_abort_", ::getpid(), ".mp4");
+  {
+    VideoSink sink({path}, 64, 64);
+    sink.Push(Image::Filled(64, 64, Rgba{255, 0, 0, 255}));
+  }  // destroyed without Finish: an aborted run
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path.parent_path() / test::Cat(".", path.filename().string(), ".part")));
+}
+
 TEST(render_Video, WrongFrameSizeIsRejected) {
   if (!FindFfmpeg()) GTEST_SKIP() << "ffmpeg is not on PATH; install it (apt-get install ffmpeg) to test video";
   const auto path = std::filesystem::temp_directory_path() / test::Cat("bristle_bad_", ::getpid(), ".mp4");

@@ -87,6 +87,14 @@ struct FrameStyle {
   std::filesystem::path font_path; ///< TrueType font for text (empty = DejaVu Sans from fonts-dejavu-core)
 };
 
+/// The palette entry for a lower-case name: a status word ("searching", "leader", "close", "on_circle",
+/// "aware", "unaware", "stopped", "scripted") or "background", "wall", "beacon", "ring", "band", "trail",
+/// "text"; nullptr for any other name (for scenario tables and command-line overrides).
+Rgba* PaletteColor(Palette& palette, std::string_view name);
+
+/// The names PaletteColor accepts, in a stable order (for error messages listing allowed values).
+std::vector<std::string> PaletteColorNames();
+
 /// Throws RenderError naming the field when a value of `style` is out of range.
 void Validate(const FrameStyle& style);
 
@@ -227,7 +235,7 @@ class VideoSink {
   /// Starts ffmpeg for frames of width x height pixels. Throws RenderError when ffmpeg is
   /// missing (the message says so and how to install it) or the extension is not .mp4/.gif.
   VideoSink(const VideoOptions& options, int width, int height);
-  /// Closes the pipe and waits for ffmpeg if Finish was not called (errors are dropped).
+  /// If Finish was not called (an aborted run), stops ffmpeg and removes the partial file.
   ~VideoSink();
   VideoSink(const VideoSink&) = delete;
   VideoSink& operator=(const VideoSink&) = delete;
@@ -236,6 +244,8 @@ class VideoSink {
   void Push(const Image& frame);
   /// Ends the stream and waits for ffmpeg; throws RenderError when it failed (nothing left at output).
   void Finish();
+  /// Stops ffmpeg without finishing the video and removes the partial file (no output appears).
+  void Abort();
   /// Frames sent so far.
   std::int64_t Frames() const { return m_frames; }
 
@@ -290,6 +300,8 @@ class FrameWriter : public Observer {
   std::int64_t FramesQueued() const;
   /// Whether a video is being written (false when none was asked for or ffmpeg is missing).
   bool VideoActive() const;
+  /// Destroying a writer that was not finished (an aborted run) keeps the whole PNG frames written
+  /// so far, writes no frames.csv and leaves no video behind.
 
  private:
   struct Impl;
