@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "bristle/render/render.h"
@@ -114,6 +115,27 @@ void BM_RenderAndEncode(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderAndEncode)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+/// The FrameWriter pipeline: frames submitted as fast as they are taken, rendered and written as
+/// PNG files by range(1) worker threads; the rate a run's frames can reach with nothing else to do.
+void BM_FrameWriter(benchmark::State& state) {
+  const Scene scene = PaperScene();
+  const auto folder = std::filesystem::temp_directory_path() / "bristle_bench_frames";
+  std::int64_t frames = 0;
+  for (auto _ : state) {
+    FrameWriterOptions options;
+    options.folder = folder;
+    options.style = StyleOf(static_cast<int>(state.range(0)));
+    options.threads = static_cast<int>(state.range(1));
+    FrameWriter writer(options);
+    for (int i = 0; i < 16; ++i) writer.Submit(scene);
+    writer.Finish();
+    frames += 16;
+  }
+  std::filesystem::remove_all(folder);
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FrameWriter)->Args({800, 1})->Args({800, 2})->Args({1600, 2})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 
