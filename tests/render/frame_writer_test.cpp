@@ -2,6 +2,7 @@
 // Frames of a real (small) run: names, round order, the state they show, and video alongside.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -132,7 +133,16 @@ TEST(render_FrameWriter, PipesTheRunToFfmpegInRoundOrder) {
   EXPECT_TRUE(writer.VideoActive());
   Observer* observers[] = {&writer};
   RunRounds(*world, 15, observers);
-  EXPECT_TRUE(std::filesystem::exists(dir / "run.gif"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "run.gif"));
+  const std::string probe = test::Cat("ffprobe -v error -count_frames -select_streams v:0 -show_entries ",
+                                      "stream=nb_read_frames -of csv=p=0 '", (dir / "run.gif").string(), "' 2>/dev/null");
+  if (std::FILE* pipe = ::popen(probe.c_str(), "r")) {
+    int frames = -1;
+    if (std::fscanf(pipe, "%d", &frames) == 1) {
+      EXPECT_EQ(frames, 16) << "rounds 0 .. 15";
+    }
+    ::pclose(pipe);
+  }
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_000000.png")) << "video only: no PNGs";
   std::filesystem::remove_all(dir);
 }

@@ -52,6 +52,20 @@ TEST_P(render_ArrowDirection, TipIsColouredAndTailSideIsNot) {
 INSTANTIATE_TEST_SUITE_P(Headings, render_ArrowDirection,
                          ::testing::Values(0.0, std::numbers::pi / 2, std::numbers::pi, -std::numbers::pi / 2, 0.7, -2.4));
 
+TEST(render_Renderer, RoomYUpIsImageUpAndHeadingsAreCounterclockwise) {
+  const FrameStyle style = SmallStyle();
+  Scene scene;
+  scene.robot_diameter = 2.0;
+  scene.robots.push_back({5.0, 7.5, std::numbers::pi / 2, Status::Leader});  // high in the room, pointing up
+  const Image image = Renderer().Render(scene, style);
+  const Rgba red = style.palette.For(Status::Leader);
+  // Row 0 is the top of the picture: the robot sits in the upper half, its tip above its centre.
+  EXPECT_TRUE(Near(image.At(100, 50), red)) << "centre, a quarter down from the top";
+  EXPECT_TRUE(Near(image.At(100, 50 - 12), red)) << "tip, above";
+  EXPECT_FALSE(Near(image.At(100 - 7, 50 + 6), red, 40)) << "tail side, below and beside the shaft";
+  EXPECT_TRUE(Near(image.At(100, 150), style.palette.background, 0)) << "lower half is empty";
+}
+
 TEST(render_Renderer, WallColourAtTheBorderAndBackgroundElsewhere) {
   const FrameStyle style;  // 800 x 800, the paper's room
   Scene scene;
