@@ -100,14 +100,37 @@ std::vector<KeySpec> MakeKeys() {
        "largest forward distance in a round (paper: 0.10)"},
       {"robot.max_turn_deg", KeyType::Real, N(d.robot.max_turn * kDegreesPerRadian), "0 .. 180", "degrees per round",
        "largest heading change in a round (paper: 10)"},
-      {"sensing.noise", KeyType::Text, "\"gaussian\"", "\"gaussian\"", "",
-       "distance error distribution: true distance + N(0, sigma^2), clamped at 0 (paper II.B)"},
+      {"sensing.noise", KeyType::Text, "\"gaussian\"", "\"gaussian\", \"lognormal\", \"outlier\"", "",
+       "distance error: gaussian = true + N(0, sigma^2) (paper II.B); lognormal = true x exp(N(0, sigma^2)) (RSSI-like); "
+       "outlier = gaussian with a share outlier_fraction replaced by uniform values; all clamped at 0"},
       {"sensing.sigma", KeyType::Real, N(d.sensing.sigma), "0 .. 1e9", "room units", "standard deviation of each distance reading's error"},
       {"sensing.range", KeyType::Real, N(d.sensing.range), "0 .. 1e9 (0 = unlimited)", "room units",
        "robots farther than this (centre to centre) cannot be read"},
       {"radio.range", KeyType::Real, N(d.radio.range), "0 .. 1e9 (0 = unlimited)", "room units",
        "broadcasts reach only robots within this distance"},
+      {"sensing.outlier_fraction", KeyType::Real, N(d.sensing.outlier_fraction), "0 .. 1", "",
+       "noise outlier: share of readings replaced by a uniform value in [0, outlier_max]"},
+      {"sensing.outlier_max", KeyType::Real, N(d.sensing.outlier_max), "0 .. 1e9 (0 = the full scale)", "room units",
+       "noise outlier: top of the uniform outlier value; 0 = sensing.range, or the room's diagonal when unlimited"},
+      {"sensing.bits", KeyType::Int, N(d.sensing.bits), "0 .. 32 (0 = exact)", "bits",
+       "quantize readings to 2^bits levels over [0, sensing.range or the room's diagonal] (8 = RSSI-like)"},
+      {"sensing.period", KeyType::Int, N(d.sensing.period), "1 .. 1000000", "rounds",
+       "a fresh reading every k rounds; in between the robot sees its last reading again"},
+      {"sensing.max_neighbors", KeyType::Int, N(d.sensing.max_neighbors), "0 .. 10000000 (0 = all)", "robots",
+       "only the nearest k robots are readable in a round"},
+      {"sensing.dropout", KeyType::Real, N(d.sensing.dropout), "0 .. 1", "", "probability that one reading is missing in a round"},
       {"radio.max_bytes", KeyType::Int, N(static_cast<double>(d.radio.max_bytes)), "0 .. 64", "bytes", "payload cap of one broadcast"},
+      {"radio.loss", KeyType::Real, N(d.radio.loss), "0 .. 1", "", "probability that one delivery (sender to one receiver) is lost"},
+      {"faults.dead_sensors", KeyType::List, "[]", "UIDs 1 .. n", "", "robots whose distance sensor gives nothing"},
+      {"faults.dead_sensor_round", KeyType::Int, "1", "1 .. 1000000000", "round", "first round the dead sensors are dead"},
+      {"faults.dead_radios", KeyType::List, "[]", "UIDs 1 .. n", "", "robots whose radio neither sends nor receives"},
+      {"faults.dead_radio_round", KeyType::Int, "1", "1 .. 1000000000", "round", "first round the dead radios are dead"},
+      {"faults.stuck", KeyType::List, "[]", "UIDs 1 .. n", "", "robots whose motors stop (they stand still whatever they command)"},
+      {"faults.stuck_round", KeyType::Int, "1", "1 .. 1000000000", "round", "first round the stuck robots stop"},
+      {"faults.speed_bias", KeyType::Real, "0", "0 .. 10", "", "sd of a per-robot speed factor drawn once: speed x (1 + N(0, sd^2))"},
+      {"faults.turn_bias_deg", KeyType::Real, "0", "0 .. 180", "degrees per round", "sd of a per-robot turn offset drawn once"},
+      {"faults.speed_noise", KeyType::Real, "0", "0 .. 10", "", "sd of per-round multiplicative speed noise"},
+      {"faults.turn_noise_deg", KeyType::Real, "0", "0 .. 180", "degrees per round", "sd of per-round additive turn noise"},
       {"physics.substeps", KeyType::Int, N(d.physics.substeps), "1 .. 1000", "Box2D steps per round", "physics resolution of a round"},
       {"physics.velocity_iterations", KeyType::Int, N(d.physics.velocity_iterations), "1 .. 100", "", "Box2D velocity solver iterations per substep"},
       {"physics.position_iterations", KeyType::Int, N(d.physics.position_iterations), "1 .. 100", "", "Box2D position solver iterations per substep"},
@@ -150,7 +173,7 @@ std::vector<KeySpec> MakeKeys() {
 // Tables that may appear, and the keys of one listed robot.
 const std::vector<std::string>& KnownTables() {
   static const std::vector<std::string> tables = {"behavior", "behavior.params", "room", "robot", "sensing", "radio",
-                                                  "physics", "placement", "field", "render", "output"};
+                                                  "faults", "physics", "placement", "field", "render", "output"};
   return tables;
 }
 const std::vector<std::string>& PoseKeys() {
@@ -338,6 +361,23 @@ class Loader {
     return value;
   }
 
+  // An array of robot UIDs (>= 1); whether each names a robot is checked when the world is built.
+  std::optional<std::vector<Uid>> UidList(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const std::string allowed = "an array of robot UIDs (integers >= 1), for example [3, 7]";
+    const toml::array* items = node->as_array();
+    if (items == nullptr) throw ErrorAt(path, node, "must be an array, found " + NodeTypeWord(*node), allowed);
+    std::vector<Uid> uids;
+    for (const toml::node& item : *items) {
+      const auto value = item.value_exact<std::int64_t>();
+      if (!value || *value < 1 || *value > kMaxRobots) throw ErrorAt(path, &item, "not a robot UID", allowed);
+      uids.push_back(static_cast<Uid>(*value));
+    }
+    return uids;
+  }
+
   std::optional<std::string> Text(Scenario& scenario, const std::string& path) const {
     const toml::node* node = Node(path);
     if (node == nullptr) return std::nullopt;
@@ -451,12 +491,32 @@ class Loader {
     if (auto value = Real(scenario, "robot.max_step", 0.0, kBig)) world.robot.max_step = *value;
     if (auto value = Real(scenario, "robot.max_turn_deg", 0.0, 180.0)) world.robot.max_turn = *value / kDegreesPerRadian;
     if (auto value = Text(scenario, "sensing.noise")) {
-      if (*value != "gaussian") {
-        throw ErrorAt("sensing.noise", Node("sensing.noise"), "unknown noise model '" + *value + "'", "\"gaussian\"",
-                      NearestKey(*value, std::vector<std::string>{"gaussian"}));
+      const std::vector<std::string> models{"gaussian", "lognormal", "outlier"};
+      const auto found = std::find(models.begin(), models.end(), *value);
+      if (found == models.end()) {
+        throw ErrorAt("sensing.noise", Node("sensing.noise"), "unknown noise model '" + *value + "'",
+                      "\"gaussian\", \"lognormal\" or \"outlier\"", NearestKey(*value, models));
       }
-      world.sensing.noise = NoiseKind::Gaussian;
+      world.sensing.noise = static_cast<NoiseKind>(found - models.begin());
     }
+    if (auto value = Real(scenario, "sensing.outlier_fraction", 0.0, 1.0)) world.sensing.outlier_fraction = *value;
+    if (auto value = Real(scenario, "sensing.outlier_max", 0.0, kBig)) world.sensing.outlier_max = *value;
+    if (auto value = Int(scenario, "sensing.bits", 0, 32)) world.sensing.bits = static_cast<int>(*value);
+    if (auto value = Int(scenario, "sensing.period", 1, 1000000)) world.sensing.period = static_cast<int>(*value);
+    if (auto value = Int(scenario, "sensing.max_neighbors", 0, 10000000)) world.sensing.max_neighbors = static_cast<int>(*value);
+    if (auto value = Real(scenario, "sensing.dropout", 0.0, 1.0)) world.sensing.dropout = *value;
+    if (auto value = Real(scenario, "radio.loss", 0.0, 1.0)) world.radio.loss = *value;
+    FaultDef& faults = world.faults;
+    if (auto value = UidList(scenario, "faults.dead_sensors")) faults.dead_sensors = *value;
+    if (auto value = Int(scenario, "faults.dead_sensor_round", 1, kMaxRounds)) faults.dead_sensor_round = *value;
+    if (auto value = UidList(scenario, "faults.dead_radios")) faults.dead_radios = *value;
+    if (auto value = Int(scenario, "faults.dead_radio_round", 1, kMaxRounds)) faults.dead_radio_round = *value;
+    if (auto value = UidList(scenario, "faults.stuck")) faults.stuck = *value;
+    if (auto value = Int(scenario, "faults.stuck_round", 1, kMaxRounds)) faults.stuck_round = *value;
+    if (auto value = Real(scenario, "faults.speed_bias", 0.0, 10.0)) faults.speed_bias = *value;
+    if (auto value = Real(scenario, "faults.turn_bias_deg", 0.0, 180.0)) faults.turn_bias = *value / kDegreesPerRadian;
+    if (auto value = Real(scenario, "faults.speed_noise", 0.0, 10.0)) faults.speed_noise = *value;
+    if (auto value = Real(scenario, "faults.turn_noise_deg", 0.0, 180.0)) faults.turn_noise = *value / kDegreesPerRadian;
     if (auto value = Real(scenario, "sensing.sigma", 0.0, kBig)) world.sensing.sigma = *value;
     if (auto value = Real(scenario, "sensing.range", 0.0, kBig)) world.sensing.range = *value;
     if (auto value = Real(scenario, "radio.range", 0.0, kBig)) world.radio.range = *value;
@@ -690,6 +750,21 @@ toml::array ParamArray(const ParamTable& table) {
   return rows;
 }
 
+std::string NoiseName(NoiseKind kind) {
+  switch (kind) {
+    case NoiseKind::Gaussian: return "gaussian";
+    case NoiseKind::LogNormal: return "lognormal";
+    case NoiseKind::Outlier: return "outlier";
+  }
+  return "gaussian";
+}
+
+toml::array UidArray(const std::vector<Uid>& uids) {
+  toml::array out;
+  for (const Uid uid : uids) out.push_back(static_cast<std::int64_t>(uid));
+  return out;
+}
+
 toml::table ResolvedTable(const Scenario& s) {
   const WorldDef& w = s.world;
   toml::table params;
@@ -744,8 +819,28 @@ toml::table ResolvedTable(const Scenario& s) {
       {"robot", toml::table{{"diameter", w.robot.diameter},
                             {"max_step", w.robot.max_step},
                             {"max_turn_deg", w.robot.max_turn * kDegreesPerRadian}}},
-      {"sensing", toml::table{{"noise", "gaussian"}, {"sigma", w.sensing.sigma}, {"range", w.sensing.range}}},
-      {"radio", toml::table{{"range", w.radio.range}, {"max_bytes", static_cast<std::int64_t>(w.radio.max_bytes)}}},
+      {"sensing", toml::table{{"noise", NoiseName(w.sensing.noise)},
+                              {"sigma", w.sensing.sigma},
+                              {"range", w.sensing.range},
+                              {"outlier_fraction", w.sensing.outlier_fraction},
+                              {"outlier_max", w.sensing.outlier_max},
+                              {"bits", w.sensing.bits},
+                              {"period", w.sensing.period},
+                              {"max_neighbors", w.sensing.max_neighbors},
+                              {"dropout", w.sensing.dropout}}},
+      {"radio", toml::table{{"range", w.radio.range},
+                            {"max_bytes", static_cast<std::int64_t>(w.radio.max_bytes)},
+                            {"loss", w.radio.loss}}},
+      {"faults", toml::table{{"dead_sensors", UidArray(w.faults.dead_sensors)},
+                             {"dead_sensor_round", w.faults.dead_sensor_round},
+                             {"dead_radios", UidArray(w.faults.dead_radios)},
+                             {"dead_radio_round", w.faults.dead_radio_round},
+                             {"stuck", UidArray(w.faults.stuck)},
+                             {"stuck_round", w.faults.stuck_round},
+                             {"speed_bias", w.faults.speed_bias},
+                             {"turn_bias_deg", w.faults.turn_bias * kDegreesPerRadian},
+                             {"speed_noise", w.faults.speed_noise},
+                             {"turn_noise_deg", w.faults.turn_noise * kDegreesPerRadian}}},
       {"physics", toml::table{{"substeps", w.physics.substeps},
                               {"velocity_iterations", w.physics.velocity_iterations},
                               {"position_iterations", w.physics.position_iterations},
