@@ -86,6 +86,26 @@ void BM_RenderNoAntialias(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderNoAntialias)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
+/// A crowd: range(0) robots in a room sized for about 10% floor cover, at 1600 x 1600.
+void BM_RenderCrowd(benchmark::State& state) {
+  Scene scene;
+  const auto count = static_cast<int>(state.range(0));
+  scene.room_size = std::sqrt(count * 0.25 * 0.25 / 0.1);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> pos(0.2, scene.room_size - 0.2);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+  for (int i = 0; i < count; ++i) scene.robots.push_back({pos(rng), pos(rng), angle(rng), static_cast<Status>(i % 3)});
+  const FrameStyle style = StyleOf(1600);
+  Renderer renderer;
+  Image image;
+  for (auto _ : state) {
+    renderer.RenderInto(scene, style, image);
+    benchmark::DoNotOptimize(image.pixels.data());
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderCrowd)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
 /// PNG encoding alone of a rendered frame, at compression level range(1).
 void BM_EncodePng(benchmark::State& state) {
   const FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
