@@ -83,7 +83,7 @@ struct FrameStyle {
   AntialiasMethod antialias_method = AntialiasMethod::Supersample;  ///< how the samples are taken
   bool show_round = true;          ///< draw "round N" in the top-left corner
   int png_compression = 1;         ///< zlib level for PNG files (0 none .. 9 smallest; 1 is fast and good for flat frames)
-  double wall_thickness = 0.0;     ///< wall line width (room units; 0 = 1% of the room side, at least 2 pixels)
+  double wall_thickness = 0.0;     ///< wall line width (room units; 0 = 0.6% of the image side, at least 2 pixels)
   std::filesystem::path font_path; ///< TrueType font for text (empty = DejaVu Sans from fonts-dejavu-core)
 };
 
@@ -175,7 +175,9 @@ Point RoomToPixel(const Scene& scene, const FrameStyle& style, Point room);
 /// a Renderer may be used from any thread, one frame at a time per thread.
 class Renderer {
  public:
+  /// A renderer; the GL context is made on the first frame drawn on each thread.
   Renderer();
+  /// Contexts stay with their threads (freed when the thread ends), so nothing is released here.
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -281,6 +283,8 @@ class FrameWriter : public Observer {
   /// Validates the options (throws RenderError) and starts the workers. When `options.video` is set
   /// and ffmpeg is missing, a message says so and PNG frames are still written.
   explicit FrameWriter(FrameWriterOptions options);
+  /// Destroying a writer that was not finished (an aborted run) keeps the whole PNG frames written
+  /// so far, writes no frames.csv and leaves no video behind.
   ~FrameWriter() override;
   FrameWriter(const FrameWriter&) = delete;
   FrameWriter& operator=(const FrameWriter&) = delete;
@@ -300,8 +304,6 @@ class FrameWriter : public Observer {
   std::int64_t FramesQueued() const;
   /// Whether a video is being written (false when none was asked for or ffmpeg is missing).
   bool VideoActive() const;
-  /// Destroying a writer that was not finished (an aborted run) keeps the whole PNG frames written
-  /// so far, writes no frames.csv and leaves no video behind.
 
  private:
   struct Impl;
