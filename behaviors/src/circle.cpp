@@ -324,6 +324,11 @@ std::vector<std::pair<std::string, std::int64_t>> CircleController::Counters() c
   return {{"crossings", m_crossings}, {"redos", m_redos}, {"probes", m_probes}};
 }
 
+std::optional<std::size_t> CircleController::StateBytes() const {
+  // The inbox digest (heard lists) is rebuilt every round, so only the beacon name is kept off the object.
+  return sizeof(*this) + m_config.beacon.size();
+}
+
 std::vector<ParamSpec> CircleParams() {
   return {
       VariantParam(),

@@ -112,6 +112,8 @@ std::vector<std::pair<std::string, std::int64_t>> ComRendezvousController::Count
   return {{"restarts", m_seeker.Restarts()}, {"minima", m_seeker.Minima()}, {"resumes", m_resumes}};
 }
 
+std::optional<std::size_t> ComRendezvousController::StateBytes() const { return sizeof(*this); }
+
 std::vector<ParamSpec> ComRendezvousParams() {
   return {
       VariantParam(),

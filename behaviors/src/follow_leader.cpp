@@ -146,6 +146,15 @@ std::vector<std::pair<std::string, std::int64_t>> FollowLeaderController::Counte
   return {{"restarts", m_seeker.Restarts()}, {"joins", m_joins}, {"drops", m_drops}};
 }
 
+std::optional<std::size_t> FollowLeaderController::StateBytes() const {
+  std::size_t table_bytes = 0;
+  for (const ParamTable* table : {&m_config.course.waypoints, &m_config.course.program}) {
+    for (const auto& row : *table) table_bytes += sizeof(row) + row.size() * sizeof(double);
+  }
+  // The Course keeps its own copy of the course tables.
+  return sizeof(*this) + 2 * table_bytes;
+}
+
 std::vector<ParamSpec> FollowLeaderParams() {
   return {
       VariantParam(),

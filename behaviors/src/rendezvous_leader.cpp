@@ -55,6 +55,8 @@ std::vector<std::pair<std::string, std::int64_t>> RendezvousLeaderController::Co
   return {{"restarts", m_seeker.Restarts()}, {"minima", m_seeker.Minima()}};
 }
 
+std::optional<std::size_t> RendezvousLeaderController::StateBytes() const { return sizeof(*this); }
+
 std::vector<ParamSpec> RendezvousLeaderParams() {
   return {
       VariantParam(),

@@ -33,6 +33,10 @@ Decision ScriptedController::Decide(const Perception& perception) {
   return decision;
 }
 
+std::optional<std::size_t> ScriptedController::StateBytes() const {
+  return sizeof(*this) + m_script.size() * sizeof(ScriptStep);
+}
+
 std::vector<ParamSpec> ScriptedParams() {
   return {
       {"speed", ParamType::Real, 0.1, 0.0, 1.0, {}, "forward distance per round (room units; clamped to robot.max_step)"},

@@ -49,6 +49,8 @@ class CircleController final : public Controller {
   Decision Decide(const Perception& perception) override;
   /// "crossings" (6)->(7), "redos" of neighbour links, "probes".
   std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
+  /// Bytes kept between rounds: the object plus its containers' contents.
+  std::optional<std::size_t> StateBytes() const override;
 
   /// The zone in force (after debouncing).
   BandZone Zone() const { return m_zone; }

@@ -34,6 +34,8 @@ class ComRendezvousController final : public Controller {
   Decision Decide(const Perception& perception) override;
   /// "restarts" (search restarts) and "resumes" (stopped robots that restarted).
   std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
+  /// Bytes kept between rounds: the object plus its containers' contents.
+  std::optional<std::size_t> StateBytes() const override;
   /// True while this robot stands stopped.
   bool Stopped() const { return m_stopped; }
   /// The leader this robot elected in its last Decide (0 before the first).

@@ -76,8 +76,12 @@ class FollowLeaderController final : public Controller {
   std::optional<Message> Communicate(const Perception& perception) override;
   /// Re-evaluates closeness from the inbox, then copies the leader or searches.
   Decision Decide(const Perception& perception) override;
+  /// Leader for the leader (red from round 0), else Searching.
+  Status InitialStatus() const override { return m_self == m_config.leader ? Status::Leader : Status::Searching; }
   /// "restarts" of the search, "joins" (far -> close), "drops" (close -> far).
   std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
+  /// Bytes kept between rounds: the object plus its containers' contents.
+  std::optional<std::size_t> StateBytes() const override;
   /// True while this robot considers itself close.
   bool Close() const { return m_hop > 0; }
   /// Links from this robot to the leader (1 = directly close; 0 = far, or the leader itself).

@@ -37,8 +37,12 @@ class RendezvousLeaderController final : public Controller {
   std::optional<Message> Communicate(const Perception& perception) override;
   /// The leader stands still; followers search, go straight, restart or stop.
   Decision Decide(const Perception& perception) override;
+  /// Leader for the leader (red from round 0), else Searching.
+  Status InitialStatus() const override { return m_self == m_config.leader ? Status::Leader : Status::Searching; }
   /// "restarts" and "minima" of the search.
   std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
+  /// Bytes kept between rounds: the object plus its containers' contents.
+  std::optional<std::size_t> StateBytes() const override;
   /// True once this follower (or the leader) has stopped for good.
   bool Stopped() const { return m_stopped; }
   /// The search state machine (for tests).

@@ -23,6 +23,10 @@ class ScriptedController final : public Controller {
   explicit ScriptedController(std::vector<ScriptStep> script);
   /// The scripted command for the round, status Scripted.
   Decision Decide(const Perception& perception) override;
+  /// Scripted from round 0.
+  Status InitialStatus() const override { return Status::Scripted; }
+  /// Bytes kept between rounds: the object plus the command table.
+  std::optional<std::size_t> StateBytes() const override;
 
  private:
   std::vector<ScriptStep> m_script;

@@ -128,8 +128,12 @@ class Controller {
   }
   /// Phase 3: this round's command and display status, from the readings and this round's inbox.
   virtual Decision Decide(const Perception& perception) = 0;
+  /// Display status before the first round (round 0 of traces and frames), for example Leader for a fixed leader.
+  virtual Status InitialStatus() const { return Status::Searching; }
   /// Named event counters for observers and metrics (for example "restarts"); never shown to other robots.
   virtual std::vector<std::pair<std::string, std::int64_t>> Counters() const { return {}; }
+  /// Bytes of memory this robot keeps between rounds (the object plus its containers' contents; hardware budgets); nullopt = not reported.
+  virtual std::optional<std::size_t> StateBytes() const { return std::nullopt; }
 };
 
 /// What a behavior's factory is told when it builds one robot's controller.
