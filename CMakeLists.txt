@@ -32,6 +32,13 @@ if(BRISTLE_BUILD_APP)
   find_package(fmt CONFIG REQUIRED)
   find_package(PNG REQUIRED)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  # MPI-distributed sweeps (mpirun -n N bristle sweep, docs/cluster.md): on when an MPI is found;
+  # without it bristle builds as before and `--shard K/N` with `bristle merge` still split a sweep.
+  find_package(MPI COMPONENTS C QUIET)
+  option(BRISTLE_MPI "Distribute bristle sweep over MPI ranks (needs an MPI such as libopenmpi-dev)" ${MPI_C_FOUND})
+  if(BRISTLE_MPI AND NOT MPI_C_FOUND)
+    message(FATAL_ERROR "BRISTLE_MPI is ON but no MPI was found: install libopenmpi-dev, or configure with -DBRISTLE_MPI=OFF")
+  endif()
   # Each of these folders is optional until its issue lands.
   foreach(_dir render render/viewer scenarios app)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
