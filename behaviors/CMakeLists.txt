@@ -4,6 +4,7 @@
 add_library(bristle_behaviors STATIC
   src/circle.cpp
   src/com_rendezvous.cpp
+  src/filter_params.cpp
   src/follow_leader.cpp
   src/registry.cpp
   src/rendezvous_leader.cpp

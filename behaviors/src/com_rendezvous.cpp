@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "bristle/behaviors/filter_params.h"
 #include "bristle/behaviors/variant.h"
 #include "bristle/behaviors/wire.h"
 
@@ -115,7 +116,7 @@ std::vector<std::pair<std::string, std::int64_t>> ComRendezvousController::Count
 std::optional<std::size_t> ComRendezvousController::StateBytes() const { return sizeof(*this); }
 
 std::vector<ParamSpec> ComRendezvousParams() {
-  return {
+  return WithFilterParams({
       VariantParam(),
       {"stop_mean_distance", ParamType::Real, 1.0, 0.01, 100.0, {},
        "the leader stops when D_L/(n-1) is below this (room units); the paper gives no value: 1.0 = 4 diameters, "
@@ -142,7 +143,7 @@ std::vector<ParamSpec> ComRendezvousParams() {
       {"restart_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "stopped robots restart when the leader's D_L/(n-1) exceeds restart_factor * stop threshold; robust uses "
        "1.2 so noise alone does not restart, literal uses 1 (the threshold itself)"},
-  };
+  });
 }
 
 ComRendezvousConfig MakeComRendezvousConfig(const ControllerContext& context, const Params& params) {
@@ -162,6 +163,7 @@ ComRendezvousConfig MakeComRendezvousConfig(const ControllerContext& context, co
   config.seeker.min_depth = RobustAmount(params, "min_depth_per_robot") * others;
   config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
   config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  config.seeker.filter = MakeFilterConfig(params);
   return config;
 }
 

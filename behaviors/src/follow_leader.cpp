@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "bristle/behaviors/filter_params.h"
 #include "bristle/behaviors/variant.h"
 #include "bristle/behaviors/wire.h"
 
@@ -156,7 +157,7 @@ std::optional<std::size_t> FollowLeaderController::StateBytes() const {
 }
 
 std::vector<ParamSpec> FollowLeaderParams() {
-  return {
+  return WithFilterParams({
       VariantParam(),
       {"leader_uid", ParamType::Int, std::int64_t{1}, 1, 1.0e9, {}, "UID of the leader; robot 1 unless the scenario says otherwise"},
       {"course", ParamType::Text, std::string("circle"), 0, 0, {"circle", "waypoints", "program"},
@@ -185,7 +186,7 @@ std::vector<ParamSpec> FollowLeaderParams() {
        "best closing speed on a leader moving at half speed"},
       {"restart_on_no_progress", ParamType::Bool, true, 0, 0, {},
        "robust: restart the search when the derivative is >= 0, not only > 0"},
-  };
+  });
 }
 
 FollowLeaderConfig MakeFollowLeaderConfig(const ControllerContext& context, const Params& params) {
@@ -201,6 +202,7 @@ FollowLeaderConfig MakeFollowLeaderConfig(const ControllerContext& context, cons
   config.seeker.min_depth = RobustAmount(params, "min_depth");
   config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
   config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  config.seeker.filter = MakeFilterConfig(params);
   CourseConfig& course = config.course;
   const std::string& kind = params.Text("course");
   course.kind = kind == "waypoints" ? CourseConfig::Kind::Waypoints

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "bristle/behaviors/filter_params.h"
 #include "bristle/behaviors/variant.h"
 #include "bristle/behaviors/wire.h"
 
@@ -58,7 +59,7 @@ std::vector<std::pair<std::string, std::int64_t>> RendezvousLeaderController::Co
 std::optional<std::size_t> RendezvousLeaderController::StateBytes() const { return sizeof(*this); }
 
 std::vector<ParamSpec> RendezvousLeaderParams() {
-  return {
+  return WithFilterParams({
       VariantParam(),
       {"leader_uid", ParamType::Int, std::int64_t{1}, 1, 1.0e9, {},
        "UID of the stationary leader (the paper's L); robot 1 unless the scenario says otherwise"},
@@ -86,7 +87,7 @@ std::vector<ParamSpec> RendezvousLeaderParams() {
       {"touch_goal_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "robust: a touch counts only while d_iL < touch_goal_factor * stop radius, so touches far from the leader "
        "cannot grow a one-sided crowd; 1.2 keeps touch-stops, even noisy ones, inside the rendezvous radius (stop radius + 1 diameter)"},
-  };
+  });
 }
 
 RendezvousLeaderConfig MakeRendezvousLeaderConfig(const ControllerContext& context, const Params& params) {
@@ -106,6 +107,7 @@ RendezvousLeaderConfig MakeRendezvousLeaderConfig(const ControllerContext& conte
   config.seeker.min_depth = RobustAmount(params, "min_depth");
   config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
   config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  config.seeker.filter = MakeFilterConfig(params);
   return config;
 }
 

@@ -3,7 +3,7 @@
 
 namespace bristle {
 
-DerivativeSeeker::DerivativeSeeker(const SeekerConfig& config) : m_config(config) {}
+DerivativeSeeker::DerivativeSeeker(const SeekerConfig& config) : m_config(config), m_filter(config.filter) {}
 
 void DerivativeSeeker::Restart() {
   m_phase = Phase::Turning;
@@ -14,7 +14,7 @@ void DerivativeSeeker::Restart() {
 }
 
 void DerivativeSeeker::ForgetHistory() {
-  m_signal.reset();
+  m_filter.Reset();
   m_derivative.reset();
 }
 
@@ -28,10 +28,10 @@ Command DerivativeSeeker::Step(std::optional<double> signal) {
     }
     return TurnCommand();
   }
-  std::optional<double> derivative;
-  if (m_signal) derivative = *signal - *m_signal;  // Eqn (2) / (9)
+  // Eqn (2) / (9): with no filter the rate is the raw finite difference s(t) - s(t-1);
+  // a filter supplies its own estimate of ds (the alpha-beta tracker's velocity).
+  const std::optional<double> derivative = m_filter.Update(*signal).rate;
   const std::optional<double> previous = m_derivative;
-  m_signal = signal;
   m_derivative = derivative;
 
   switch (m_phase) {

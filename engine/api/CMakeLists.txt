@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # bristle_api: the controller API, the only thing behaviors may link against.
-add_library(bristle_api STATIC src/controller.cpp src/params.cpp src/static_perception.cpp)
+add_library(bristle_api STATIC src/controller.cpp src/filters.cpp src/params.cpp src/static_perception.cpp)
 add_library(bristle::api ALIAS bristle_api)
 set_target_properties(bristle_api PROPERTIES EXPORT_NAME api)
 target_include_directories(bristle_api PUBLIC

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "bristle/api/controller.h"
+#include "bristle/api/filters.h"
 
 namespace bristle {
 
@@ -18,6 +19,7 @@ struct SeekerConfig {
   double min_depth = 0.0;          ///< a minimum counts only when the derivative there is <= -min_depth (room units / round); 0 = the paper's test
   bool restart_on_no_progress = false;  ///< leave the straight run when the derivative is >= 0 (robust) instead of > 0
   int correction_rounds = 1;       ///< rounds of opposite turn after the minimum is seen (rounds)
+  FilterConfig filter;             ///< filter on the signal; its rate replaces the raw difference in (2)/(9) (kind None = the paper)
 };
 
 /// One robot's search state machine: Turning -> Correcting -> Straight -> (restart) Turning.
@@ -32,8 +34,8 @@ class DerivativeSeeker {
 
   /// A seeker that starts in Turning.
   explicit DerivativeSeeker(const SeekerConfig& config);
-  /// This round's command from this round's signal; a missing reading keeps the phase's
-  /// command and forgets the history, so no derivative spans the gap.
+  /// This round's command from this round's signal (filtered first, when a filter is set); a
+  /// missing reading keeps the phase's command and forgets the history, so no derivative spans the gap.
   Command Step(std::optional<double> signal);
   /// Back to Turning, as on a restart (counts a restart).
   void Restart();
@@ -49,12 +51,14 @@ class DerivativeSeeker {
   std::int64_t Minima() const { return m_minima; }
   /// The configuration in use.
   const SeekerConfig& Config() const { return m_config; }
+  /// Readings the signal filter rejected so far (Hampel only).
+  std::int64_t Rejected() const { return m_filter.Rejected(); }
 
  private:
   Command TurnCommand() const { return {m_config.speed, m_config.turn}; }
   SeekerConfig m_config;
+  ScalarFilter m_filter;                      // the signal's filter; its rate is ds
   Phase m_phase = Phase::Turning;
-  std::optional<double> m_signal;             // s(t-1)
   std::optional<double> m_derivative;         // ds(t-1)
   int m_correctionLeft = 0;
   std::int64_t m_restarts = 0;
