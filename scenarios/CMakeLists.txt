@@ -9,3 +9,20 @@ target_link_libraries(bristle_scenarios PUBLIC bristle_engine bristle_behaviors 
 # Shipped scenarios are found next to the sources (BRISTLE_SCENARIOS overrides it at run time).
 target_compile_definitions(bristle_scenarios PRIVATE BRISTLE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 bristle_warnings(bristle_scenarios)
+
+# bristle_sweep: sweep plans, runs.jsonl, table.csv/sigma50.csv and their statistics (docs/sweeps.md).
+# A library of its own because a run needs the evaluators (bristle_metrics), which the loader does not.
+find_package(Threads REQUIRED)
+add_library(bristle_sweep STATIC src/sweep.cpp src/sweep_stats.cpp src/sweep_tables.cpp)
+add_library(bristle::sweep ALIAS bristle_sweep)
+target_link_libraries(bristle_sweep PUBLIC bristle_scenarios nlohmann_json::nlohmann_json
+                      PRIVATE bristle_metrics fmt::fmt Threads::Threads)
+bristle_warnings(bristle_sweep)
+
+# bristle_budget: hardware budgets (docs/budgets.md): a run with every controller probed for
+# readings, bytes, state and metered work. Needs the evaluators, like the sweep.
+add_library(bristle_budget STATIC src/budget.cpp)
+add_library(bristle::budget ALIAS bristle_budget)
+target_link_libraries(bristle_budget PUBLIC bristle_scenarios nlohmann_json::nlohmann_json
+                      PRIVATE bristle_metrics fmt::fmt)
+bristle_warnings(bristle_budget)

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
@@ -133,6 +134,7 @@ class RunsFile {
  private:
   int m_fd = -1;
   std::filesystem::path m_path;
+  std::mutex m_mutex;
 };
 
 /// Every complete record of a runs.jsonl (a missing file gives none); a truncated last line is ignored,
