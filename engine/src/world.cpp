@@ -614,6 +614,7 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
     context.uid = state.uid;
     impl.controllers.push_back(factory(context));
     if (!impl.controllers.back()) throw DefinitionError("behavior.name", "the controller factory returned no controller");
+    state.status = impl.controllers.back()->InitialStatus();
   }
   // The poses are doubles but bodies are floats: report what the bodies really hold.
   for (std::size_t i = 0; i < impl.count; ++i) {

@@ -189,6 +189,23 @@ TEST(Outputs, TraceHasRoundZeroAndEveryRound) {
   EXPECT_NE(rows[3].find(",scripted"), std::string::npos);
 }
 
+// Reports a chosen status before its first decision.
+class Announces final : public Controller {
+ public:
+  Decision Decide(const Perception&) override { return {{}, Status::Stopped}; }
+  Status InitialStatus() const override { return Status::Leader; }
+};
+
+TEST(Outputs, RoundZeroShowsEachControllersInitialStatus) {
+  const std::vector<Pose> poses{{5.0, 5.0, 0.0}};
+  World world(WorldDef{}, poses, [](const ControllerContext&) -> std::unique_ptr<Controller> {
+    return std::make_unique<Announces>();
+  });
+  EXPECT_EQ(world.Robots()[0].status, Status::Leader);
+  world.Step();
+  EXPECT_EQ(world.Robots()[0].status, Status::Stopped);
+}
+
 TEST(Outputs, ContactsCsvNamesWallsAndLeavesOpenEndsEmpty) {
   const std::vector<Pose> poses{{0.3, 5.0, std::numbers::pi}, {4.0, 5.0, 0.0}, {4.5, 5.0, std::numbers::pi}};
   World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
