@@ -57,6 +57,8 @@ class PanelRecorder final : public Observer {
     style.width = scenario.render.width;
     style.height = scenario.render.height;
     style.trail_length = scenario.render.trail;
+    // The caption under each panel names its round; a corner label would repeat it (and can hide a robot).
+    style.show_round = false;
     render::Renderer renderer;
     std::vector<render::Image> images;
     render::FigureOptions options;
