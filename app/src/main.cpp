@@ -13,6 +13,7 @@
 #include "bristle/behaviors/registry.h"
 #include "bristle/scenarios/scenario.h"
 #include "bristle/scenarios/setup.h"
+#include "budget.h"
 #include "figures.h"
 #include "files.h"
 #include "progress.h"
@@ -215,6 +216,9 @@ int Main(int argc, char** argv) {
   bool list_keys = false;
   list->add_flag("--keys", list_keys, "print every scenario key (default, allowed range, unit) as a Markdown table");
 
+  BudgetArgs budget_args;
+  CLI::App* budget = AddBudgetCommand(app, budget_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -230,6 +234,7 @@ int Main(int argc, char** argv) {
     }
     if (*validate) return CommandValidate(validate_file, validate_sets);
     if (*list) return list_keys ? CommandListKeys() : CommandList();
+    if (*budget) return CommandBudget(budget_args);
   } catch (const ScenarioError& error) {
     std::fputs(fmt::format("bristle: {}\n", error.what()).c_str(), stderr);
     return kExitUsage;
