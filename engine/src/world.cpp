@@ -39,6 +39,7 @@
 
 #include "bristle/engine/noise.h"
 #include "grid.h"
+#include "phase_pool.h"
 
 namespace bristle {
 namespace {
@@ -99,11 +100,16 @@ struct World::Impl final : b2ContactListener {
   std::uint64_t readings_taken = 0;
   bool record_readings = false;
   std::vector<ReadingRecord> reading_log;
+  // ---- threads: one Perception, reading counter and reading log per chunk of robots
+  std::unique_ptr<detail::PhasePool> pool;
+  std::vector<std::uint64_t> part_taken;
+  std::vector<std::vector<ReadingRecord>> part_logs;
+  std::vector<std::optional<Message>> outgoing;  // this round's Communicate results, by robot
 
   // ---- the Perception handed to controllers, re-aimed at one robot at a time
   class Senses final : public Perception {
    public:
-    explicit Senses(Impl& impl) : m_impl(impl) {}
+    Senses(Impl& impl, std::uint64_t& taken, std::vector<ReadingRecord>& log) : m_impl(impl), m_taken(taken), m_log(log) {}
     void Aim(std::size_t index, bool with_inbox) {
       m_index = index;
       m_withInbox = with_inbox;
@@ -171,23 +177,38 @@ struct World::Impl final : b2ContactListener {
         readable = UniformFromKey(StreamKey(drop_key, KeyStream::Dropout)) >= sensing.dropout;
       }
       if (readable) {
-        ++m_impl.readings_taken;
+        ++m_taken;
         // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
         value = NoisyDistance(sensing, truth, ReadingKey(m_impl.def.seed, m_impl.snap_round, observer, key_target),
                               m_impl.full_scale);
       }
       if (m_impl.record_readings) {
-        m_impl.reading_log.push_back(
+        m_log.push_back(
             {static_cast<Uid>(observer), logged_target, beacon, value ? *value : std::numeric_limits<double>::quiet_NaN()});
       }
       return value;
     }
 
     Impl& m_impl;
+    std::uint64_t& m_taken;
+    std::vector<ReadingRecord>& m_log;
     std::size_t m_index = 0;
     bool m_withInbox = false;
   };
-  Senses senses{*this};
+  std::vector<std::unique_ptr<Senses>> part_senses;
+
+  // Splits robots 0..count-1 over the pool (or runs them here); job(part, begin, end).
+  void ForRobots(const std::function<void(std::size_t, std::size_t, std::size_t)>& job) { pool->Run(count, job); }
+
+  // Adds the chunks' reading counts and logs to the round's, in robot order.
+  void MergeReadings() {
+    for (std::size_t part = 0; part < part_taken.size(); ++part) {
+      readings_taken += part_taken[part];
+      part_taken[part] = 0;
+      reading_log.insert(reading_log.end(), part_logs[part].begin(), part_logs[part].end());
+      part_logs[part].clear();
+    }
+  }
 
   // ---- construction
   void BuildWalls() {
@@ -333,53 +354,74 @@ struct World::Impl final : b2ContactListener {
     const double range = def.sensing.range;
     const auto limit = static_cast<std::size_t>(def.sensing.max_neighbors);
     if (range > 0.0) sense_grid.Build(sx, sy);
-    neighbor_start.assign(count + 1, 0);
-    neighbor_uids.clear();
-    std::vector<std::pair<double, std::uint32_t>> candidates;
-    for (std::size_t i = 0; i < count; ++i) {
-      candidates.clear();
-      auto consider = [&](std::uint32_t j) {
-        if (j == i) return;
-        const double dx = sx[j] - sx[i];
-        const double dy = sy[j] - sy[i];
-        const double d2 = dx * dx + dy * dy;
-        if (range <= 0.0 || d2 <= range * range) candidates.emplace_back(d2, j);
-      };
-      if (range > 0.0) {
-        sense_grid.ForEachNear(sx[i], sy[i], range, consider);
-      } else {
-        for (std::uint32_t j = 0; j < count; ++j) consider(j);
+    std::vector<std::vector<std::uint32_t>> part_items(pool->Parts());
+    std::vector<std::uint32_t> counts(count, 0);
+    ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
+      std::vector<std::pair<double, std::uint32_t>> candidates;
+      std::vector<std::uint32_t>& items = part_items[part];
+      for (std::size_t i = begin; i < end; ++i) {
+        candidates.clear();
+        auto consider = [&](std::uint32_t j) {
+          if (j == i) return;
+          const double dx = sx[j] - sx[i];
+          const double dy = sy[j] - sy[i];
+          const double d2 = dx * dx + dy * dy;
+          if (range <= 0.0 || d2 <= range * range) candidates.emplace_back(d2, j);
+        };
+        if (range > 0.0) {
+          sense_grid.ForEachNear(sx[i], sy[i], range, consider);
+        } else {
+          for (std::uint32_t j = 0; j < count; ++j) consider(j);
+        }
+        if (limit > 0 && candidates.size() > limit) {
+          // Pairs compare by distance, then index: ties go to the lower UID.
+          std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(limit), candidates.end());
+          candidates.resize(limit);
+        }
+        const std::size_t first = items.size();
+        for (const auto& candidate : candidates) items.push_back(candidate.second + 1);
+        std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
+        counts[i] = static_cast<std::uint32_t>(items.size() - first);
       }
-      if (limit > 0 && candidates.size() > limit) {
-        std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(limit), candidates.end());
-        candidates.resize(limit);
-      }
-      const std::size_t first = neighbor_uids.size();
-      for (const auto& candidate : candidates) neighbor_uids.push_back(candidate.second + 1);
-      std::sort(neighbor_uids.begin() + static_cast<std::ptrdiff_t>(first), neighbor_uids.end());
-      neighbor_start[i + 1] = static_cast<std::uint32_t>(neighbor_uids.size());
-    }
+    });
+    Concatenate(part_items, counts, neighbor_start, neighbor_uids);
+  }
+
+  // Joins per-chunk item lists (chunks in robot order) into one CSR with per-robot counts.
+  void Concatenate(std::vector<std::vector<std::uint32_t>>& part_items, const std::vector<std::uint32_t>& counts,
+                   std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) const {
+    start.assign(count + 1, 0);
+    for (std::size_t i = 0; i < count; ++i) start[i + 1] = start[i] + counts[i];
+    items.clear();
+    items.reserve(start[count]);
+    for (auto& chunk : part_items) items.insert(items.end(), chunk.begin(), chunk.end());
   }
 
   void Communicate() {
+    ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
+      Senses& senses = *part_senses[part];
+      for (std::size_t i = begin; i < end; ++i) {
+        senses.Aim(i, false);
+        outgoing[i] = controllers[i]->Communicate(senses);
+        if (outgoing[i] && outgoing[i]->size > def.radio.max_bytes) {
+          throw ControllerError(static_cast<Uid>(i + 1), round,
+                                "broadcast of " + std::to_string(outgoing[i]->size) +
+                                    " bytes exceeds radio.max_bytes = " + std::to_string(def.radio.max_bytes));
+        }
+      }
+    });
+    MergeReadings();
     messages.clear();
     std::fill(message_of.begin(), message_of.end(), -1);
     for (std::size_t i = 0; i < count; ++i) {
-      senses.Aim(i, false);
-      std::optional<Message> message = controllers[i]->Communicate(senses);
       states[i].message_bytes = 0;
-      if (!message) continue;
-      if (message->size > def.radio.max_bytes) {
-        throw ControllerError(static_cast<Uid>(i + 1), round,
-                              "broadcast of " + std::to_string(message->size) + " bytes exceeds radio.max_bytes = " +
-                                  std::to_string(def.radio.max_bytes));
-      }
-      if (RadioDead(i)) continue;  // the robot does not know; nothing goes on the air
-      message->sender = static_cast<Uid>(i + 1);
+      if (!outgoing[i] || RadioDead(i)) continue;  // a dead radio: the robot does not know; nothing goes on the air
+      Message& message = *outgoing[i];
+      message.sender = static_cast<Uid>(i + 1);
       message_of[i] = static_cast<std::int32_t>(messages.size());
-      messages.push_back(*message);
-      states[i].message_bytes = message->size;
-      bytes_sent[i] += message->size;
+      messages.push_back(message);
+      states[i].message_bytes = message.size;
+      bytes_sent[i] += message.size;
     }
     if (inbox_lists) BuildInboxes();
   }
@@ -397,54 +439,62 @@ struct World::Impl final : b2ContactListener {
       }
       radio_grid.Build(mx, my);
     }
-    inbox_start.assign(count + 1, 0);
-    inbox_items.clear();
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t first = inbox_items.size();
-      auto deliver = [&](std::uint32_t k) {
-        const std::size_t sender = messages[k].sender - 1;
-        if (sender == i) return;
-        if (range > 0.0) {
-          const double dx = xs[sender] - xs[i];
-          const double dy = ys[sender] - ys[i];
-          if (dx * dx + dy * dy > range * range) return;
+    std::vector<std::vector<std::uint32_t>> part_items(pool->Parts());
+    std::vector<std::uint32_t> counts(count, 0);
+    ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
+      std::vector<std::uint32_t>& items = part_items[part];
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::size_t first = items.size();
+        auto deliver = [&](std::uint32_t k) {
+          const std::size_t sender = messages[k].sender - 1;
+          if (sender == i) return;
+          if (range > 0.0) {
+            const double dx = xs[sender] - xs[i];
+            const double dy = ys[sender] - ys[i];
+            if (dx * dx + dy * dy > range * range) return;
+          }
+          if (def.radio.loss > 0.0) {
+            const std::uint64_t key = ReadingKey(def.seed, round, static_cast<std::uint32_t>(sender + 1),
+                                                 static_cast<std::uint32_t>(i + 1));
+            if (UniformFromKey(StreamKey(key, KeyStream::RadioLoss)) < def.radio.loss) return;
+          }
+          items.push_back(k);
+        };
+        if (!RadioDead(i)) {
+          if (range > 0.0) {
+            radio_grid.ForEachNear(xs[i], ys[i], range, deliver);
+          } else {
+            for (std::uint32_t k = 0; k < messages.size(); ++k) deliver(k);
+          }
         }
-        if (def.radio.loss > 0.0) {
-          const std::uint64_t key = ReadingKey(def.seed, round, static_cast<std::uint32_t>(sender + 1),
-                                               static_cast<std::uint32_t>(i + 1));
-          if (UniformFromKey(StreamKey(key, KeyStream::RadioLoss)) < def.radio.loss) return;
-        }
-        inbox_items.push_back(k);
-      };
-      if (!RadioDead(i)) {
-        if (range > 0.0) {
-          radio_grid.ForEachNear(xs[i], ys[i], range, deliver);
-        } else {
-          for (std::uint32_t k = 0; k < messages.size(); ++k) deliver(k);
-        }
+        // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
+        std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
+        counts[i] = static_cast<std::uint32_t>(items.size() - first);
       }
-      // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
-      std::sort(inbox_items.begin() + static_cast<std::ptrdiff_t>(first), inbox_items.end());
-      inbox_start[i + 1] = static_cast<std::uint32_t>(inbox_items.size());
-    }
+    });
+    Concatenate(part_items, counts, inbox_start, inbox_items);
   }
 
   void Decide() {
     const RobotDef& robot = def.robot;
-    for (std::size_t i = 0; i < count; ++i) {
-      senses.Aim(i, true);
-      const Decision decision = controllers[i]->Decide(senses);
-      const Command& wanted = decision.command;
-      if (!std::isfinite(wanted.speed) || !std::isfinite(wanted.turn)) {
-        std::ostringstream message;
-        message << "command (speed " << wanted.speed << ", turn " << wanted.turn
-                << ") is not finite; controllers must return finite numbers";
-        throw ControllerError(static_cast<Uid>(i + 1), round, message.str());
+    ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
+      Senses& senses = *part_senses[part];
+      for (std::size_t i = begin; i < end; ++i) {
+        senses.Aim(i, true);
+        const Decision decision = controllers[i]->Decide(senses);
+        const Command& wanted = decision.command;
+        if (!std::isfinite(wanted.speed) || !std::isfinite(wanted.turn)) {
+          std::ostringstream message;
+          message << "command (speed " << wanted.speed << ", turn " << wanted.turn
+                  << ") is not finite; controllers must return finite numbers";
+          throw ControllerError(static_cast<Uid>(i + 1), round, message.str());
+        }
+        states[i].command.speed = std::clamp(wanted.speed, 0.0, robot.max_step);
+        states[i].command.turn = std::clamp(wanted.turn, -robot.max_turn, robot.max_turn);
+        states[i].status = decision.status;
       }
-      states[i].command.speed = std::clamp(wanted.speed, 0.0, robot.max_step);
-      states[i].command.turn = std::clamp(wanted.turn, -robot.max_turn, robot.max_turn);
-      states[i].status = decision.status;
-    }
+    });
+    MergeReadings();
   }
 
   void Move() {
@@ -576,6 +626,16 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   impl.BuildWalls();
   impl.count = poses.size();
   impl.states.resize(impl.count);
+  // Small swarms are cheaper on one thread; the result is the same either way.
+  constexpr std::size_t kRobotsPerThread = 64;
+  const int threads = std::clamp(static_cast<int>(poses.size() / kRobotsPerThread), 1, def.threads);
+  impl.pool = std::make_unique<detail::PhasePool>(threads);
+  impl.part_taken.assign(impl.pool->Parts(), 0);
+  impl.part_logs.resize(impl.pool->Parts());
+  for (std::size_t part = 0; part < impl.pool->Parts(); ++part) {
+    impl.part_senses.push_back(std::make_unique<Impl::Senses>(impl, impl.part_taken[part], impl.part_logs[part]));
+  }
+  impl.outgoing.resize(poses.size());
   impl.actuated.resize(impl.count);
   impl.sx.resize(impl.count);
   impl.sy.resize(impl.count);

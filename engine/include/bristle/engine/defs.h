@@ -96,6 +96,7 @@ struct WorldDef {
   RadioDef radio;                   ///< broadcasts
   std::vector<BeaconDef> beacons;   ///< fixed points to measure (none by default)
   FaultDef faults;                  ///< hardware faults (none by default)
+  int threads = 1;                  ///< threads for the per-robot phases (sense lists, communicate, decide); any count gives the same bits
   std::uint64_t seed = 1;           ///< seeds noise and random placement
 };
 
