@@ -131,6 +131,8 @@ std::vector<KeySpec> MakeKeys() {
       {"faults.turn_bias_deg", KeyType::Real, "0", "0 .. 180", "degrees per round", "sd of a per-robot turn offset drawn once"},
       {"faults.speed_noise", KeyType::Real, "0", "0 .. 10", "", "sd of per-round multiplicative speed noise"},
       {"faults.turn_noise_deg", KeyType::Real, "0", "0 .. 180", "degrees per round", "sd of per-round additive turn noise"},
+      {"threads", KeyType::Int, N(d.threads), "1 .. 256", "threads",
+       "threads for the per-robot phases (used from 128 robots on); any value gives the same bits"},
       {"physics.substeps", KeyType::Int, N(d.physics.substeps), "1 .. 1000", "Box2D steps per round", "physics resolution of a round"},
       {"physics.velocity_iterations", KeyType::Int, N(d.physics.velocity_iterations), "1 .. 100", "", "Box2D velocity solver iterations per substep"},
       {"physics.position_iterations", KeyType::Int, N(d.physics.position_iterations), "1 .. 100", "", "Box2D position solver iterations per substep"},
@@ -523,6 +525,7 @@ class Loader {
     if (auto value = Int(scenario, "radio.max_bytes", 0, static_cast<std::int64_t>(kMaxPayloadBytes))) {
       world.radio.max_bytes = static_cast<std::size_t>(*value);
     }
+    if (auto value = Int(scenario, "threads", 1, 256)) world.threads = static_cast<int>(*value);
     if (auto value = Int(scenario, "physics.substeps", 1, 1000)) world.physics.substeps = static_cast<int>(*value);
     if (auto value = Int(scenario, "physics.velocity_iterations", 1, 100)) {
       world.physics.velocity_iterations = static_cast<int>(*value);
@@ -814,6 +817,7 @@ toml::table ResolvedTable(const Scenario& s) {
       {"robots", s.robots},
       {"rounds", s.rounds},
       {"seed", static_cast<std::int64_t>(w.seed)},
+      {"threads", w.threads},
       {"behavior", toml::table{{"name", s.behavior}, {"params", std::move(params)}}},
       {"room", toml::table{{"size", w.room_size}}},
       {"robot", toml::table{{"diameter", w.robot.diameter},
