@@ -59,7 +59,10 @@ class ProbedController final : public Controller {
   std::optional<Message> Communicate(const Perception& perception) override {
     ++m_stats.communicate_calls;
     const MeteredPerception metered(perception, m_meter);
-    if (m_meter != nullptr) m_meter->Resume();
+    if (m_meter != nullptr) {
+      m_meter->BeginCall();
+      m_meter->Resume();
+    }
     std::optional<Message> message = m_inner->Communicate(metered);
     if (m_meter != nullptr) m_meter->Pause();
     return message;
@@ -68,7 +71,10 @@ class ProbedController final : public Controller {
   Decision Decide(const Perception& perception) override {
     ++m_stats.decide_calls;
     const MeteredPerception metered(perception, m_meter);
-    if (m_meter != nullptr) m_meter->Resume();
+    if (m_meter != nullptr) {
+      m_meter->BeginCall();
+      m_meter->Resume();
+    }
     const Decision decision = m_inner->Decide(metered);
     if (m_meter != nullptr) m_meter->Pause();
     Sample(perception.Round() == 1);

@@ -24,6 +24,8 @@ class WorkMeter {
   virtual void Resume() = 0;
   /// Stops counting: a controller call ended, or it is about to ask the simulated sensor.
   virtual void Pause() = 0;
+  /// A controller call (Communicate or Decide) is about to begin; its first Resume follows.
+  virtual void BeginCall() {}
 };
 
 /// Wraps `factory` so that every controller it builds is measured: sensor calls made inside
