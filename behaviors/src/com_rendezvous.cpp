@@ -11,7 +11,20 @@
 namespace bristle {
 
 ComRendezvousController::ComRendezvousController(Uid self, int n, const ComRendezvousConfig& config)
-    : m_self(self), m_n(n), m_config(config), m_seeker(config.seeker) {}
+    : m_self(self),
+      m_n(n),
+      m_config(config),
+      m_seeker(config.seeker),
+      m_touchReadings(FilterConfig{FilterKind::Median, config.touch_window, 3.0, 0.01, 0.5, 0.1}) {}
+
+std::optional<double> ComRendezvousController::TouchDistance(const Perception& perception, Uid other) const {
+  if (m_config.touch_window <= 1) return perception.Distance(other);
+  // Only a full window of consecutive readings counts: the median of a few readings
+  // would still be as noisy as one.
+  const ScalarFilter* filter = m_touchReadings.Find(other);
+  if (filter == nullptr || filter->Samples() < static_cast<std::size_t>(m_config.touch_window)) return std::nullopt;
+  return m_touchMedians.count(other) != 0 ? std::optional<double>(m_touchMedians.at(other)) : std::nullopt;
+}
 
 std::optional<double> ComRendezvousController::SumOfDistances(const Perception& perception) const {
   // Eqn (8). A robot that cannot read every other robot this round has no comparable
@@ -36,6 +49,15 @@ std::optional<Message> ComRendezvousController::Communicate(const Perception& pe
 
 Decision ComRendezvousController::Decide(const Perception& perception) {
   const double others = static_cast<double>(std::max(1, m_n - 1));
+  if (m_config.touch_window > 1) {
+    // Robust touch windows: every robot's readings feed its own median window each round.
+    m_touchMedians.clear();
+    for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
+      const Uid other = perception.NeighborAt(i);
+      const std::optional<FilterOutput> out = m_touchReadings.Update(other, perception.Distance(other));
+      if (out) m_touchMedians[other] = out->value;
+    }
+  }
   // Leader election: lowest D_i among this round's broadcasts and the robot's own (ties: lower UID).
   Uid leader = 0;
   double leaderSum = std::numeric_limits<double>::infinity();
@@ -92,12 +114,12 @@ Decision ComRendezvousController::Decide(const Perception& perception) {
     const double touch = m_config.diameter + m_config.touch_gap;
     bool touching = false;
     if (leaderStopped && !iLead) {
-      const std::optional<double> d = perception.Distance(leader);
+      const std::optional<double> d = TouchDistance(perception, leader);
       touching = d && *d < touch;
     }
     for (const Uid other : stoppedOthers) {
       if (touching) break;
-      const std::optional<double> d = perception.Distance(other);
+      const std::optional<double> d = TouchDistance(perception, other);
       touching = d && *d < touch;
     }
     if (touching) {
@@ -140,6 +162,10 @@ std::vector<ParamSpec> ComRendezvousParams() {
       {"single_nucleus", ParamType::Bool, true, 0, 0, {},
        "robust: the leader rule stops a robot only while no robot is stopped; a later leader joins by touching, so "
        "the swarm cannot freeze as two clusters (measured: 1 run in 10 split at sigma 0 without it)"},
+      {"touch_window", ParamType::Int, std::int64_t{12}, 1, 100, {},
+       "robust: 'directly next to' is judged on the median of the last touch_window rounds' readings of that robot "
+       "(1 = one reading, the literal test); 12 measured best (8: 16/20, 12: 20/20, 16: 19/20 at sigma 0.1). One reading at "
+       "sigma 0.1 passes the 0.02 gap 0.1 beyond contact a fifth of the time, so robots stopped apart (3/20)"},
       {"restart_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "stopped robots restart when the leader's D_L/(n-1) exceeds restart_factor * stop threshold; robust uses "
        "1.2 so noise alone does not restart, literal uses 1 (the threshold itself)"},
@@ -153,6 +179,7 @@ ComRendezvousConfig MakeComRendezvousConfig(const ControllerContext& context, co
   config.stop_mean_distance =
       scale > 0.0 ? scale * std::sqrt(static_cast<double>(context.robot_count)) : params.Real("stop_mean_distance");
   config.single_nucleus = RobustFlag(params, "single_nucleus");
+  config.touch_window = IsRobust(params) ? static_cast<int>(params.Int("touch_window")) : 1;
   config.restart_factor = IsRobust(params) ? params.Real("restart_factor") : 1.0;
   config.touch_gap = params.Real("touch_gap");
   config.touch_goal_factor = RobustAmount(params, "touch_goal_factor");
@@ -162,7 +189,7 @@ ComRendezvousConfig MakeComRendezvousConfig(const ControllerContext& context, co
   config.seeker.turn = context.limits.max_turn;
   config.seeker.min_depth = RobustAmount(params, "min_depth_per_robot") * others;
   config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
-  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds")) + FilterLagCorrection(params);
   config.seeker.filter = MakeFilterConfig(params);
   return config;
 }

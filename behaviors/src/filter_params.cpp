@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "bristle/behaviors/filter_params.h"
 
+#include <cmath>
 #include <string>
 
 namespace bristle {
@@ -21,6 +22,9 @@ std::vector<ParamSpec> FilterParams() {
       {"alphabeta_beta", ParamType::Real, 0.1, 0.001, 1.9, {},
        "alphabeta: velocity gain (per round); 0.1 cuts the d-dot noise about 12-fold against the raw difference "
        "(steady-state ratio 2 beta^2 / (alpha (4 - 2 alpha - beta)))"},
+      {"filter_lag_correction", ParamType::Bool, true, 0, 0, {},
+       "add the filter's lag (median: (window-1)/2 rounds, alphabeta: alpha/beta - 1) to correction_rounds: the "
+       "filtered minimum is seen that many rounds late, so the robot has turned that much past the goal"},
   };
 }
 
@@ -32,6 +36,11 @@ FilterConfig MakeFilterConfig(const Params& params) {
   config.alpha = params.Real("alphabeta_alpha");
   config.beta = params.Real("alphabeta_beta");
   return config;
+}
+
+int FilterLagCorrection(const Params& params) {
+  if (!params.Bool("filter_lag_correction")) return 0;
+  return static_cast<int>(std::lround(FilterLagRounds(MakeFilterConfig(params))));
 }
 
 std::vector<ParamSpec> WithFilterParams(std::vector<ParamSpec> specs) {

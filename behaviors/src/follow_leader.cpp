@@ -201,7 +201,7 @@ FollowLeaderConfig MakeFollowLeaderConfig(const ControllerContext& context, cons
   config.seeker.turn = context.limits.max_turn;
   config.seeker.min_depth = RobustAmount(params, "min_depth");
   config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
-  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds")) + FilterLagCorrection(params);
   config.seeker.filter = MakeFilterConfig(params);
   CourseConfig& course = config.course;
   const std::string& kind = params.Text("course");

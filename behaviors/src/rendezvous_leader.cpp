@@ -29,7 +29,11 @@ std::optional<Message> RendezvousLeaderController::Communicate(const Perception&
 Decision RendezvousLeaderController::Decide(const Perception& perception) {
   if (m_self == m_config.leader) return {{0.0, 0.0}, Status::Leader};
   if (m_stopped) return {{0.0, 0.0}, Status::Stopped};
-  const std::optional<double> toLeader = perception.Distance(m_config.leader);
+  const std::optional<double> raw = perception.Distance(m_config.leader);
+  // With a filter chosen, the filter sees every reading; the stop tests read the filtered
+  // distance when filter_stop is on (with no filter it is the raw reading).
+  const std::optional<double> filtered = m_seeker.Feed(raw);
+  const std::optional<double> toLeader = m_config.filter_stop ? filtered : raw;
   bool stopNow = toLeader && *toLeader < m_config.stop_radius;
   if (!stopNow && m_config.touch_stop && toLeader &&
       *toLeader < m_config.touch_goal_factor * m_config.stop_radius) {
@@ -49,7 +53,7 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
     m_stopped = true;
     return {{0.0, 0.0}, Status::Stopped};
   }
-  return {m_seeker.Step(toLeader), Status::Searching};
+  return {m_seeker.Act(), Status::Searching};
 }
 
 std::vector<std::pair<std::string, std::int64_t>> RendezvousLeaderController::Counters() const {
@@ -84,6 +88,9 @@ std::vector<ParamSpec> RendezvousLeaderParams() {
       {"touch_gap", ParamType::Real, 0.02, 0.0, 1.0, {},
        "robust: touching = measured centre distance below diameter + touch_gap (room units); 0.02 keeps false "
        "touches rare"},
+      {"filter_stop", ParamType::Bool, true, 0, 0, {},
+       "with a filter: the stop tests read the filtered d_iL too, not only the derivative tests (no effect with "
+       "filter = none); one raw reading below the stop radius is what stops robots far out at high sigma"},
       {"touch_goal_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "robust: a touch counts only while d_iL < touch_goal_factor * stop radius, so touches far from the leader "
        "cannot grow a one-sided crowd; 1.2 keeps touch-stops, even noisy ones, inside the rendezvous radius (stop radius + 1 diameter)"},
@@ -106,8 +113,9 @@ RendezvousLeaderConfig MakeRendezvousLeaderConfig(const ControllerContext& conte
   config.seeker.turn = context.limits.max_turn;
   config.seeker.min_depth = RobustAmount(params, "min_depth");
   config.seeker.restart_on_no_progress = RobustFlag(params, "restart_on_no_progress");
-  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds"));
+  config.seeker.correction_rounds = static_cast<int>(params.Int("correction_rounds")) + FilterLagCorrection(params);
   config.seeker.filter = MakeFilterConfig(params);
+  config.filter_stop = params.Bool("filter_stop");
   return config;
 }
 

@@ -19,8 +19,26 @@ void DerivativeSeeker::ForgetHistory() {
 }
 
 Command DerivativeSeeker::Step(std::optional<double> signal) {
+  Feed(signal);
+  return Act();
+}
+
+std::optional<double> DerivativeSeeker::Feed(std::optional<double> signal) {
+  m_present = signal.has_value();
   if (!signal) {
     ForgetHistory();
+    return std::nullopt;
+  }
+  // Eqn (2) / (9): with no filter the rate is the raw finite difference s(t) - s(t-1);
+  // a filter supplies its own estimate of ds (the alpha-beta tracker's velocity).
+  const FilterOutput out = m_filter.Update(*signal);
+  m_previous = m_derivative;
+  m_derivative = out.rate;
+  return out.value;
+}
+
+Command DerivativeSeeker::Act() {
+  if (!m_present) {
     if (m_phase == Phase::Straight) return {m_config.speed, 0.0};
     if (m_phase == Phase::Correcting) {
       if (--m_correctionLeft <= 0) m_phase = Phase::Straight;
@@ -28,11 +46,8 @@ Command DerivativeSeeker::Step(std::optional<double> signal) {
     }
     return TurnCommand();
   }
-  // Eqn (2) / (9): with no filter the rate is the raw finite difference s(t) - s(t-1);
-  // a filter supplies its own estimate of ds (the alpha-beta tracker's velocity).
-  const std::optional<double> derivative = m_filter.Update(*signal).rate;
-  const std::optional<double> previous = m_derivative;
-  m_derivative = derivative;
+  const std::optional<double> derivative = m_derivative;
+  const std::optional<double> previous = m_previous;
 
   switch (m_phase) {
     case Phase::Turning: {

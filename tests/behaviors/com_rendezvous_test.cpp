@@ -81,11 +81,18 @@ TEST(ComRendezvous, LeaderStopsBelowThresholdThenNeighboursByTouch) {
   EXPECT_EQ(stop.status, Status::Leader);
   EXPECT_DOUBLE_EQ(stop.command.speed, 0.0);
   EXPECT_TRUE(leader.Stopped());
-  // A robot touching the stopped leader stops and is close.
-  ComRendezvousController touching(2, 4, Config(4));
+  // A robot touching the stopped leader stops and is close, once its touch window
+  // (touch_window rounds of readings) is full.
+  const ComRendezvousConfig config = Config(4);
+  ASSERT_EQ(config.touch_window, 12);
+  ComRendezvousController touching(2, 4, config);
   StaticPerception q = Readings(2, {{1, 0.26}, {3, 0.5}, {4, 0.5}});
-  touching.Communicate(q);
   q.inbox = {Broadcast(1, true, 0.9F), Broadcast(3, false, 1.3F), Broadcast(4, false, 1.3F)};
+  for (int round = 1; round < config.touch_window; ++round) {
+    touching.Communicate(q);
+    EXPECT_EQ(touching.Decide(q).status, Status::Searching) << "round " << round;
+  }
+  touching.Communicate(q);
   EXPECT_EQ(touching.Decide(q).status, Status::Close);
   // The stopped robot restarts when the leader's mean distance rises well above the threshold.
   StaticPerception r = Readings(2, {{1, 3.0}, {3, 3.0}, {4, 3.0}});
@@ -93,6 +100,24 @@ TEST(ComRendezvous, LeaderStopsBelowThresholdThenNeighboursByTouch) {
   r.inbox = {Broadcast(1, true, 6.5F), Broadcast(3, false, 7.0F), Broadcast(4, false, 7.0F)};
   EXPECT_EQ(touching.Decide(r).status, Status::Searching);
   EXPECT_FALSE(touching.Stopped());
+}
+
+TEST(ComRendezvous, RobustTouchIgnoresOccasionalNoisyTouches) {
+  // The stopped leader is really 0.45 away; every third reading is a noisy 0.2. The
+  // window median stays at 0.45, so the robust robot keeps searching, while the literal
+  // one (one reading) stops on the first low reading.
+  for (const std::string variant : {"robust", "literal"}) {
+    ComRendezvousController robot(2, 4, Config(4, variant));
+    bool stopped = false;
+    for (int round = 0; round < 30 && !stopped; ++round) {
+      StaticPerception p = Readings(2, {{1, round % 3 == 2 ? 0.2 : 0.45}, {3, 0.5}, {4, 0.5}});
+      p.inbox = {Broadcast(1, true, 0.9F), Broadcast(3, false, 1.3F), Broadcast(4, false, 1.3F)};
+      robot.Communicate(p);
+      robot.Decide(p);
+      stopped = robot.Stopped();
+    }
+    EXPECT_EQ(stopped, variant == "literal") << variant;
+  }
 }
 
 TEST(ComRendezvous, MissingReadingsOrMessagesDoNotCrash) {

@@ -83,5 +83,37 @@ TEST(Seeker, MissingReadingKeepsTurningAndBreaksTheHistory) {
   EXPECT_EQ(seeker.Minima(), 0);
 }
 
+TEST(Seeker, AHampelFilterKeepsASpikeFromRestartingTheStraightRun) {
+  // Heading straight in, d falls 0.1 a round; one reading jumps +1.5. The raw difference
+  // sees the goal passed and restarts; the Hampel-gated signal keeps going straight.
+  for (const FilterKind kind : {FilterKind::None, FilterKind::Hampel}) {
+    SeekerConfig config = Literal();
+    config.filter.kind = kind;
+    DerivativeSeeker seeker(config);
+    for (const double s : {5.0, 4.98, 4.92, 4.83, 4.76, 4.66}) seeker.Step(s);
+    ASSERT_EQ(seeker.CurrentPhase(), DerivativeSeeker::Phase::Straight) << FilterKindName(kind);
+    double d = 4.66;
+    for (int round = 0; round < 8; ++round) {
+      d -= 0.1;
+      seeker.Step(round == 4 ? d + 1.5 : d);
+    }
+    EXPECT_EQ(seeker.Restarts(), kind == FilterKind::None ? 1 : 0) << FilterKindName(kind);
+  }
+}
+
+TEST(Seeker, FeedReturnsTheFilteredValueAndActUsesIt) {
+  SeekerConfig config = Literal();
+  config.filter.kind = FilterKind::Median;
+  config.filter.window = 3;
+  DerivativeSeeker seeker(config);
+  EXPECT_DOUBLE_EQ(*seeker.Feed(2.0), 2.0);
+  seeker.Act();
+  EXPECT_DOUBLE_EQ(*seeker.Feed(9.0), 5.5);  // median of {2, 9}
+  seeker.Act();
+  EXPECT_DOUBLE_EQ(*seeker.Feed(2.2), 2.2);  // median of {2, 9, 2.2}
+  EXPECT_FALSE(seeker.Feed(std::nullopt).has_value());
+  EXPECT_FALSE(seeker.LastDerivative().has_value());  // a gap forgets the history
+}
+
 }  // namespace
 }  // namespace bristle

@@ -44,6 +44,16 @@ std::vector<std::string> FilterKindNames() {
   return names;
 }
 
+double FilterLagRounds(const FilterConfig& config) {
+  switch (config.kind) {
+    case FilterKind::Median: return 0.5 * static_cast<double>(std::max(1, config.window) - 1);
+    case FilterKind::AlphaBeta: return std::max(0.0, config.alpha / config.beta - 1.0);
+    case FilterKind::None:
+    case FilterKind::Hampel: return 0.0;
+  }
+  return 0.0;
+}
+
 double MedianOf(const std::vector<double>& values) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::vector<double> sorted = values;
@@ -59,6 +69,7 @@ ScalarFilter::ScalarFilter(const FilterConfig& config) : m_config(config) {
 void ScalarFilter::Reset() {
   m_window.clear();
   m_lastOut.reset();
+  m_sinceLastOut = 1;
   m_estimate.reset();
   m_velocity = 0.0;
   m_tracked = 0;
@@ -96,6 +107,7 @@ FilterOutput ScalarFilter::Update(double reading) {
   }
 
   double value = reading;
+  bool rejected = false;
   if (m_config.kind == FilterKind::Median || m_config.kind == FilterKind::Hampel) {
     m_window.push_back(reading);
     while (m_window.size() > static_cast<std::size_t>(m_config.window)) m_window.pop_front();
@@ -113,14 +125,22 @@ FilterOutput ScalarFilter::Update(double reading) {
       const double gate = std::max(m_config.hampel_floor, m_config.hampel_threshold * scale);
       if (std::abs(reading - median) > gate) {
         value = median;
+        rejected = true;
         ++m_rejected;
       }
     }
   }
   FilterOutput out;
   out.value = value;
-  if (m_lastOut) out.rate = value - *m_lastOut;
+  if (rejected) {
+    // No rate through a rejected reading: the window median lags a ramp, so a difference
+    // against it would look like a reversal. The next accepted reading bridges the gap.
+    ++m_sinceLastOut;
+    return out;
+  }
+  if (m_lastOut) out.rate = (value - *m_lastOut) / static_cast<double>(m_sinceLastOut);
   m_lastOut = value;
+  m_sinceLastOut = 1;
   return out;
 }
 

@@ -2,10 +2,12 @@
 // `com_rendezvous`: center-of-mass rendezvous (paper III.D, Fig. 4).
 #pragma once
 
+#include <map>
 #include <memory>
 #include <vector>
 
 #include "bristle/api/controller.h"
+#include "bristle/api/filters.h"
 #include "bristle/api/params.h"
 #include "bristle/behaviors/seeker.h"
 
@@ -18,6 +20,7 @@ struct ComRendezvousConfig {
   double touch_gap = 0.02;           ///< touching = centre distance below diameter + touch_gap (room units)
   double touch_goal_factor = 0.0;    ///< robust: a touch counts only while D_i / (n - 1) < factor * stop_mean_distance; 0 = always
   bool single_nucleus = false;       ///< robust: the leader rule applies only while no robot is stopped
+  int touch_window = 1;              ///< robust: the touch test uses the median of this many rounds' readings of that robot (rounds; 1 = this round's reading)
   double diameter = 0.25;            ///< body diameter (room units)
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
   SeekerConfig seeker;               ///< the turn-until-minimum search on D_i
@@ -45,12 +48,15 @@ class ComRendezvousController final : public Controller {
 
  private:
   std::optional<double> SumOfDistances(const Perception& perception) const;
+  std::optional<double> TouchDistance(const Perception& perception, Uid other) const;
   Uid m_self;
   int m_n;
   ComRendezvousConfig m_config;
   DerivativeSeeker m_seeker;
   bool m_stopped = false;
   Uid m_leader = 0;
+  FilterBank m_touchReadings;       // per-robot median windows for the touch test
+  std::map<Uid, double> m_touchMedians;  // this round's window medians, by robot
   std::optional<double> m_sentSum;  // D_i as broadcast this round (the same value the others use)
   std::int64_t m_resumes = 0;
 };

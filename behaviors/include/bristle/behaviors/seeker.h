@@ -37,6 +37,11 @@ class DerivativeSeeker {
   /// This round's command from this round's signal (filtered first, when a filter is set); a
   /// missing reading keeps the phase's command and forgets the history, so no derivative spans the gap.
   Command Step(std::optional<double> signal);
+  /// First half of Step: feeds this round's signal to the filter and returns the filtered
+  /// value (the raw one with no filter; nullopt for a missing reading). Follow with Act.
+  std::optional<double> Feed(std::optional<double> signal);
+  /// Second half of Step: this round's command from the signal given to Feed.
+  Command Act();
   /// Back to Turning, as on a restart (counts a restart).
   void Restart();
   /// Forgets the signal history without changing phase (for a robot that resumes after standing).
@@ -59,7 +64,9 @@ class DerivativeSeeker {
   SeekerConfig m_config;
   ScalarFilter m_filter;                      // the signal's filter; its rate is ds
   Phase m_phase = Phase::Turning;
-  std::optional<double> m_derivative;         // ds(t-1)
+  std::optional<double> m_derivative;         // ds(t)
+  std::optional<double> m_previous;           // ds(t-1)
+  bool m_present = false;                     // this round's signal was readable
   int m_correctionLeft = 0;
   std::int64_t m_restarts = 0;
   std::int64_t m_minima = 0;

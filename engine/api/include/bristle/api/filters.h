@@ -56,7 +56,8 @@ class ScalarFilter {
   /// A filter with tuning `config` (window clamped to >= 1).
   explicit ScalarFilter(const FilterConfig& config);
   /// Feeds this round's reading and returns the estimate. For None, Median and Hampel the
-  /// rate is the finite difference of successive outputs; for AlphaBeta it is the tracked velocity.
+  /// rate is the finite difference of successive outputs (Hampel: none on a rejected
+  /// reading, and the next one spans the rejected rounds); for AlphaBeta it is the tracked velocity.
   FilterOutput Update(double reading);
   /// Forgets all history (a missing reading, or a robot that resumes after standing).
   void Reset();
@@ -70,7 +71,8 @@ class ScalarFilter {
  private:
   FilterConfig m_config;
   std::deque<double> m_window;       // last readings (Median, Hampel)
-  std::optional<double> m_lastOut;   // previous output, for the finite-difference rate
+  std::optional<double> m_lastOut;   // last accepted output, for the finite-difference rate
+  int m_sinceLastOut = 1;            // rounds since m_lastOut (more than 1 after Hampel rejections)
   std::optional<double> m_estimate;  // AlphaBeta: position
   double m_velocity = 0.0;           // AlphaBeta: velocity (room units / round)
   std::size_t m_tracked = 0;         // AlphaBeta: samples since Reset (capped at 2)
@@ -100,6 +102,11 @@ class FilterBank {
   FilterConfig m_config;
   std::map<std::uint32_t, ScalarFilter> m_filters;
 };
+
+/// How many rounds later than the raw finite difference the filter's rate follows a
+/// steadily changing signal (rounds): Median (window - 1) / 2, AlphaBeta alpha / beta - 1
+/// (its velocity lags a constant acceleration by alpha / beta - 1/2), None and Hampel 0.
+double FilterLagRounds(const FilterConfig& config);
 
 /// Median of `values` (NaN when empty); the input is copied, not reordered.
 double MedianOf(const std::vector<double>& values);
