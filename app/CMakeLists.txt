@@ -5,6 +5,7 @@ add_executable(bristle
   src/main.cpp
   src/budget.cpp
   src/files.cpp
+  src/interrupt.cpp
   src/progress.cpp
   src/run.cpp
   src/figures.cpp)

@@ -15,6 +15,7 @@
 #include "bristle/render/render.h"
 #include "bristle/scenarios/scenario.h"
 #include "files.h"
+#include "interrupt.h"
 #include "run.h"
 
 namespace bristle::app {
@@ -189,6 +190,7 @@ int RunFigures(const FiguresOptions& options) {
   const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(scenarios.size())));
   for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
   for (std::thread& thread : threads) thread.join();
+  ThrowIfInterrupted();  // figures finished before a Ctrl-C are kept; no index.html for a partial set
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   WriteFileAtomic(options.out_dir / "index.html", IndexHtml(results, seconds, have_video));

@@ -16,6 +16,7 @@
 #include "budget.h"
 #include "figures.h"
 #include "files.h"
+#include "interrupt.h"
 #include "progress.h"
 #include "run.h"
 
@@ -226,6 +227,7 @@ int Main(int argc, char** argv) {
     return code == 0 ? 0 : kExitUsage;
   }
 
+  InstallInterruptHandlers();
   try {
     if (*run) return CommandRun(run_args);
     if (*figures) {
@@ -235,6 +237,9 @@ int Main(int argc, char** argv) {
     if (*validate) return CommandValidate(validate_file, validate_sets);
     if (*list) return list_keys ? CommandListKeys() : CommandList();
     if (*budget) return CommandBudget(budget_args);
+  } catch (const Interrupted& stop) {
+    std::fputs(fmt::format("bristle: {}; unfinished outputs removed\n", stop.what()).c_str(), stderr);
+    return InterruptExitCode(stop.Signal());
   } catch (const ScenarioError& error) {
     std::fputs(fmt::format("bristle: {}\n", error.what()).c_str(), stderr);
     return kExitUsage;

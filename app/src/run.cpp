@@ -14,6 +14,7 @@
 #include "bristle/scenarios/setup.h"
 #include "bristle/viewer/viewer.h"
 #include "files.h"
+#include "interrupt.h"
 #include "progress.h"
 
 namespace bristle::app {
@@ -185,6 +186,9 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
 
   ProgressBar progress(options.label.empty() ? scenario.name : options.label, scenario.rounds, options.progress);
   observers.push_back(&progress);
+  // Last, so a Ctrl-C ends the run after a whole round; unwinding then removes the temporaries.
+  InterruptObserver interrupt;
+  observers.push_back(&interrupt);
 
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -228,6 +232,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     report.viewer = dir / "viewer.html";
   }
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ThrowIfInterrupted();  // a stop asked for while the outputs were finished: keep none of them
   pending.Commit();
   if (write_frames) report.frames = dir / "frames";
   if (video_target && std::filesystem::exists(*video_target) && frames && frames->VideoActive()) report.video = *video_target;

@@ -25,6 +25,94 @@ constexpr std::int64_t kMaxRounds = 1'000'000'000;
 // Random placement leaves a 1% gap around every body; discs cannot pack denser than a
 // hexagonal lattice (pi / sqrt(12) of the area), so a swarm above that can never be placed.
 constexpr double kHexPackingDensity = 0.9069;
+// Input limits: a scenario is a few kilobytes; these bound memory and time (and toml++'s
+// recursive teardown of deeply nested tables) for any file or --set value.
+constexpr std::size_t kMaxScenarioBytes = 1U << 20;
+constexpr std::size_t kMaxOverrideBytes = 64U << 10;
+constexpr std::size_t kMaxKeyDepth = 64;
+
+std::string SizeProblem(const std::string& what, std::size_t bytes) {
+  return what + " " + std::to_string(bytes) + " bytes long";
+}
+
+// toml++ builds (and later frees) one nested table per key part recursively, so a key such as
+// a.a.a... with 100,000 parts overflows the stack. This scan measures how deep each key sits
+// (its [table] header, the inline tables around it and its own dotted parts) before toml++ sees
+// the text; strings and comments are skipped. It returns the 1-based line of the first key
+// deeper than `limit` levels, or 0 when there is none.
+int FirstTooDeepKeyLine(std::string_view text, std::size_t limit) {
+  int line = 1;
+  bool in_key = true;              // at a line start, after '{' or after ',' inside an inline table
+  bool header = false;             // the key being read is a [table] or [[array]] header
+  std::size_t dots = 0;            // dots in the key being read
+  std::size_t table_depth = 0;     // levels of the last [table] header
+  std::size_t outer = 0;           // levels above the key being read
+  std::size_t last_key = 0;        // levels of the key whose value is being read
+  std::vector<char> open;          // value brackets: '[' (array) and '{' (inline table)
+  std::vector<std::size_t> outers; // `outer` outside each open bracket
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"' || c == '\'') {
+      const std::string close(text.substr(i, 3) == std::string(3, c) ? 3 : 1, c);
+      std::size_t j = i + close.size();
+      while (j < text.size() && text.substr(j, close.size()) != close) {
+        if (text[j] == '\n') ++line;
+        if (c == '"' && text[j] == '\\') ++j;  // escapes only in basic strings
+        ++j;
+      }
+      i = j + close.size() - 1;
+      continue;
+    }
+    if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == '\n') {
+      ++line;
+      if (open.empty()) {
+        if (in_key && header) table_depth = dots + 1;
+        in_key = true;
+        header = false;
+        dots = 0;
+        outer = table_depth;
+      }
+      continue;
+    }
+    if (in_key && c == '}' && !open.empty()) {
+      in_key = false;  // an empty inline table: close it below
+    }
+    if (in_key) {
+      if (c == '[' && open.empty() && dots == 0) {
+        header = true;
+        outer = 0;
+      }
+      if (c == '.' && outer + ++dots + 1 > limit) return line;
+      if (c == '=') {
+        in_key = false;
+        last_key = outer + dots + 1;
+      }
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      open.push_back(c);
+      outers.push_back(outer);
+      if (c == '{') {
+        outer = last_key;
+        if (outer + 1 > limit) return line;
+        in_key = true;
+        dots = 0;
+      }
+    } else if ((c == ']' || c == '}') && !open.empty()) {
+      open.pop_back();
+      outer = outers.back();
+      outers.pop_back();
+    } else if (c == ',' && !open.empty() && open.back() == '{') {
+      in_key = true;
+      dots = 0;
+    }
+  }
+  return 0;
+}
 
 std::string FormatNumber(double value) {
   std::ostringstream out;
@@ -990,6 +1078,28 @@ std::span<const KeySpec> ScenarioKeys() {
 }
 
 Scenario ParseScenario(std::string_view text, std::string_view file_name, std::span<const Override> overrides) {
+  const std::string file(file_name);
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(file, file, 0, 0, "", SizeProblem("the scenario is", text.size()),
+                        "at most " + std::to_string(kMaxScenarioBytes) + " bytes", "");
+  }
+  if (const int line = FirstTooDeepKeyLine(text, kMaxKeyDepth); line > 0) {
+    throw ScenarioError(Where(file, line, 1), file, line, 1, "",
+                        "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
+                        "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
+  }
+  for (const Override& item : overrides) {
+    if (FirstTooDeepKeyLine(item.key + " = " + item.value, kMaxKeyDepth) > 0) {
+      throw ScenarioError(item.origin.substr(0, 80), item.origin.substr(0, 80), 0, 0, "",
+                          "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
+                          "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
+    }
+    if (item.value.size() + item.key.size() > kMaxOverrideBytes) {
+      throw ScenarioError(item.origin.substr(0, 80) + "...", item.origin.substr(0, 80), 0, 0, "",
+                          SizeProblem("the value is", item.value.size() + item.key.size()),
+                          "at most " + std::to_string(kMaxOverrideBytes) + " bytes", "");
+    }
+  }
   return Loader(std::string(file_name), overrides).Load(text);
 }
 
@@ -998,9 +1108,19 @@ Scenario LoadScenarioFile(const std::filesystem::path& file, std::span<const Ove
   if (!in || std::filesystem::is_directory(file)) {
     throw ScenarioError(file.string(), file.string(), 0, 0, "", "cannot read the scenario file", "", "");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseScenario(text.str(), file.string(), overrides);
+  // Read at most one byte past the cap, so a huge (or endless) file is refused without reading it all.
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxScenarioBytes) {
+    std::error_code error;
+    const std::uintmax_t size = std::filesystem::file_size(file, error);
+    throw ScenarioError(file.string(), file.string(), 0, 0, "",
+                        error ? std::string("the scenario file is too large")
+                              : SizeProblem("the scenario file is", static_cast<std::size_t>(size)),
+                        "at most " + std::to_string(kMaxScenarioBytes) + " bytes", "");
+  }
+  return ParseScenario(text, file.string(), overrides);
 }
 
 std::string ResolvedToml(const Scenario& scenario) {
