@@ -34,3 +34,9 @@ add_library(bristle::budget ALIAS bristle_budget)
 target_link_libraries(bristle_budget PUBLIC bristle_scenarios nlohmann_json::nlohmann_json
                       PRIVATE bristle_metrics fmt::fmt)
 bristle_warnings(bristle_budget)
+
+# bristle_shard: --shard K/N slices of a sweep and `bristle merge` (docs/cluster.md).
+add_library(bristle_shard STATIC src/shard.cpp)
+add_library(bristle::shard ALIAS bristle_shard)
+target_link_libraries(bristle_shard PUBLIC bristle_sweep PRIVATE fmt::fmt)
+bristle_warnings(bristle_shard)
