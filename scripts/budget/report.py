@@ -42,8 +42,8 @@ def sweep_rows(out, scenario, key):
     try:
         with open(path) as f:
             return list(csv.DictReader(f))
-    except OSError as error:
-        fail(f"{path}: {error} (run scripts/budget/study.sh first)")
+    except OSError:
+        return None  # this sweep was not run; the report says so in its cells
 
 
 def fmt_rate(row):
@@ -52,6 +52,8 @@ def fmt_rate(row):
 
 def smallest_budget(rows, key, unconstrained, order, sigma):
     """The most constrained tested value whose rate stays within 5 points of the unconstrained one."""
+    if rows is None:
+        return "not run", "not run", "not run"
     cells = [r for r in rows if abs(float(r["noise"]) - sigma) < 1e-12]
     base = [r for r in cells if float(r[key]) == unconstrained]
     if not base:
@@ -120,11 +122,12 @@ def main():
         state = f"{b_n['memory']['state_bytes_max']}, {b_10['memory']['state_bytes_max']}"
         for sigma in (0.0, args.moderate):
             found = {}
-            base_text = ""
+            base_text = "not run"
             for key, unconstrained, order, _ in KEYS:
-                word, base_text, tested = smallest_budget(sweep_rows(args.out, scenario, key), key, unconstrained,
+                word, base, tested = smallest_budget(sweep_rows(args.out, scenario, key), key, unconstrained,
                                                           order, sigma)
                 found[key] = word
+                base_text = base if base != "not run" else base_text
                 details.append((label, sigma, key, tested))
             w(f"| {label} (n = {n}) | {sigma:g} | {base_text} | {found['sensing.bits']} | "
               f"{b_n['sensing']['readings_max']} ({b_n['sensing']['targets']}) | {found['sensing.range']} | "
@@ -174,6 +177,17 @@ def main():
     w("|---|---|---|---|")
     for label, sigma, key, tested in details:
         w(f"| {label} | {sigma:g} | `{key}` | {tested} |")
+    w("")
+    w("## The commands")
+    w("")
+    w("- `bristle budget SCENARIO [--seed S] [--noise SIGMA] [--robots N] [--rounds R] [--set key=value]... [--out DIR] "
+      "[--json]` runs the scenario once with every controller probed and prints sensing, radio and memory per robot "
+      "per round (with `--out`, DIR/budget.json; bad input exits 2 before anything is written).")
+    w("- `bench_budget_compute SCENARIO [key=value]...` (`-DBRISTLE_BUILD_BENCH=ON`) prints one JSON line with calls, "
+      "instructions (from `perf_event_open` where the kernel allows it, else run it under callgrind as compute.sh "
+      "does), heap allocations and scratch.")
+    w("- `scripts/budget/study.sh BUILD_DIR OUT_DIR [SEEDS] [REPORT]` runs all of it and rewrites this page "
+      "(about 8 minutes on 2 busy cores, half of it callgrind).")
     w("")
     w("## Reading the table")
     w("")
