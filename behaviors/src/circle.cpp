@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "bristle/behaviors/filter_params.h"
 #include "bristle/behaviors/variant.h"
 #include "bristle/behaviors/wire.h"
 
@@ -27,7 +28,7 @@ constexpr int kLinkGraceRounds = 2;
 }  // namespace
 
 CircleController::CircleController(Uid self, int n, const CircleConfig& config)
-    : m_self(self), m_n(n), m_config(config) {
+    : m_self(self), m_n(n), m_config(config), m_beaconFilter(config.filter) {
   if (m_config.max_bytes < kHeaderBytes + 2 * kEntryBytes) {
     throw std::length_error("circle: part 2 needs at least " + std::to_string(kHeaderBytes + 2 * kEntryBytes) +
                             " radio bytes (links and two nearest robots); the cap is " +
@@ -216,7 +217,14 @@ Decision CircleController::Decide(const Perception& perception) {
     if (m_allInBandRounds >= m_config.settle_rounds) m_partTwo = true;
   }
 
-  const std::optional<double> toP = perception.BeaconDistance(m_config.beacon);
+  // An optional filter on d_iP (default none): the band rules read the filtered distance.
+  const std::optional<double> rawP = perception.BeaconDistance(m_config.beacon);
+  std::optional<double> toP;
+  if (rawP) {
+    toP = m_beaconFilter.Update(*rawP).value;
+  } else {
+    m_beaconFilter.Reset();
+  }
   const Command band = BandCommand(toP);
   if (!m_partTwo || m_n < 3) {
     return {band, m_zone == BandZone::Band ? Status::OnCircle : Status::Searching};
@@ -330,7 +338,7 @@ std::optional<std::size_t> CircleController::StateBytes() const {
 }
 
 std::vector<ParamSpec> CircleParams() {
-  return {
+  return WithFilterParams({
       VariantParam(),
       {"beacon", ParamType::Text, std::string("P"), 0, 0, {}, "name of the potential-field beacon at the circle's centre"},
       {"radius", ParamType::Real, 3.0, 0.1, 100.0, {}, "circle radius r (room units); 3 fits a 10 x 10 room with 2 units to spare"},
@@ -359,7 +367,8 @@ std::vector<ParamSpec> CircleParams() {
        "robust: drop neighbour links that are not mutual (or whose front/back disagree) and redo them (paper's results)"},
       {"list_entries", ParamType::Int, std::int64_t{4}, 2, 14, {},
        "nearest robots listed per part-2 broadcast (4 bytes each, capped by the radio); 4 covers both neighbours twice"},
-  };
+  });
+
 }
 
 CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& params) {
@@ -378,6 +387,7 @@ CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& pa
   config.probe_rounds = static_cast<int>(params.Int("probe_rounds"));
   config.probe_min_change = params.Real("probe_min_change");
   config.sanity_check = RobustFlag(params, "sanity_check");
+  config.filter = MakeFilterConfig(params);
   config.list_entries = static_cast<std::size_t>(params.Int("list_entries"));
   config.max_bytes = context.max_message_bytes;
   return config;

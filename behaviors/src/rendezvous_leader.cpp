@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "bristle/behaviors/rendezvous_leader.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "bristle/behaviors/filter_params.h"
@@ -30,10 +31,13 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
   if (m_self == m_config.leader) return {{0.0, 0.0}, Status::Leader};
   if (m_stopped) return {{0.0, 0.0}, Status::Stopped};
   const std::optional<double> raw = perception.Distance(m_config.leader);
-  // With a filter chosen, the filter sees every reading; the stop tests read the filtered
-  // distance when filter_stop is on (with no filter it is the raw reading).
+  // With a filter chosen, the filter sees every reading. With filter_stop the stop tests
+  // need the filtered and the raw distance both below their bounds: the filtered value
+  // rejects lone low readings, the raw one stops a filter's lag (a median trails the
+  // robot by (window - 1) / 2 rounds) from stopping a robot on its way out.
   const std::optional<double> filtered = m_seeker.Feed(raw);
-  const std::optional<double> toLeader = m_config.filter_stop ? filtered : raw;
+  const std::optional<double> toLeader =
+      m_config.filter_stop && filtered && raw ? std::optional<double>(std::max(*filtered, *raw)) : raw;
   bool stopNow = toLeader && *toLeader < m_config.stop_radius;
   if (!stopNow && m_config.touch_stop && toLeader &&
       *toLeader < m_config.touch_goal_factor * m_config.stop_radius) {
@@ -89,7 +93,7 @@ std::vector<ParamSpec> RendezvousLeaderParams() {
        "robust: touching = measured centre distance below diameter + touch_gap (room units); 0.02 keeps false "
        "touches rare"},
       {"filter_stop", ParamType::Bool, true, 0, 0, {},
-       "with a filter: the stop tests read the filtered d_iL too, not only the derivative tests (no effect with "
+       "with a filter: the stop tests need the filtered d_iL below the bound as well as the raw one (no effect with "
        "filter = none); one raw reading below the stop radius is what stops robots far out at high sigma"},
       {"touch_goal_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "robust: a touch counts only while d_iL < touch_goal_factor * stop radius, so touches far from the leader "

@@ -2,6 +2,7 @@
 // The registry lists the paper's behaviors with documented parameters.
 #include <gtest/gtest.h>
 
+#include "bristle/api/filters.h"
 #include "bristle/api/static_perception.h"
 #include "bristle/behaviors/registry.h"
 
@@ -54,6 +55,18 @@ TEST(Registry, ScriptedStillWorks) {
   const Decision decision = controller->Decide(p);
   EXPECT_DOUBLE_EQ(decision.command.speed, 0.05);
   EXPECT_EQ(decision.status, Status::Scripted);
+}
+
+TEST(Registry, PaperBehaviorsOfferEveryFilterDefaultingToNone) {
+  for (const char* name : {"rendezvous_leader", "follow_leader", "circle", "com_rendezvous"}) {
+    const BehaviorInfo* info = FindBehavior(name);
+    ASSERT_NE(info, nullptr) << name;
+    EXPECT_EQ(ResolveParams(info->params, {}).Text("filter"), "none") << name;
+    for (const std::string& kind : FilterKindNames()) {
+      EXPECT_NO_THROW(ResolveParams(info->params, {{"filter", kind}})) << name << " " << kind;
+    }
+    EXPECT_THROW(ResolveParams(info->params, {{"filter", std::string("kalman")}}), ParamError) << name;
+  }
 }
 
 }  // namespace

@@ -17,11 +17,14 @@ struct Tally {
   std::vector<bool> each;
 };
 
+using ParamMap = std::map<std::string, ParamValue, std::less<>>;
+
 Tally RunSeeds(const std::string& behavior, int n, double sigma, const std::string& variant,
-               std::int64_t maxRounds, bool beacon, bool leaderAtCentre) {
+               std::int64_t maxRounds, bool beacon, bool leaderAtCentre, ParamMap extra = {}, int seeds = kSeeds) {
   Tally tally;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    RunSpec spec{behavior, n, static_cast<std::uint64_t>(seed), sigma, {{"variant", variant}}, maxRounds, beacon,
+  extra["variant"] = variant;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    RunSpec spec{behavior, n, static_cast<std::uint64_t>(seed), sigma, extra, maxRounds, beacon,
                  leaderAtCentre, {}};
     const Outcome outcome = RunBehavior(spec);
     tally.each.push_back(outcome.success);
@@ -32,8 +35,17 @@ Tally RunSeeds(const std::string& behavior, int n, double sigma, const std::stri
       EXPECT_FALSE(outcome.success_round.has_value()) << behavior << " seed " << seed;
     }
   }
-  std::printf("%s n=%d sigma=%.2f %s: %d/%d\n", behavior.c_str(), n, sigma, variant.c_str(), tally.success, kSeeds);
+  std::printf("%s n=%d sigma=%.2f %s: %d/%d\n", behavior.c_str(), n, sigma, variant.c_str(), tally.success, seeds);
   return tally;
+}
+
+// Seeds won by `a` alone minus seeds won by `b` alone (paired seeds).
+int PairedLead(const Tally& a, const Tally& b) {
+  int lead = 0;
+  for (std::size_t i = 0; i < a.each.size() && i < b.each.size(); ++i) {
+    lead += (a.each[i] && !b.each[i] ? 1 : 0) - (b.each[i] && !a.each[i] ? 1 : 0);
+  }
+  return lead;
 }
 
 TEST(Integration, RendezvousLeaderRobustSucceedsAtSigmaZero) {
@@ -89,6 +101,36 @@ TEST(Integration, CircleRobustSucceedsAtSigmaZero) {
 
 TEST(Integration, ComRendezvousRobustSucceedsAtSigmaZero) {
   EXPECT_GE(RunSeeds("com_rendezvous", 20, 0.0, "robust", 3000, false, false).success, 19);
+}
+
+TEST(Integration, ComRendezvousRobustHoldsAtSigmaPointOneWhereLiteralFails) {
+  // The most noise-resistant algorithm: measured 20/20 robust against 0/20 literal
+  // (docs/behaviors.md). Successes come by round 300, so 1,500 rounds keep this fast.
+  const Tally robust = RunSeeds("com_rendezvous", 20, 0.1, "robust", 1500, false, false);
+  const Tally literal = RunSeeds("com_rendezvous", 20, 0.1, "literal", 1500, false, false);
+  EXPECT_GE(robust.success, 19);
+  EXPECT_GE(PairedLead(robust, literal), 10);
+}
+
+TEST(Integration, ComRendezvousTouchWindowIsWhatHoldsTheStopChain) {
+  // Ablation of the robust touch window alone: one reading per touch test stops robots
+  // apart under noise (measured 3/20), the window of 12 gathers them (20/20).
+  const Tally without = RunSeeds("com_rendezvous", 20, 0.1, "robust", 1500, false, false,
+                                 {{"touch_window", std::int64_t{1}}}, 10);
+  const Tally with = RunSeeds("com_rendezvous", 20, 0.1, "robust", 1500, false, false, {}, 10);
+  EXPECT_GE(PairedLead(with, without), 5);
+}
+
+TEST(Integration, RendezvousLeaderMedianFilterKeepsSigmaZeroAndHoldsAtSigmaPointThree) {
+  // The paper's future work: the median filter leaves the noise-free run as it was and
+  // keeps A working at three times the noise where the raw difference fails (measured
+  // over 20 seeds: 17/20 against 0/20, docs/behaviors.md).
+  const ParamMap median{{"filter", std::string("median")}};
+  EXPECT_GE(RunSeeds("rendezvous_leader", 15, 0.0, "robust", 3000, false, true, median).success, 19);
+  const Tally filtered = RunSeeds("rendezvous_leader", 15, 0.3, "robust", 3000, false, true, median, 10);
+  const Tally raw = RunSeeds("rendezvous_leader", 15, 0.3, "robust", 3000, false, true, {}, 10);
+  EXPECT_GE(filtered.success, 7);
+  EXPECT_GE(PairedLead(filtered, raw), 5);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bristle/api/controller.h"
+#include "bristle/api/filters.h"
 #include "bristle/api/params.h"
 
 namespace bristle {
@@ -34,6 +35,7 @@ struct CircleConfig {
   int probe_rounds = 5;            ///< the probing robot stands this many rounds to tell front from back
   double probe_min_change = 0.1;   ///< the two neighbours' distance changes must differ by this to decide (room units)
   bool sanity_check = false;       ///< robust: drop inconsistent neighbour links and redo
+  FilterConfig filter;             ///< filter on d_iP before the band rules (kind None = the paper)
   std::size_t list_entries = 4;    ///< nearest robots listed in each part-2 broadcast
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
 };
@@ -81,6 +83,7 @@ class CircleController final : public Controller {
   Uid m_self;
   int m_n;
   CircleConfig m_config;
+  ScalarFilter m_beaconFilter;     // filter on d_iP
   // Part 1.
   BandZone m_zone = BandZone::Outer;
   BandZone m_previous = BandZone::Outer;

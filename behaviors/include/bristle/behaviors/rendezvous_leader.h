@@ -23,7 +23,7 @@ struct RendezvousLeaderConfig {
   double touch_gap = 0.02;     ///< touching = centre distance below diameter + touch_gap (room units)
   double touch_goal_factor = 1.2;  ///< a touch counts only while d_iL < touch_goal_factor * stop_radius
   int confirm_rounds = 1;      ///< robust: a stop condition must hold this many rounds running
-  bool filter_stop = true;     ///< the stop tests read the seeker's filtered d_iL (the raw reading when no filter is set)
+  bool filter_stop = true;     ///< the stop tests need the seeker's filtered d_iL below the bound as well as the raw reading
   double diameter = 0.25;      ///< body diameter (room units)
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
   SeekerConfig seeker;         ///< the turn-until-minimum search
