@@ -98,6 +98,10 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
     } else if (report.frames) {
       html += fmt::format("<p>Animation: <a href=\"{0}/frames/\">{0}/frames/</a> (PNG frames)</p>\n", result.folder);
     }
+    if (report.viewer) {
+      html += fmt::format("<p><a href=\"{0}/viewer.html\">Replay in the browser</a> (scrub, pause, click a robot)</p>\n",
+                          result.folder);
+    }
     const nlohmann::json& summary = report.summary;
     html += "<table><tr><th>scenario</th><td><code>" + Escape(summary["scenario"].get<std::string>()) + "</code> (" +
             Escape(summary["behavior"].get<std::string>()) + ", seed " + std::to_string(summary["seed"].get<std::uint64_t>()) +
@@ -166,6 +170,7 @@ int RunFigures(const FiguresOptions& options) {
         RunOptions run;
         run.out_dir = options.out_dir / result.folder;
         run.quiet = options.quiet;
+        run.viewer = true;  // every figure run can be scrubbed in the browser (docs/viewer.md)
         result.report = ExecuteRun(scenarios[i], run);
       } catch (const std::exception& error) {
         result.error = error.what();
