@@ -59,6 +59,8 @@ def smallest_budget(rows, key, unconstrained, order, sigma):
     if not base:
         fail(f"no unconstrained {key} cell at sigma {sigma}")
     base_rate = float(base[0]["rate"])
+    if base_rate == 0.0:
+        return "n/a (fails unconstrained)", fmt_rate(base[0]), "unconstrained fails every run"
     passing = [r for r in cells if float(r["rate"]) >= base_rate - 0.05]
     best = max(passing, key=lambda r: order(float(r[key])))
     value = float(best[key])
