@@ -137,6 +137,7 @@ std::optional<Message> CircleController::Communicate(const Perception& perceptio
 }
 
 void CircleController::DropLinks() {
+  m_geometryConflict = 0;
   m_linkA = 0;
   m_linkB = 0;
   m_consistent = false;
@@ -177,6 +178,33 @@ void CircleController::Discover(const Perception& perception, const std::map<Uid
   m_consistent = !m_config.sanity_check;  // without the check, links are trusted as found
   m_aware = false;
   m_linkAge = 0;
+}
+
+bool CircleController::LinksContradicted(const Perception& perception, const std::map<Uid, Heard>& heard) const {
+  // (1) The nearest robot must be a neighbour on the circle.
+  std::optional<std::pair<double, Uid>> nearest;
+  for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
+    const Uid other = perception.NeighborAt(i);
+    const auto d = perception.Distance(other);
+    if (d && (!nearest || *d < nearest->first)) nearest = std::make_pair(*d, other);
+  }
+  if (nearest && nearest->second != m_linkA && nearest->second != m_linkB) return true;
+  // (2) The two neighbours lie on opposite sides: the farther one must be farther from the
+  // nearer one than from this robot (Discover's own rule), read from either one's list.
+  const auto da = perception.Distance(m_linkA);
+  const auto db = perception.Distance(m_linkB);
+  if (!da || !db) return false;
+  const bool aNearer = *da <= *db;
+  const Uid nearer = aNearer ? m_linkA : m_linkB;
+  const Uid farther = aNearer ? m_linkB : m_linkA;
+  const double toFarther = aNearer ? *db : *da;
+  for (const auto& [owner, listed] : {std::make_pair(nearer, farther), std::make_pair(farther, nearer)}) {
+    const auto it = heard.find(owner);
+    if (it == heard.end()) continue;
+    const auto entry = it->second.nearest.find(listed);
+    if (entry != it->second.nearest.end() && entry->second < toFarther) return true;
+  }
+  return false;
 }
 
 Decision CircleController::Decide(const Perception& perception) {
@@ -252,6 +280,17 @@ Decision CircleController::Decide(const Perception& perception) {
         Discover(perception, heard);
       } else if (answered) {
         m_consistent = true;
+      }
+    }
+    if (m_linkA != 0 && m_config.geometry_rounds > 0 && m_linkAge >= kLinkGraceRounds) {
+      // Robust: links found while the circle was still forming can stay mutual and oriented
+      // after the robots have reordered, so they are also checked against this round's
+      // readings and lists, and redone when contradicted geometry_rounds rounds running.
+      m_geometryConflict = LinksContradicted(perception, heard) ? m_geometryConflict + 1 : 0;
+      if (m_geometryConflict >= m_config.geometry_rounds) {
+        ++m_redos;
+        DropLinks();
+        Discover(perception, heard);
       }
     }
   }
@@ -365,6 +404,11 @@ std::vector<ParamSpec> CircleParams() {
        "the neighbours' distance changes during a probe must differ by this (room units), else the probe is retried"},
       {"sanity_check", ParamType::Bool, true, 0, 0, {},
        "robust: drop neighbour links that are not mutual (or whose front/back disagree) and redo them (paper's results)"},
+      {"geometry_check_rounds", ParamType::Int, std::int64_t{3}, 0, 1000, {},
+       "robust: redo links when this round's readings and lists contradict them (the nearest robot is not a "
+       "link, or both links lie on one side) this many rounds running (literal and 0: off); links found while "
+       "the circle forms stay mutual and oriented after robots reorder, which the sanity check cannot see "
+       "(sigma 0, n 15: 20/20 seeds against 17/20 without it); 3 rounds ride out a single odd reading"},
       {"list_entries", ParamType::Int, std::int64_t{4}, 2, 14, {},
        "nearest robots listed per part-2 broadcast (4 bytes each, capped by the radio); 4 covers both neighbours twice"},
   });
@@ -387,6 +431,7 @@ CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& pa
   config.probe_rounds = static_cast<int>(params.Int("probe_rounds"));
   config.probe_min_change = params.Real("probe_min_change");
   config.sanity_check = RobustFlag(params, "sanity_check");
+  config.geometry_rounds = IsRobust(params) ? static_cast<int>(params.Int("geometry_check_rounds")) : 0;
   config.filter = MakeFilterConfig(params);
   config.list_entries = static_cast<std::size_t>(params.Int("list_entries"));
   config.max_bytes = context.max_message_bytes;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "bristle/api/static_perception.h"
@@ -163,6 +164,62 @@ TEST(Circle, SanityCheckRedoesLinksThatAreNotMutual) {
   literal.Decide(p);
   literal.Decide(p);
   EXPECT_EQ(literal.Counters()[1].second, 0);  // literal never redoes
+}
+
+// Robot 3 of 5 with links 2 and 4, found and confirmed as in the ripple test above; then
+// `change` alters the scene and robot 3 decides `rounds` more rounds. Returns its redos.
+std::int64_t RedosAfter(const std::string& variant, int rounds,
+                        const std::function<void(StaticPerception&, double& twoFromFour)>& change) {
+  const int n = 5;
+  CircleController robot(3, n, Config(variant, n));
+  StaticPerception p;
+  p.self = 3;
+  p.robot_count = n;
+  p.beacons = {{"P", 3.0}};
+  p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+  double twoFromFour = 2.0;
+  const std::uint8_t started = kInBand | kPartTwo;
+  const std::uint8_t linked = started | kHasLinks | kConsistent;
+  auto inbox = [&](std::uint8_t flags, bool links) {
+    return std::vector<Message>{
+        PartTwo(1, started, 0, 0, {{2, 1.0}, {5, 1.1}}),
+        PartTwo(2, flags, links ? 1 : 0, links ? 3 : 0, {{3, 1.0}, {1, 1.0}, {4, twoFromFour}}),
+        PartTwo(4, flags, links ? 3 : 0, links ? 5 : 0, {{3, 1.2}, {5, 1.1}, {2, twoFromFour}}),
+        PartTwo(5, started, 0, 0, {{4, 1.1}, {1, 1.1}}),
+    };
+  };
+  p.inbox = inbox(started, false);
+  robot.Decide(p);
+  EXPECT_EQ(robot.Links(), std::make_pair(Uid{2}, Uid{4}));
+  p.inbox = inbox(linked, true);
+  robot.Decide(p);
+  robot.Decide(p);
+  robot.Decide(p);
+  EXPECT_EQ(robot.Counters()[1].second, 0);  // mutual and consistent with the geometry: kept
+  change(p, twoFromFour);
+  p.inbox = inbox(linked, true);
+  for (int i = 0; i < rounds; ++i) robot.Decide(p);
+  return robot.Counters()[1].second;
+}
+
+TEST(Circle, GeometryCheckRedoesLinksTheReadingsContradict) {
+  // The links stay mutual (the sanity check is content), but robot 5 is now the nearest.
+  const auto fiveCloses = [](StaticPerception& p, double&) { p.distances[5] = 0.5; };
+  EXPECT_EQ(RedosAfter("robust", 2, fiveCloses), 0);  // not yet: 3 rounds running
+  EXPECT_EQ(RedosAfter("robust", 3, fiveCloses), 1);
+  EXPECT_EQ(RedosAfter("literal", 10, fiveCloses), 0);  // the paper trusts links as found
+  // Robots 2 and 4 list each other at 0.5, nearer than 4 is to robot 3: both on one side.
+  const auto oneSide = [](StaticPerception&, double& twoFromFour) { twoFromFour = 0.5; };
+  EXPECT_EQ(RedosAfter("robust", 3, oneSide), 1);
+  // The robust change alone switched off.
+  CircleConfig off = Config("robust");
+  EXPECT_EQ(off.geometry_rounds, 3);
+  const BehaviorInfo* info = FindBehavior("circle");
+  ControllerContext context;
+  context.robot_count = 15;
+  EXPECT_EQ(MakeCircleConfig(context, ResolveParams(info->params, {{"geometry_check_rounds", std::int64_t{0}}}))
+                .geometry_rounds,
+            0);
 }
 
 TEST(Circle, ProbingRobotStandsAndTellsFrontFromBack) {

@@ -94,9 +94,24 @@ TEST(Integration, FollowLeaderRobustMeetsItsCriterionOnBothCourses) {
 }
 
 TEST(Integration, CircleRobustSucceedsAtSigmaZero) {
-  // The target is 19/20; measured 17/20 (docs/behaviors.md). This guards the
-  // measured level until the neighbour-redo thrashing of the failing runs is fixed.
-  EXPECT_GE(RunSeeds("circle", 15, 0.0, "robust", 3000, true, false).success, 17);
+  // The target: 19/20. Measured 20/20 with the geometry check on the links, 17/20
+  // (seeds 1, 10, 19 fail) with it switched off alone (docs/behaviors.md).
+  EXPECT_GE(RunSeeds("circle", 15, 0.0, "robust", 3000, true, false).success, 19);
+}
+
+TEST(Integration, CircleGeometryCheckIsWhatEndsTheThrashing) {
+  // Ablation of the robust geometry check alone, on the seeds where part 2 used to thrash:
+  // links stay stale without it (measured 0/3), and are redone with it (3/3).
+  int with = 0;
+  int without = 0;
+  for (const std::uint64_t seed : {1U, 10U, 19U}) {
+    RunSpec on{"circle", 15, seed, 0.0, {}, 3000, true, false, {}};
+    RunSpec off{"circle", 15, seed, 0.0, {{"geometry_check_rounds", std::int64_t{0}}}, 3000, true, false, {}};
+    with += RunBehavior(on).success ? 1 : 0;
+    without += RunBehavior(off).success ? 1 : 0;
+  }
+  std::printf("circle seeds 1, 10, 19: geometry check %d/3, without %d/3\n", with, without);
+  EXPECT_GE(with - without, 2);
 }
 
 TEST(Integration, ComRendezvousRobustSucceedsAtSigmaZero) {

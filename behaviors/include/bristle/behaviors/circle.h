@@ -35,6 +35,7 @@ struct CircleConfig {
   int probe_rounds = 5;            ///< the probing robot stands this many rounds to tell front from back
   double probe_min_change = 0.1;   ///< the two neighbours' distance changes must differ by this to decide (room units)
   bool sanity_check = false;       ///< robust: drop inconsistent neighbour links and redo
+  int geometry_rounds = 0;         ///< robust: redo links the readings and lists contradict this many rounds running (0 = off)
   FilterConfig filter;             ///< filter on d_iP before the band rules (kind None = the paper)
   std::size_t list_entries = 4;    ///< nearest robots listed in each part-2 broadcast
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
@@ -80,6 +81,8 @@ class CircleController final : public Controller {
   };
   void DropLinks();
   void Discover(const Perception& perception, const std::map<Uid, Heard>& heard);
+  // True when this round's readings or the neighbours' lists contradict the current links.
+  bool LinksContradicted(const Perception& perception, const std::map<Uid, Heard>& heard) const;
   Uid m_self;
   int m_n;
   CircleConfig m_config;
@@ -101,6 +104,7 @@ class CircleController final : public Controller {
   bool m_aware = false;
   int m_probeLeft = 0;
   int m_linkAge = 0;
+  int m_geometryConflict = 0;      // rounds running the geometry has contradicted the links
   bool m_ripplePending = false;
   Command m_lastCommand;
   double m_probeStartA = 0.0;
