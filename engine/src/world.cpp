@@ -86,6 +86,7 @@ struct World::Impl final : b2ContactListener {
   std::vector<double> sx, sy;  // sensing snapshot: positions at the last sensor refresh (sensing.period)
   std::int64_t snap_round = 0; // round of the last sensor refresh (keys its noise)
   double full_scale = 0.0;     // sensing range, or the room's diagonal: the quantizer's and outliers' scale
+  bool noise_free = false;     // sigma 0 and no outliers: a reading is the (quantized) truth
   bool neighbor_lists = false; // readable robots come from neighbor_start/uids (range or max_neighbors)
   bool inbox_lists = false;    // inboxes come from inbox_start/items (range, loss or dead radios)
   detail::UniformGrid sense_grid, radio_grid;
@@ -179,8 +180,11 @@ struct World::Impl final : b2ContactListener {
       if (readable) {
         ++m_taken;
         // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
-        value = NoisyDistance(sensing, truth, ReadingKey(m_impl.def.seed, m_impl.snap_round, observer, key_target),
-                              m_impl.full_scale);
+        // Noise-free readings need no key (the hash is most of a reading's cost).
+        value = m_impl.noise_free ? Quantize(truth, sensing.bits, m_impl.full_scale)
+                                  : NoisyDistance(sensing, truth,
+                                                  ReadingKey(m_impl.def.seed, m_impl.snap_round, observer, key_target),
+                                                  m_impl.full_scale);
       }
       if (m_impl.record_readings) {
         m_log.push_back(
@@ -640,6 +644,8 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   impl.sx.resize(impl.count);
   impl.sy.resize(impl.count);
   impl.full_scale = def.sensing.range > 0.0 ? def.sensing.range : std::sqrt(2.0) * def.room_size;
+  impl.noise_free = def.sensing.sigma == 0.0 &&
+                    (def.sensing.noise != NoiseKind::Outlier || def.sensing.outlier_fraction == 0.0);
   impl.neighbor_lists = def.sensing.range > 0.0 || def.sensing.max_neighbors > 0;
   impl.inbox_lists = def.radio.range > 0.0 || def.radio.loss > 0.0 || !def.faults.dead_radios.empty();
   impl.ApplyFaultLists();
