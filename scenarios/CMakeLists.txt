@@ -27,14 +27,6 @@ target_link_libraries(bristle_budget PUBLIC bristle_scenarios nlohmann_json::nlo
                       PRIVATE bristle_metrics fmt::fmt)
 bristle_warnings(bristle_budget)
 
-# bristle_budget: hardware budgets (docs/budgets.md): a run with every controller probed for
-# readings, bytes, state and metered work. Needs the evaluators, like the sweep.
-add_library(bristle_budget STATIC src/budget.cpp)
-add_library(bristle::budget ALIAS bristle_budget)
-target_link_libraries(bristle_budget PUBLIC bristle_scenarios nlohmann_json::nlohmann_json
-                      PRIVATE bristle_metrics fmt::fmt)
-bristle_warnings(bristle_budget)
-
 # bristle_shard: --shard K/N slices of a sweep and `bristle merge` (docs/cluster.md).
 add_library(bristle_shard STATIC src/shard.cpp)
 add_library(bristle::shard ALIAS bristle_shard)
