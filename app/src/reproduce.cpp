@@ -1,0 +1,577 @@
+// SPDX-License-Identifier: MIT
+#include "reproduce.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "bristle/behaviors/registry.h"
+#include "bristle/scenarios/sweep.h"
+#include "files.h"
+#include "progress.h"
+#include "sweep_command.h"
+#include "sweep_plot.h"
+
+namespace bristle::app {
+namespace {
+
+// One sweep of the reproduction: a shipped scenario, its grid and why it is run.
+struct Job {
+  std::string id;                    // folder name under sweeps/
+  std::string scenario;              // shipped scenario
+  std::vector<std::string> noise;    // sigma grid
+  std::vector<std::string> robots;   // n grid (empty = the scenario's)
+  std::uint64_t seeds = 10;          // seeds 1..seeds
+  std::vector<std::string> sets;     // --set key=LIST
+};
+
+struct Finished {
+  Job job;
+  SweepPlan plan;
+  SweepResult result;
+  double seconds = 0.0;
+  PlotResult plots;
+};
+
+// A robust change switched off alone: the parameter and the value that undoes it.
+struct Ablation {
+  std::string param;
+  std::string off;
+  std::string what;
+};
+
+struct BehaviorSetup {
+  std::string letter;             // the paper's section letter
+  std::string behavior;
+  std::string scenario;
+  std::string robots;             // the paper's n
+  std::vector<std::string> noise; // sigma grid
+  std::string ablation_noise;     // sigma of the ablation table
+  std::vector<Ablation> ablations;
+};
+
+std::vector<BehaviorSetup> Setups(bool quick) {
+  // Grids centre on each claim's noise range; the ablation sigma is where robust and literal differ most
+  // in the behaviors' own measurements (docs/behaviors.md).
+  const std::vector<std::string> a_noise = quick ? std::vector<std::string>{"0", "0.1", "0.3"}
+                                                 : std::vector<std::string>{"0", "0.05", "0.1", "0.125", "0.2", "0.3"};
+  const std::vector<std::string> b_noise = quick ? std::vector<std::string>{"0", "0.05"}
+                                                 : std::vector<std::string>{"0", "0.01", "0.02", "0.05", "0.1"};
+  const std::vector<std::string> c_noise = quick ? std::vector<std::string>{"0", "0.05"}
+                                                 : std::vector<std::string>{"0", "0.01", "0.05", "0.1", "0.2"};
+  const std::vector<std::string> d_noise = quick ? std::vector<std::string>{"0", "0.2"}
+                                                 : std::vector<std::string>{"0", "0.1", "0.2", "0.25", "0.3"};
+  return {
+      {"A", "rendezvous_leader", "fig1_rendezvous_leader", "15", a_noise, "0.1",
+       {{"min_depth", "0", "deep-minimum test off (accept any minimum)"},
+        {"restart_on_no_progress", "false", "restart only on a rising derivative"},
+        {"touch_stop", "false", "no stop on touching a stopped robot"},
+        {"confirm_rounds", "1", "stop on one reading"},
+        {"touch_goal_factor", "100", "touches count at any distance from the leader"}}},
+      {"B", "follow_leader", "fig2_follow_leader", "8", b_noise, "0.02",
+       {{"min_depth", "0", "deep-minimum test off"}, {"restart_on_no_progress", "false", "restart only on a rising derivative"}}},
+      {"C", "circle", "fig3_circle", "15", c_noise, "0.05",
+       {{"wide_band", "0", "the paper's narrow band"},
+        {"edge_debounce_rounds", "1", "zone changes on one reading"},
+        {"outer_approach_rate", "0", "no straight approach from far outside"},
+        {"sanity_check", "false", "neighbour links trusted as found"}}},
+      {"D", "com_rendezvous", "fig4_com_rendezvous", "20", d_noise, "0.1",
+       {{"stop_scale", "0", "constant stop threshold"},
+        {"min_depth_per_robot", "0", "deep-minimum test off"},
+        {"restart_on_no_progress", "false", "restart only on a rising derivative"},
+        {"touch_goal_factor", "0", "touches count at any distance"},
+        {"single_nucleus", "false", "several stopped nuclei allowed"},
+        {"restart_factor", "1", "restart at the threshold itself"}}},
+  };
+}
+
+bool HasParam(const std::string& behavior, const std::string& param) {
+  const BehaviorInfo* info = FindBehavior(behavior);
+  if (info == nullptr) return false;
+  for (const ParamSpec& spec : info->params) {
+    if (spec.name == param) return true;
+  }
+  return false;
+}
+
+const ParamSpec* FindParam(const std::string& behavior, const std::string& param) {
+  const BehaviorInfo* info = FindBehavior(behavior);
+  if (info == nullptr) return nullptr;
+  for (const ParamSpec& spec : info->params) {
+    if (spec.name == param) return &spec;
+  }
+  return nullptr;
+}
+
+std::string JoinList(const std::vector<std::string>& values, const char* separator = ",") {
+  std::string text;
+  for (std::size_t i = 0; i < values.size(); ++i) text += (i > 0 ? separator : "") + values[i];
+  return text;
+}
+
+std::string CommandLine(const Job& job, const std::filesystem::path& dir) {
+  std::string line = "bristle sweep " + job.scenario + " --noise " + JoinList(job.noise);
+  if (!job.robots.empty()) line += " --robots " + JoinList(job.robots);
+  line += fmt::format(" --seeds 1..{}", job.seeds);
+  for (const std::string& set : job.sets) line += " --set " + set;
+  return line + " --out " + dir.string();
+}
+
+// Counts over the runs of one sweep that match a noise level, an n and axis values.
+struct Count {
+  std::int64_t successes = 0;
+  std::int64_t runs = 0;
+  double metric_sum = 0.0;
+  int metric_runs = 0;
+  std::vector<std::optional<bool>> by_seed;  // outcome per seed offset, for paired comparisons
+  double Rate() const { return runs > 0 ? static_cast<double>(successes) / static_cast<double>(runs) : NAN; }
+  double Metric() const { return metric_runs > 0 ? metric_sum / metric_runs : NAN; }
+};
+
+using AxisMatch = std::vector<std::pair<std::string, std::string>>;
+
+bool CellMatches(const SweepPlan& plan, const SweepCell& cell, std::optional<double> noise, std::optional<int> robots,
+                 const AxisMatch& axes) {
+  if (noise && std::abs(cell.noise - *noise) > 1e-12) return false;
+  if (robots && cell.robots != *robots) return false;
+  for (const auto& [key, value] : axes) {
+    for (std::size_t a = 0; a < plan.Axes().size(); ++a) {
+      if (plan.Axes()[a] == key && cell.axis_values[a] != value) return false;
+    }
+  }
+  return true;
+}
+
+Count Query(const Finished& done, std::optional<double> noise, std::optional<int> robots, const AxisMatch& axes,
+            const std::string& metric) {
+  Count count;
+  const SweepPlan& plan = done.plan;
+  count.by_seed.resize(done.job.seeds);
+  for (std::size_t i = 0; i < plan.Runs().size(); ++i) {
+    const SweepRun& run = plan.Runs()[i];
+    if (!done.result.records[i] || !CellMatches(plan, plan.Cells()[run.cell], noise, robots, axes)) continue;
+    const nlohmann::json& record = *done.result.records[i];
+    const bool success = record.value("success", false);
+    ++count.runs;
+    count.successes += success ? 1 : 0;
+    const std::size_t offset = static_cast<std::size_t>(run.seed - 1);
+    if (offset < count.by_seed.size()) count.by_seed[offset] = success;
+    if (!metric.empty() && record["metrics"].contains(metric) && record["metrics"][metric].is_number()) {
+      count.metric_sum += record["metrics"][metric].get<double>();
+      ++count.metric_runs;
+    }
+  }
+  return count;
+}
+
+Sigma50 SigmaOf(const Finished& done, std::optional<int> robots, const AxisMatch& axes) {
+  std::vector<double> x;
+  std::vector<std::int64_t> successes;
+  std::vector<std::int64_t> trials;
+  for (const std::string& level : done.job.noise) {
+    const Count count = Query(done, std::stod(level), robots, axes, "");
+    if (count.runs == 0) continue;
+    x.push_back(std::stod(level));
+    successes.push_back(count.successes);
+    trials.push_back(count.runs);
+  }
+  return EstimateSigma50(x, successes, trials, 1000, 7);
+}
+
+std::string Num(double value, int digits = 3) {
+  return std::isfinite(value) ? fmt::format("{:.{}g}", value, digits) : std::string("n/a");
+}
+
+std::string RateText(const Count& count) {
+  const Interval ci = WilsonInterval(count.successes, count.runs);
+  return fmt::format("{}/{} = {} [{}, {}]", count.successes, count.runs, Num(count.Rate(), 2), Num(ci.low, 2),
+                     Num(ci.high, 2));
+}
+
+std::string SigmaText(const Sigma50& sigma, double top) {
+  if (sigma.value) {
+    return fmt::format("{} [{}, {}]", Num(*sigma.value), sigma.ci ? Num(sigma.ci->low) : "?", sigma.ci ? Num(sigma.ci->high) : "?");
+  }
+  if (sigma.note == "above range") return fmt::format("> {} (at least 50% everywhere tested)", Num(top));
+  if (sigma.note == "below range") return "< 0 tested (below 50% everywhere)";
+  return sigma.note;
+}
+
+// sigma50 as a number for comparisons: "above range" counts as the top of the grid, "below range" as 0.
+double SigmaValue(const Sigma50& sigma, double top) {
+  if (sigma.value) return *sigma.value;
+  if (sigma.note == "above range") return top;
+  return 0.0;
+}
+
+// Exact two-sided McNemar (sign) test on discordant pairs.
+double McNemar(int b, int c) {
+  const int n = b + c;
+  if (n == 0) return 1.0;
+  const int k = std::min(b, c);
+  double tail = 0.0;
+  for (int i = 0; i <= k; ++i) tail += std::exp(std::lgamma(n + 1) - std::lgamma(i + 1) - std::lgamma(n - i + 1) - n * std::log(2.0));
+  return std::min(1.0, 2.0 * tail);
+}
+
+std::string PairedText(const Count& first, const Count& second) {
+  int b = 0;
+  int c = 0;
+  for (std::size_t i = 0; i < first.by_seed.size() && i < second.by_seed.size(); ++i) {
+    if (!first.by_seed[i] || !second.by_seed[i]) continue;
+    if (*first.by_seed[i] && !*second.by_seed[i]) ++b;
+    if (!*first.by_seed[i] && *second.by_seed[i]) ++c;
+  }
+  return fmt::format("{} / {} (p = {})", b, c, Num(McNemar(b, c), 2));
+}
+
+const char* Verdict(bool holds, bool partly = false) { return holds ? "**holds**" : partly ? "**partly holds**" : "**does not hold**"; }
+
+}  // namespace
+
+CLI::App* AddReproduceCommand(CLI::App& app, ReproduceArgs& args) {
+  CLI::App* command = app.add_subcommand("reproduce", "run the sweeps that test each claim of the paper's Results and write "
+                                                      "reproduction.md, plots and sigma50.csv");
+  command->add_flag("--quick", args.quick, "fewer seeds and noise levels: under a minute (CI)");
+  command->add_option("--out", args.out, "output folder (resumable)")->required();
+  command->add_option("-j,--jobs", args.jobs, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  command->add_flag("--quiet", args.quiet, "no progress bars");
+  return command;
+}
+
+int CommandReproduce(const ReproduceArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::filesystem::path out(args.out);
+  PrepareOutputDir(out);
+  const bool quick = args.quick;
+  const std::uint64_t seeds = quick ? 4 : 20;
+  const std::uint64_t ablation_seeds = quick ? 4 : 20;
+  const std::vector<BehaviorSetup> setups = Setups(quick);
+
+  std::vector<Job> jobs;
+  for (const BehaviorSetup& setup : setups) {
+    jobs.push_back({setup.letter, setup.scenario, setup.noise, {setup.robots}, seeds,
+                    {"behavior.params.variant=robust,literal"}});
+    for (const Ablation& ablation : setup.ablations) {
+      if (!HasParam(setup.behavior, ablation.param)) continue;
+      jobs.push_back({setup.letter + "-no-" + ablation.param, setup.scenario, {setup.ablation_noise}, {setup.robots},
+                      ablation_seeds, {"behavior.params." + ablation.param + "=" + ablation.off}});
+    }
+    // The paper's future work: distance filters, when the behavior offers them.
+    if (const ParamSpec* filter = FindParam(setup.behavior, "filter"); filter != nullptr && filter->choices.size() > 1) {
+      jobs.push_back({setup.letter + "-filters", setup.scenario, setup.noise, {setup.robots}, seeds,
+                      {"behavior.params.filter=" + JoinList(filter->choices)}});
+    }
+  }
+  // D gets more resistant as n grows; follow the leader's crowding grows with n.
+  jobs.push_back({"D-n", "fig4_com_rendezvous", quick ? std::vector<std::string>{"0.2", "0.3"}
+                                                      : std::vector<std::string>{"0.1", "0.2", "0.3", "0.4"},
+                  quick ? std::vector<std::string>{"10", "40"} : std::vector<std::string>{"10", "20", "40"}, seeds, {}});
+  jobs.push_back({"B-crowding", "fig2_follow_leader", {"0"},
+                  quick ? std::vector<std::string>{"4", "12"} : std::vector<std::string>{"4", "8", "16", "24"},
+                  quick ? std::uint64_t{2} : std::uint64_t{5},
+                  {}});
+
+  std::map<std::string, Finished> done;
+  const int threads = args.jobs > 0 ? args.jobs : DefaultJobs();
+  const bool bar = !args.quiet && StderrIsTerminal();
+  for (const Job& job : jobs) {
+    SweepSpec spec;
+    const auto file = FindScenarioFile(job.scenario);
+    if (!file) throw RunFailure("shipped scenario '" + job.scenario + "' is missing");
+    spec.scenario_file = *file;
+    spec.noise = job.noise;
+    spec.robots = job.robots;
+    spec.seed_first = 1;
+    spec.seed_last = job.seeds;
+    for (const std::string& set : job.sets) AddSetOption(spec, set);
+    Finished finished{job, SweepPlan::Expand(spec), {}, 0.0, {}};
+    SweepOptions options;
+    options.jobs = threads;
+    options.progress = RunsProgressBar(job.id, bar);
+    const auto job_start = std::chrono::steady_clock::now();
+    const std::filesystem::path dir = out / "sweeps" / job.id;
+    finished.result = RunSweep(finished.plan, dir, options);
+    EndRunsProgressBar(bar);
+    finished.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job_start).count();
+    finished.plots = WriteSweepPlots(dir, job.id + " (" + job.scenario + ")");
+    if (!args.quiet) {
+      std::fputs(fmt::format("bristle: sweep {}: {} runs ({} reused) in {:.1f} s\n", job.id, finished.result.total,
+                             finished.result.skipped, finished.seconds)
+                     .c_str(),
+                 stderr);
+    }
+    done.emplace(job.id, std::move(finished));
+  }
+
+  // ---- the report --------------------------------------------------------------------------------
+  std::ostringstream md;
+  const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  md << "# Reproduction of the paper's results\n\n"
+     << "Generated by `bristle reproduce" << (quick ? " --quick" : "") << " --out " << out.string() << "` (bristle "
+     << BRISTLE_VERSION << "). Do not edit by hand: rerun the command. Every number below comes from the runs in "
+     << "`sweeps/<id>/runs.jsonl`; the command of each sweep is listed, so any cell can be rerun alone with `bristle run "
+     << "SCENARIO --seed S --noise SIGMA --set ...`.\n\n"
+     << "Rates are successes/runs with Wilson 95% intervals in brackets; sigma50 is the noise at 50% success from a "
+     << "logistic fit, with a stratified bootstrap 95% interval (1000 replicates, clamped to the tested range). "
+     << "Paired comparisons use the same seeds (same placement, same noise draws) and give the discordant pairs "
+     << "\"first only / second only\" with an exact McNemar p-value. Success is each behavior's criterion "
+     << "(docs/behaviors.md); the round limit is the scenario's (3000).\n\n";
+  md << fmt::format("{} runs in {} sweeps, {:.0f} s wall on {} worker threads{}.\n\n", [&] {
+    std::size_t runs = 0;
+    for (const auto& [id, finished] : done) runs += finished.result.total;
+    return runs;
+  }(), done.size(), total_seconds, threads, quick ? " (quick mode: 4 seeds a cell, coarse grids; read as a smoke test)" : "");
+
+  const AxisMatch robust{{"behavior.params.variant", "robust"}};
+  const AxisMatch literal{{"behavior.params.variant", "literal"}};
+  auto count_of = [&](const std::string& id, double noise, const AxisMatch& axes, const std::string& metric = "") {
+    return Query(done.at(id), noise, std::nullopt, axes, metric);
+  };
+  auto top_noise = [&](const std::string& id) { return std::stod(done.at(id).job.noise.back()); };
+  std::map<std::string, Sigma50> sigma_robust;
+  std::map<std::string, Sigma50> sigma_literal;
+  for (const BehaviorSetup& setup : setups) {
+    sigma_robust[setup.letter] = SigmaOf(done.at(setup.letter), std::nullopt, robust);
+    sigma_literal[setup.letter] = SigmaOf(done.at(setup.letter), std::nullopt, literal);
+  }
+
+  md << "## Claims\n\n| # | claim (paper, Results) | measured | verdict |\n|---|---|---|---|\n";
+  std::ostringstream details;
+  int claim_number = 0;
+  auto claim = [&](const std::string& text, const std::string& measured, const char* verdict) {
+    ++claim_number;
+    md << fmt::format("| {} | {} | {} | {} |\n", claim_number, text, measured, verdict);
+  };
+  // A: rendezvous with a leader.
+  {
+    const Count a0 = count_of("A", 0.0, robust);
+    const Count a0l = count_of("A", 0.0, literal);
+    claim("A, n = 15: \"With no noise, this algorithm executes smoothly every time.\"",
+          fmt::format("robust {}; literal {}", RateText(a0), RateText(a0l)), Verdict(a0.successes == a0.runs, a0.Rate() >= 0.9));
+    const Sigma50& s = sigma_robust["A"];
+    const double top = top_noise("A");
+    const Count low = count_of("A", std::stod(done.at("A").job.noise[1]), robust);
+    const Count high = count_of("A", top, robust);
+    const double value = SigmaValue(s, top);
+    const bool holds = low.Rate() >= 0.8 && value >= 0.08 && value <= 0.3 && high.Rate() < 0.5;
+    claim("A: problems begin at sigma about half a robot length (0.1-0.125); past that, coordinated behavior fades.",
+          fmt::format("robust sigma50 = {}; rate at sigma {} {}, at {} {}; literal sigma50 = {}", SigmaText(s, top),
+                      done.at("A").job.noise[1], RateText(low), Num(top), RateText(high), SigmaText(sigma_literal["A"], top)),
+          Verdict(holds, value > 0.0 && high.Rate() < low.Rate()));
+  }
+  // B: follow the leader.
+  {
+    const Count b0 = count_of("B", 0.0, robust);
+    claim("B, n = 8: \"With no noise this algorithm will consistently produce a group of robots following the leader.\"",
+          fmt::format("robust {}; literal {}", RateText(b0), RateText(count_of("B", 0.0, literal))),
+          Verdict(b0.Rate() >= 0.9, b0.Rate() >= 0.5));
+    const double b = SigmaValue(sigma_robust["B"], top_noise("B"));
+    bool least = true;
+    std::string others;
+    for (const std::string letter : {"A", "C", "D"}) {
+      const double other = SigmaValue(sigma_robust[letter], top_noise(letter));
+      least = least && b < other;
+      others += fmt::format("; {} {}", letter, SigmaText(sigma_robust[letter], top_noise(letter)));
+    }
+    claim("B is \"the least resistant to noise\" (robots look disorganized with any reasonable noise).",
+          fmt::format("robust sigma50: B {}{}", SigmaText(sigma_robust["B"], top_noise("B")), others), Verdict(least));
+  }
+  // C: circular travel.
+  {
+    const Count c0 = count_of("C", 0.0, robust, "fraction_in_band");
+    claim("C, n = 15: \"works exactly as planned without noise\".",
+          fmt::format("robust {}, in band {}; literal {}", RateText(c0), Num(c0.Metric()), RateText(count_of("C", 0.0, literal))),
+          Verdict(c0.Rate() >= 0.9, c0.Rate() >= 0.5));
+    const Count c005 = count_of("C", 0.05, robust, "fraction_in_band");
+    const Count c01 = count_of("C", quick ? 0.05 : 0.01, robust, "fraction_in_band");
+    const double top = top_noise("C");
+    const Count chigh = count_of("C", top, robust, "fraction_in_band");
+    const bool holds = c01.Rate() >= 0.8 * c0.Rate() && c005.Rate() >= 0.8 * c0.Rate() && chigh.Metric() < c005.Metric();
+    claim("C operates well for sigma about 0.01-0.05; with higher noise the circle becomes loose and misshapen.",
+          fmt::format("robust at 0.01 {} (in band {}), at 0.05 {} (in band {}), at {} {} (in band {})", RateText(c01),
+                      Num(c01.Metric()), RateText(c005), Num(c005.Metric()), Num(top), RateText(chigh), Num(chigh.Metric())),
+          Verdict(holds, chigh.Metric() < c0.Metric()));
+  }
+  // D: center-of-mass rendezvous.
+  {
+    const Count d0 = count_of("D", 0.0, robust);
+    claim("D, n = 20: \"will always succeed under ideal conditions\".",
+          fmt::format("robust {}; literal {}", RateText(d0), RateText(count_of("D", 0.0, literal))),
+          Verdict(d0.successes == d0.runs, d0.Rate() >= 0.9));
+    const double d = SigmaValue(sigma_robust["D"], top_noise("D"));
+    bool most = true;
+    std::string others;
+    for (const std::string letter : {"A", "B", "C"}) {
+      most = most && d > SigmaValue(sigma_robust[letter], top_noise(letter));
+      others += fmt::format("; {} {}", letter, SigmaText(sigma_robust[letter], top_noise(letter)));
+    }
+    claim("D is \"the most noise resistant algorithm studied\".",
+          fmt::format("robust sigma50: D {}{}", SigmaText(sigma_robust["D"], top_noise("D")), others), Verdict(most));
+    const Finished& dn = done.at("D-n");
+    std::string by_n;
+    std::vector<double> values;
+    for (const std::string& n : dn.job.robots) {
+      const Sigma50 s = SigmaOf(dn, std::stoi(n), {});
+      values.push_back(SigmaValue(s, std::stod(dn.job.noise.back())));
+      by_n += fmt::format("{}n = {}: {}", by_n.empty() ? "" : "; ", n, SigmaText(s, std::stod(dn.job.noise.back())));
+    }
+    bool rising = true;
+    for (std::size_t i = 1; i < values.size(); ++i) rising = rising && values[i] >= values[i - 1];
+    claim("D: \"the higher n is, the more resistant the algorithm becomes to noise\".", "sigma50 by n: " + by_n,
+          Verdict(rising && values.back() > values.front(), values.back() > values.front()));
+    // Stopping near sigma = one robot size: a rendezvous that keeps moving.
+    const double near = quick ? 0.2 : 0.25;
+    const Count dn0 = count_of("D", 0.0, robust, "movement_after_stop_mean");
+    const Count dnear = count_of("D", near, robust, "movement_after_stop_mean");
+    const Count g0 = count_of("D", 0.0, robust, "largest_cluster_fraction");
+    const Count gnear = count_of("D", near, robust, "largest_cluster_fraction");
+    const bool holds = dnear.Rate() < dn0.Rate() && gnear.Metric() >= 0.5 && dnear.Metric() > dn0.Metric();
+    claim(fmt::format("D: as sigma nears one robot size ({}), the stopping conditions fail: robots still rendezvous but move "
+                      "after it.",
+                      Num(near)),
+          fmt::format("sigma 0: {}, largest cluster {}, moved after stop {}; sigma {}: {}, largest cluster {}, moved after stop {}",
+                      RateText(dn0), Num(g0.Metric()), Num(dn0.Metric()), Num(near), RateText(dnear), Num(gnear.Metric()),
+                      Num(dnear.Metric())),
+          Verdict(holds, dnear.Rate() < dn0.Rate()));
+  }
+
+  // ---- literal against robust, per noise level, paired -------------------------------------------
+  md << "\n## Literal against robust (paired seeds)\n\n"
+     << "Both variants run the same seeds at each noise level. \"robust only / literal only\" counts the seeds that "
+        "only one variant solved.\n\n| behavior | sigma | robust | literal | robust only / literal only |\n|---|---|---|---|---|\n";
+  for (const BehaviorSetup& setup : setups) {
+    for (const std::string& level : done.at(setup.letter).job.noise) {
+      const Count r = count_of(setup.letter, std::stod(level), robust);
+      const Count l = count_of(setup.letter, std::stod(level), literal);
+      md << fmt::format("| {} {} | {} | {} | {} | {} |\n", setup.letter, setup.behavior, level, RateText(r), RateText(l),
+                        PairedText(r, l));
+    }
+  }
+
+  // ---- ablation ------------------------------------------------------------------------------------
+  md << "\n## Ablation: each robust change switched off alone\n\n"
+     << "The robust variant with one parameter set to the value that undoes its change, the others kept; same seeds as the "
+        "robust and literal rows. \"robust only / ablated only\" counts seeds solved by one of the two only.\n\n"
+     << "| behavior | sigma | change switched off | success | robust only / ablated only |\n|---|---|---|---|---|\n";
+  for (const BehaviorSetup& setup : setups) {
+    const double level = std::stod(setup.ablation_noise);
+    const Count r = count_of(setup.letter, level, robust);
+    md << fmt::format("| {} | {} | none (robust) | {} | |\n", setup.letter, setup.ablation_noise, RateText(r));
+    md << fmt::format("| {} | {} | all (literal) | {} | {} |\n", setup.letter, setup.ablation_noise,
+                      RateText(count_of(setup.letter, level, literal)), PairedText(r, count_of(setup.letter, level, literal)));
+    for (const Ablation& ablation : setup.ablations) {
+      const std::string id = setup.letter + "-no-" + ablation.param;
+      if (!done.contains(id)) {
+        md << fmt::format("| {} | {} | `{}` | parameter not registered | |\n", setup.letter, setup.ablation_noise, ablation.param);
+        continue;
+      }
+      const Count a = Query(done.at(id), level, std::nullopt, {}, "");
+      md << fmt::format("| {} | {} | `{} = {}` ({}) | {} | {} |\n", setup.letter, setup.ablation_noise, ablation.param,
+                        ablation.off, ablation.what, RateText(a), PairedText(r, a));
+    }
+  }
+
+  // ---- filters (the paper's future work) -----------------------------------------------------------
+  md << "\n## Distance filters (the paper's future work)\n\n";
+  bool any_filter = false;
+  for (const BehaviorSetup& setup : setups) {
+    const std::string id = setup.letter + "-filters";
+    if (!done.contains(id)) continue;
+    if (!any_filter) md << "| behavior | filter | success at sigma 0 | sigma50 |\n|---|---|---|---|\n";
+    any_filter = true;
+    const Finished& f = done.at(id);
+    for (const std::string& choice : FindParam(setup.behavior, "filter")->choices) {
+      const AxisMatch match{{"behavior.params.filter", choice}};
+      md << fmt::format("| {} | {} | {} | {} |\n", setup.letter, choice, RateText(Query(f, 0.0, std::nullopt, match, "")),
+                        SigmaText(SigmaOf(f, std::nullopt, match), std::stod(f.job.noise.back())));
+    }
+  }
+  if (!any_filter) {
+    md << "No behavior registered a `filter` parameter when this report was generated, so no filter was measured.\n";
+  }
+
+  // ---- crowding ------------------------------------------------------------------------------------
+  {
+    const Finished& crowd = done.at("B-crowding");
+    md << "\n## Crowding: follow the leader against n (sigma 0)\n\n"
+       << "| n | success | robot-robot contacts per robot-round |\n|---|---|---|\n";
+    for (const std::string& n : crowd.job.robots) {
+      double rr = 0.0;
+      int runs = 0;
+      for (std::size_t i = 0; i < crowd.plan.Runs().size(); ++i) {
+        const auto& record = crowd.result.records[i];
+        if (!record || (*record)["robots"].get<int>() != std::stoi(n)) continue;
+        const double robot_rounds = (*record)["robots"].get<double>() * (*record)["rounds"].get<double>();
+        rr += robot_rounds > 0.0 ? (*record)["contacts"]["robot_robot"].get<double>() / robot_rounds : 0.0;
+        ++runs;
+      }
+      md << fmt::format("| {} | {} | {} |\n", n, RateText(Query(crowd, 0.0, std::stoi(n), {}, "")),
+                        Num(runs > 0 ? rr / runs : NAN));
+    }
+  }
+
+  // ---- sweeps, plots, parameters ------------------------------------------------------------------
+  md << "\n## Sweeps\n\n| id | runs | seconds | command |\n|---|---|---|---|\n";
+  std::string sigma_csv = "sweep,behavior,robots,axes,noise_levels,runs,sigma50,ci_low,ci_high,note\n";
+  for (const Job& job : jobs) {
+    const Finished& f = done.at(job.id);
+    md << fmt::format("| {} | {} | {:.0f} | `{}` |\n", job.id, f.result.total, f.seconds,
+                      CommandLine(job, std::filesystem::path("sweeps") / job.id));
+    // The per-sweep sigma50.csv rows, with the sweep id in front and the axes folded into one field.
+    std::istringstream rows(Sigma50Csv(f.plan, f.result.records));
+    std::string row;
+    std::getline(rows, row);
+    while (std::getline(rows, row)) {
+      std::vector<std::string> fields;
+      std::string field;
+      std::istringstream split(row);
+      while (std::getline(split, field, ',')) fields.push_back(field);
+      const std::size_t axes = f.plan.Axes().size();
+      if (fields.size() < 2 + axes + 5) fields.resize(2 + axes + 6);
+      std::string axis_text;
+      for (std::size_t a = 0; a < axes; ++a) axis_text += (a > 0 ? ";" : "") + f.plan.Axes()[a] + "=" + fields[2 + a];
+      sigma_csv += job.id + "," + fields[0] + "," + fields[1] + "," + axis_text;
+      for (std::size_t k = 2 + axes; k < fields.size(); ++k) sigma_csv += "," + fields[k];
+      sigma_csv += "\n";
+    }
+  }
+  WriteFileAtomic(out / "sigma50.csv", sigma_csv);
+
+  md << "\n## Plots\n\n";
+  const std::filesystem::path plots = out / "plots";
+  std::filesystem::create_directories(plots);
+  for (const Job& job : jobs) {
+    const Finished& f = done.at(job.id);
+    for (const auto& image : f.plots.images) {
+      const std::string name = job.id + "-" + image.filename().string();
+      std::filesystem::copy_file(image, plots / name, std::filesystem::copy_options::overwrite_existing);
+      if (job.id.find("-no-") == std::string::npos) md << fmt::format("![{} {}](plots/{})\n\n", job.id, image.stem().string(), name);
+    }
+    if (!f.plots.note.empty() && job.id.find("-no-") == std::string::npos) md << fmt::format("({}: {})\n\n", job.id, f.plots.note);
+  }
+
+  md << "## Behavior parameters when this report was generated\n\n";
+  for (const BehaviorSetup& setup : setups) {
+    const BehaviorInfo* info = FindBehavior(setup.behavior);
+    if (info == nullptr) continue;
+    md << "- `" << setup.behavior << "`:";
+    for (const ParamSpec& spec : info->params) {
+      if (spec.type == ParamType::Table) continue;
+      md << " " << spec.name;
+    }
+    md << "\n";
+  }
+  md << details.str();
+  WriteFileAtomic(out / "reproduction.md", md.str());
+  std::cout << fmt::format("reproduce: {} sweeps in {:.0f} s; wrote {}, {} and {}\n", done.size(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                           (out / "reproduction.md").string(), (out / "sigma50.csv").string(), plots.string());
+  return 0;
+}
+
+}  // namespace bristle::app
