@@ -18,7 +18,10 @@
 #include "files.h"
 #include "interrupt.h"
 #include "progress.h"
+#include "reproduce.h"
 #include "run.h"
+#include "sweep_command.h"
+#include "sweep_mpi_run.h"
 
 namespace bristle::app {
 namespace {
@@ -217,6 +220,15 @@ int Main(int argc, char** argv) {
   bool list_keys = false;
   list->add_flag("--keys", list_keys, "print every scenario key (default, allowed range, unit) as a Markdown table");
 
+  SweepArgs sweep_args;
+  CLI::App* sweep = AddSweepCommand(app, sweep_args);
+  ReproduceArgs reproduce_args;
+  CLI::App* reproduce = AddReproduceCommand(app, reproduce_args);
+  DistributionArgs distribution_args;
+  AddDistributionOptions(*sweep, distribution_args);
+  MergeArgs merge_args;
+  CLI::App* merge = AddMergeCommand(app, merge_args);
+
   BudgetArgs budget_args;
   CLI::App* budget = AddBudgetCommand(app, budget_args);
 
@@ -236,6 +248,12 @@ int Main(int argc, char** argv) {
     }
     if (*validate) return CommandValidate(validate_file, validate_sets);
     if (*list) return list_keys ? CommandListKeys() : CommandList();
+    if (*reproduce) return CommandReproduce(reproduce_args);
+    if (*sweep) {
+      return WantsDistribution(distribution_args) ? CommandDistributedSweep(sweep_args, distribution_args)
+                                                  : CommandSweep(sweep_args);
+    }
+    if (*merge) return CommandMerge(merge_args);
     if (*budget) return CommandBudget(budget_args);
   } catch (const Interrupted& stop) {
     std::fputs(fmt::format("bristle: {}; unfinished outputs removed\n", stop.what()).c_str(), stderr);

@@ -191,6 +191,10 @@ TEST_F(DistributedSweep, ThreeRanksEqualTheLocalSweep) {
   EXPECT_NE(Log("mpi").find("small: 8 runs (8 already in"), std::string::npos) << Log("mpi");
   EXPECT_NE(Log("mpi").find(", 0 run now in"), std::string::npos) << Log("mpi");
   ExpectSameAsLocal("mpi");
+  // Two compute threads in each of two ranks: four requests open at once, the same results.
+  ASSERT_EQ(Sweep(Mpirun(2), "hybrid", "-j 2"), 0) << Log("hybrid");
+  EXPECT_NE(Log("hybrid").find(" on 2 MPI ranks x 2 threads)"), std::string::npos) << Log("hybrid");
+  ExpectSameAsLocal("hybrid");
 }
 
 TEST_F(DistributedSweep, BadInputUnderMpiIsOneMessageAndExitTwo) {
