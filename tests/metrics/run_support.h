@@ -31,6 +31,8 @@ struct RunSpec {
   bool beacon = false;                                         ///< add the potential field P at the room centre
   bool leader_at_centre = false;                               ///< put robot 1 at the room centre, heading +x
   std::function<void(const World&)> on_finish;                 ///< called with the world after the run, if set
+  NoiseKind noise = NoiseKind::Gaussian;                       ///< distance error model
+  double outlier_fraction = 0.0;                               ///< Outlier noise: share of readings replaced by uniform values
 };
 
 /// Runs `spec` and returns the evaluator's outcome (rounds run in `rounds`, if given).
@@ -41,6 +43,8 @@ inline Outcome RunBehavior(const RunSpec& spec, std::int64_t* rounds = nullptr) 
   WorldDef def;
   def.seed = spec.seed;
   def.sensing.sigma = spec.sigma;
+  def.sensing.noise = spec.noise;
+  def.sensing.outlier_fraction = spec.outlier_fraction;
   if (spec.beacon) {
     BeaconDef p;
     p.ring_radius = params.Has("radius") ? params.Real("radius") : 0.0;

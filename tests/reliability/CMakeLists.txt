@@ -8,3 +8,8 @@ bristle_add_test(reliability_stress_test SOURCES stress_test.cpp LIBS bristle_sc
 add_executable(reliability_soak soak.cpp)
 target_link_libraries(reliability_soak PRIVATE bristle_scenarios)
 bristle_warnings(reliability_soak)
+
+# `bristle run` as a child process: faults end to end, SIGKILL and SIGINT/SIGTERM.
+bristle_add_test(reliability_outputs_test SOURCES outputs_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(reliability_outputs_test bristle)
+target_compile_definitions(reliability_outputs_test PRIVATE BRISTLE_BINARY="$<TARGET_FILE:bristle>")
