@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bristle/behaviors/com_rendezvous.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -14,16 +16,64 @@ ComRendezvousController::ComRendezvousController(Uid self, int n, const ComRende
     : m_self(self),
       m_n(n),
       m_config(config),
-      m_seeker(config.seeker),
-      m_touchReadings(FilterConfig{FilterKind::Median, config.touch_window, 3.0, 0.01, 0.5, 0.1}) {}
+      m_seeker(config.seeker) {}
+
+std::size_t ComRendezvousController::TouchSlotOf(Uid other) const {
+  const auto it = std::lower_bound(m_touchKeys.begin(), m_touchKeys.end(), other);
+  return it != m_touchKeys.end() && *it == other ? static_cast<std::size_t>(it - m_touchKeys.begin())
+                                                 : m_touchKeys.size();
+}
+
+void ComRendezvousController::FeedTouch(Uid other, std::optional<double> reading) {
+  // A median window per robot, as a FilterBank of Median filters keeps it: a missing reading
+  // empties that robot's window; a robot not read this round keeps its window unchanged.
+  const auto window = static_cast<std::size_t>(m_config.touch_window);
+  std::size_t slot = m_touchKeys.size();
+  if (m_touchCursor < m_touchKeys.size() && m_touchKeys[m_touchCursor] == other) {
+    slot = m_touchCursor;
+  } else if (!m_touchKeys.empty() && m_touchKeys.back() >= other) {
+    slot = TouchSlotOf(other);
+  }
+  if (slot == m_touchKeys.size()) {
+    if (!reading) return;
+    // First reading of this robot: a new window, at its place in UID order.
+    const auto it = std::lower_bound(m_touchKeys.begin(), m_touchKeys.end(), other);
+    slot = static_cast<std::size_t>(it - m_touchKeys.begin());
+    m_touchKeys.insert(it, other);
+    m_touchSlots.insert(m_touchSlots.begin() + static_cast<std::ptrdiff_t>(slot), TouchSlot{});
+    m_touchRing.insert(m_touchRing.begin() + static_cast<std::ptrdiff_t>(slot * window), window, 0.0);
+  }
+  m_touchCursor = slot + 1;
+  TouchSlot& entry = m_touchSlots[slot];
+  if (!reading) {
+    entry.head = 0;
+    entry.filled = 0;
+    return;
+  }
+  m_touchRing[slot * window + entry.head] = *reading;
+  entry.head = entry.head + 1 == window ? 0 : entry.head + 1;
+  if (entry.filled < window) ++entry.filled;
+  entry.fed = m_decides;
+}
 
 std::optional<double> ComRendezvousController::TouchDistance(const Perception& perception, Uid other) const {
   if (m_config.touch_window <= 1) return perception.Distance(other);
-  // Only a full window of consecutive readings counts: the median of a few readings
-  // would still be as noisy as one.
-  const ScalarFilter* filter = m_touchReadings.Find(other);
-  if (filter == nullptr || filter->Samples() < static_cast<std::size_t>(m_config.touch_window)) return std::nullopt;
-  return m_touchMedians.count(other) != 0 ? std::optional<double>(m_touchMedians.at(other)) : std::nullopt;
+  // Only a full window of consecutive readings, the last one from this round, counts: the
+  // median of a few readings would still be as noisy as one.
+  const auto window = static_cast<std::size_t>(m_config.touch_window);
+  const std::size_t slot = TouchSlotOf(other);
+  if (slot == m_touchKeys.size()) return std::nullopt;
+  const TouchSlot& entry = m_touchSlots[slot];
+  if (entry.fed != m_decides || entry.filled < window) return std::nullopt;
+  std::array<double, 128> stack{};
+  std::vector<double> heap;
+  double* scratch = stack.data();
+  if (window > stack.size()) {
+    heap.resize(window);
+    scratch = heap.data();
+  }
+  std::copy_n(m_touchRing.begin() + static_cast<std::ptrdiff_t>(slot * window), window, scratch);
+  return MedianInPlace(scratch, window);
 }
 
 std::optional<double> ComRendezvousController::SumOfDistances(const Perception& perception) const {
@@ -49,13 +99,14 @@ std::optional<Message> ComRendezvousController::Communicate(const Perception& pe
 
 Decision ComRendezvousController::Decide(const Perception& perception) {
   const double others = static_cast<double>(std::max(1, m_n - 1));
+  ++m_decides;
   if (m_config.touch_window > 1) {
     // Robust touch windows: every robot's readings feed its own median window each round.
-    m_touchMedians.clear();
-    for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
+    m_touchCursor = 0;
+    const std::size_t neighbors = perception.NeighborCount();
+    for (std::size_t i = 0; i < neighbors; ++i) {
       const Uid other = perception.NeighborAt(i);
-      const std::optional<FilterOutput> out = m_touchReadings.Update(other, perception.Distance(other));
-      if (out) m_touchMedians[other] = out->value;
+      FeedTouch(other, perception.Distance(other));
     }
   }
   // Leader election: lowest D_i among this round's broadcasts and the robot's own (ties: lower UID).
@@ -67,7 +118,8 @@ Decision ComRendezvousController::Decide(const Perception& perception) {
     leaderSum = *m_sentSum;
     leaderStopped = m_stopped;
   }
-  std::vector<Uid> stoppedOthers;
+  std::vector<Uid>& stoppedOthers = m_stoppedOthers;
+  stoppedOthers.clear();
   for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
     const Message& message = perception.InboxAt(i);
     PayloadReader reader(message, WireKind::Centroid);

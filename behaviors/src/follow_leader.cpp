@@ -91,11 +91,15 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     hop = 1;
     parent = m_config.leader;
   }
+  const std::size_t inbox = perception.InboxSize();
   bool heardLeader = false;
-  for (std::size_t i = 0; i < perception.InboxSize(); ++i) heardLeader = heardLeader || perception.InboxAt(i).sender == m_config.leader;
+  for (std::size_t i = 0; i < inbox && !heardLeader; ++i) heardLeader = perception.InboxAt(i).sender == m_config.leader;
   std::optional<Command> relayed;
-  for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
+  for (std::size_t i = 0; i < inbox; ++i) {
     const Message& message = perception.InboxAt(i);
+    // Messages the loop below would skip whatever they hold: this robot's own, and every
+    // follower's once this robot is directly close (hop 1). Skipping them unread changes nothing.
+    if (message.sender == m_self || (hop == 1 && message.sender != m_config.leader)) continue;
     PayloadReader reader(message, WireKind::Follow);
     const auto flags = reader.Get<std::uint8_t>();
     const auto theirHop = reader.Get<std::uint8_t>();

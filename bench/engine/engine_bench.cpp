@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Round throughput against the physics limit (issue: performance).
-//   BM_FullRound/<behavior>/<n>   a World stepped round by round with a registered behavior
-//   BM_PhysicsAlone/<n>           the same bodies, joints, substeps and forces in bare Box2D
-//   BM_RangeScaling/<n>           sensing and radio range 1.0, room grown to keep the paper's density
+// Round throughput against the physics limit (issue: performance; docs/performance.md).
+//   FullRound/<behavior>/<n>          a World stepped round by round with a registered behavior,
+//                                     all-pairs sensing and radio (room 10 for n <= 20, else density 0.4)
+//   BM_PhysicsAlone/<n>               the same bodies, joints, substeps and forces in bare Box2D, same room
+//   FullRound/<behavior>_range/<n>    sensing and radio range 1.0, room grown to the paper's density (0.15)
+//   BM_PhysicsAloneRange/<n>          bare Box2D in that grown room
 // Report robot-rounds per second (items_per_second) and the full / physics ratio from one run.
 #include <benchmark/benchmark.h>
 #include <box2d/box2d.h>
@@ -52,10 +54,9 @@ void FullRound(benchmark::State& state, const std::string& behavior, double rang
 
 // Bare Box2D: walls, n circles tied by friction joints to kinematic control bodies moving at a
 // wandering command, the same substeps, iterations, caps and scaling as the engine.
-void BM_PhysicsAlone(benchmark::State& state) {
+void PhysicsAlone(benchmark::State& state, double room) {
   const int n = static_cast<int>(state.range(0));
   const bristle::WorldDef def;
-  const double room = n <= 20 ? 10.0 : std::sqrt(n / 0.4);
   bristle::WorldDef placed = def;
   placed.room_size = room;
   const auto poses = bristle::RandomPlacement(placed, n, 1);
@@ -120,20 +121,46 @@ void BM_PhysicsAlone(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
 }
 
+void BM_PhysicsAlone(benchmark::State& state) {
+  const auto n = static_cast<double>(state.range(0));
+  PhysicsAlone(state, n <= 20 ? 10.0 : std::sqrt(n / 0.4));
+}
+
+void BM_PhysicsAloneRange(benchmark::State& state) {
+  PhysicsAlone(state, RoomFor(static_cast<int>(state.range(0)), kPaperDensity));
+}
+
 void PaperSizes(benchmark::internal::Benchmark* b) {
   for (const int n : {8, 15, 20, 1000}) b->Arg(n);
   b->Unit(benchmark::kMicrosecond);
 }
 
+void ScalingSizes(benchmark::internal::Benchmark* b) {
+  for (const int n : {100, 300, 1000, 3000, 10000}) b->Arg(n);
+  b->Unit(benchmark::kMillisecond);
+}
+
 }  // namespace
 
+// Paper sizes and n = 1,000, all-pairs.
 BENCHMARK(BM_PhysicsAlone)->Apply(PaperSizes);
 BENCHMARK_CAPTURE(FullRound, scripted, std::string("scripted"), 0.0)->Apply(PaperSizes);
 BENCHMARK_CAPTURE(FullRound, rendezvous_leader, std::string("rendezvous_leader"), 0.0)->Apply(PaperSizes);
 BENCHMARK_CAPTURE(FullRound, follow_leader, std::string("follow_leader"), 0.0)->Apply(PaperSizes);
 BENCHMARK_CAPTURE(FullRound, circle, std::string("circle"), 0.0)->Apply(PaperSizes);
 BENCHMARK_CAPTURE(FullRound, com_rendezvous, std::string("com_rendezvous"), 0.0)->Apply(PaperSizes);
-BENCHMARK_CAPTURE(FullRound, scripted_range, std::string("scripted"), 1.0)
-    ->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)->Unit(benchmark::kMillisecond);
+// All-pairs scaling (scripted robots read nothing; follow_leader parses every inbox message).
+BENCHMARK(BM_PhysicsAlone)->Arg(100)->Arg(300)->Arg(3000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(FullRound, scripted_allpairs, std::string("scripted"), 0.0)->Apply(ScalingSizes);
+BENCHMARK_CAPTURE(FullRound, rendezvous_leader_allpairs, std::string("rendezvous_leader"), 0.0)->Apply(ScalingSizes);
+BENCHMARK_CAPTURE(FullRound, follow_leader_allpairs, std::string("follow_leader"), 0.0)
+    ->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMillisecond);
+// Range 1.0 at the paper's density: the scaling runs and n = 10,000 for every behavior.
+BENCHMARK(BM_PhysicsAloneRange)->Apply(ScalingSizes);
+BENCHMARK_CAPTURE(FullRound, scripted_range, std::string("scripted"), 1.0)->Apply(ScalingSizes);
+BENCHMARK_CAPTURE(FullRound, rendezvous_leader_range, std::string("rendezvous_leader"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(FullRound, follow_leader_range, std::string("follow_leader"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(FullRound, circle_range, std::string("circle"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(FullRound, com_rendezvous_range, std::string("com_rendezvous"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -39,15 +39,20 @@ class PhasePool {
 
   /// Runs the job and waits; rethrows the exception of the lowest failing part (the one a
   /// sequential loop would have met first).
-  void Run(std::size_t count, const std::function<void(std::size_t, std::size_t, std::size_t)>& job) {
-    m_errors.assign(m_parts, nullptr);
+  /// The job is called as job(part, begin, end); it is borrowed, not copied (no allocation).
+  template <class Job>
+  void Run(std::size_t count, Job& job) {
     if (m_parts == 1) {
-      job(0, 0, count);
+      job(std::size_t{0}, std::size_t{0}, count);
       return;
     }
+    m_errors.assign(m_parts, nullptr);
     {
       std::lock_guard lock(m_mutex);
-      m_job = &job;
+      m_jobObject = &job;
+      m_jobCall = [](void* object, std::size_t part, std::size_t begin, std::size_t end) {
+        (*static_cast<Job*>(object))(part, begin, end);
+      };
       m_count = count;
       m_pending = m_parts - 1;
       ++m_generation;
@@ -56,7 +61,8 @@ class PhasePool {
     RunPart(0);
     std::unique_lock lock(m_mutex);
     m_done.wait(lock, [this] { return m_pending == 0; });
-    m_job = nullptr;
+    m_jobObject = nullptr;
+    m_jobCall = nullptr;
     for (const std::exception_ptr& error : m_errors) {
       if (error) std::rethrow_exception(error);
     }
@@ -67,7 +73,7 @@ class PhasePool {
     const std::size_t begin = m_count * part / m_parts;
     const std::size_t end = m_count * (part + 1) / m_parts;
     try {
-      (*m_job)(part, begin, end);
+      m_jobCall(m_jobObject, part, begin, end);
     } catch (...) {
       m_errors[part] = std::current_exception();
     }
@@ -98,7 +104,8 @@ class PhasePool {
   std::size_t m_generation = 0;
   std::size_t m_pending = 0;
   bool m_quit = false;
-  const std::function<void(std::size_t, std::size_t, std::size_t)>* m_job = nullptr;
+  void* m_jobObject = nullptr;
+  void (*m_jobCall)(void*, std::size_t, std::size_t, std::size_t) = nullptr;
   std::size_t m_count = 0;
   std::vector<std::exception_ptr> m_errors;
 };

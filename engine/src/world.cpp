@@ -94,6 +94,12 @@ struct World::Impl final : b2ContactListener {
   std::vector<Message> messages;                              // this round's broadcasts, ascending sender
   std::vector<std::int32_t> message_of;                       // robot index -> index in messages, or -1
   std::vector<std::uint32_t> inbox_start, inbox_items;        // CSR of delivered message indices
+  std::uint64_t snap_key = 0;  // ReadingKey(seed, snap_round, ., .) up to its last mix (see SnapKey)
+  // Buffers of the CSR builders, kept across rounds so the round loop does not allocate.
+  std::vector<std::vector<std::uint32_t>> part_items;
+  std::vector<std::vector<std::pair<double, std::uint32_t>>> part_candidates;
+  std::vector<std::uint32_t> csr_counts;
+  std::vector<double> message_x, message_y;
   // ---- faults (FaultDef), per robot
   std::vector<std::uint8_t> sensor_dead, radio_dead, motor_stuck;
   std::vector<double> speed_factor, turn_offset;
@@ -182,8 +188,7 @@ struct World::Impl final : b2ContactListener {
         // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
         // Noise-free readings need no key (the hash is most of a reading's cost).
         value = m_impl.noise_free ? Quantize(truth, sensing.bits, m_impl.full_scale)
-                                  : NoisyDistance(sensing, truth,
-                                                  ReadingKey(m_impl.def.seed, m_impl.snap_round, observer, key_target),
+                                  : NoisyDistance(sensing, truth, m_impl.SnapKey(observer, key_target),
                                                   m_impl.full_scale);
       }
       if (m_impl.record_readings) {
@@ -202,7 +207,10 @@ struct World::Impl final : b2ContactListener {
   std::vector<std::unique_ptr<Senses>> part_senses;
 
   // Splits robots 0..count-1 over the pool (or runs them here); job(part, begin, end).
-  void ForRobots(const std::function<void(std::size_t, std::size_t, std::size_t)>& job) { pool->Run(count, job); }
+  template <class Job>
+  void ForRobots(Job&& job) {
+    pool->Run(count, job);
+  }
 
   // Adds the chunks' reading counts and logs to the round's, in robot order.
   void MergeReadings() {
@@ -333,6 +341,11 @@ struct World::Impl final : b2ContactListener {
     joints.push_back(joint);
   }
 
+  // ReadingKey(def.seed, snap_round, observer, target), its first two mixes done once a refresh.
+  std::uint64_t SnapKey(std::uint32_t observer, std::uint32_t target) const {
+    return Mix64(snap_key ^ ((static_cast<std::uint64_t>(observer) << 32U) | target));
+  }
+
   // ---- faults
   bool SensorDead(std::size_t i) const { return sensor_dead[i] != 0 && round >= def.faults.dead_sensor_round; }
   bool RadioDead(std::size_t i) const { return radio_dead[i] != 0 && round >= def.faults.dead_radio_round; }
@@ -349,6 +362,8 @@ struct World::Impl final : b2ContactListener {
     sx = xs;
     sy = ys;
     snap_round = round;
+    // The same chain as ReadingKey, stopped before the (observer, target) mix.
+    snap_key = Mix64(Mix64(def.seed ^ 0x5EB5E5B0B0B0ULL) ^ static_cast<std::uint64_t>(snap_round));
     if (neighbor_lists) BuildNeighbors();
   }
 
@@ -358,10 +373,10 @@ struct World::Impl final : b2ContactListener {
     const double range = def.sensing.range;
     const auto limit = static_cast<std::size_t>(def.sensing.max_neighbors);
     if (range > 0.0) sense_grid.Build(sx, sy);
-    std::vector<std::vector<std::uint32_t>> part_items(pool->Parts());
-    std::vector<std::uint32_t> counts(count, 0);
+    ClearParts();
+    std::vector<std::uint32_t>& counts = csr_counts;
     ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
-      std::vector<std::pair<double, std::uint32_t>> candidates;
+      std::vector<std::pair<double, std::uint32_t>>& candidates = part_candidates[part];
       std::vector<std::uint32_t>& items = part_items[part];
       for (std::size_t i = begin; i < end; ++i) {
         candidates.clear();
@@ -391,14 +406,22 @@ struct World::Impl final : b2ContactListener {
     Concatenate(part_items, counts, neighbor_start, neighbor_uids);
   }
 
+  // Empties the per-chunk lists and counts (keeping their memory) for a CSR builder.
+  void ClearParts() {
+    part_items.resize(pool->Parts());
+    part_candidates.resize(pool->Parts());
+    for (auto& items : part_items) items.clear();
+    csr_counts.assign(count, 0);
+  }
+
   // Joins per-chunk item lists (chunks in robot order) into one CSR with per-robot counts.
-  void Concatenate(std::vector<std::vector<std::uint32_t>>& part_items, const std::vector<std::uint32_t>& counts,
+  void Concatenate(std::vector<std::vector<std::uint32_t>>& chunks, const std::vector<std::uint32_t>& counts,
                    std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) const {
     start.assign(count + 1, 0);
     for (std::size_t i = 0; i < count; ++i) start[i + 1] = start[i] + counts[i];
     items.clear();
     items.reserve(start[count]);
-    for (auto& chunk : part_items) items.insert(items.end(), chunk.begin(), chunk.end());
+    for (auto& chunk : chunks) items.insert(items.end(), chunk.begin(), chunk.end());
   }
 
   void Communicate() {
@@ -434,17 +457,16 @@ struct World::Impl final : b2ContactListener {
   void BuildInboxes() {
     const double range = def.radio.range;
     if (range > 0.0) {
-      std::vector<double> mx, my;
-      mx.reserve(messages.size());
-      my.reserve(messages.size());
+      message_x.clear();
+      message_y.clear();
       for (const Message& m : messages) {
-        mx.push_back(xs[m.sender - 1]);
-        my.push_back(ys[m.sender - 1]);
+        message_x.push_back(xs[m.sender - 1]);
+        message_y.push_back(ys[m.sender - 1]);
       }
-      radio_grid.Build(mx, my);
+      radio_grid.Build(message_x, message_y);
     }
-    std::vector<std::vector<std::uint32_t>> part_items(pool->Parts());
-    std::vector<std::uint32_t> counts(count, 0);
+    ClearParts();
+    std::vector<std::uint32_t>& counts = csr_counts;
     ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
       std::vector<std::uint32_t>& items = part_items[part];
       for (std::size_t i = begin; i < end; ++i) {
@@ -639,6 +661,11 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   for (std::size_t part = 0; part < impl.pool->Parts(); ++part) {
     impl.part_senses.push_back(std::make_unique<Impl::Senses>(impl, impl.part_taken[part], impl.part_logs[part]));
   }
+  // SnapKey repeats ReadingKey's chain; a change to one without the other must not go unseen.
+  impl.snap_round = 1;
+  impl.snap_key = Mix64(Mix64(def.seed ^ 0x5EB5E5B0B0B0ULL) ^ std::uint64_t{1});
+  if (impl.SnapKey(2, 3) != ReadingKey(def.seed, 1, 2, 3)) throw std::logic_error("World: SnapKey differs from ReadingKey");
+  impl.snap_round = 0;
   impl.outgoing.resize(poses.size());
   impl.actuated.resize(impl.count);
   impl.sx.resize(impl.count);

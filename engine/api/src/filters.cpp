@@ -54,12 +54,20 @@ double FilterLagRounds(const FilterConfig& config) {
   return 0.0;
 }
 
+double MedianInPlace(double* values, std::size_t count) {
+  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
+  // nth_element picks the same elements a full sort would put at mid - 1 and mid.
+  const std::size_t mid = count / 2;
+  std::nth_element(values, values + mid, values + count);
+  const double upper = values[mid];
+  if (count % 2 == 1) return upper;
+  const double lower = *std::max_element(values, values + mid);
+  return 0.5 * (lower + upper);
+}
+
 double MedianOf(const std::vector<double>& values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> sorted = values;
-  std::sort(sorted.begin(), sorted.end());
-  const std::size_t mid = sorted.size() / 2;
-  return sorted.size() % 2 == 1 ? sorted[mid] : 0.5 * (sorted[mid - 1] + sorted[mid]);
+  std::vector<double> copy = values;
+  return MedianInPlace(copy.data(), copy.size());
 }
 
 ScalarFilter::ScalarFilter(const FilterConfig& config) : m_config(config) {
@@ -67,7 +75,8 @@ ScalarFilter::ScalarFilter(const FilterConfig& config) : m_config(config) {
 }
 
 void ScalarFilter::Reset() {
-  m_window.clear();
+  m_head = 0;
+  m_filled = 0;
   m_lastOut.reset();
   m_sinceLastOut = 1;
   m_estimate.reset();
@@ -76,7 +85,7 @@ void ScalarFilter::Reset() {
 }
 
 std::size_t ScalarFilter::Samples() const {
-  return m_config.kind == FilterKind::AlphaBeta ? m_tracked : m_window.size();
+  return m_config.kind == FilterKind::AlphaBeta ? m_tracked : m_filled;
 }
 
 FilterOutput ScalarFilter::Update(double reading) {
@@ -109,19 +118,29 @@ FilterOutput ScalarFilter::Update(double reading) {
   double value = reading;
   bool rejected = false;
   if (m_config.kind == FilterKind::Median || m_config.kind == FilterKind::Hampel) {
-    m_window.push_back(reading);
-    while (m_window.size() > static_cast<std::size_t>(m_config.window)) m_window.pop_front();
-    const std::vector<double> window(m_window.begin(), m_window.end());
-    const double median = MedianOf(window);
+    const auto window = static_cast<std::size_t>(m_config.window);
+    if (m_ring.size() != window) m_ring.assign(window, 0.0);  // once per filter, not per reading
+    m_ring[m_head] = reading;
+    m_head = m_head + 1 == window ? 0 : m_head + 1;
+    if (m_filled < window) ++m_filled;
+    // The readings sit in m_ring[0 .. m_filled); the median does not depend on their order.
+    constexpr std::size_t kStackWindow = 64;
+    std::array<double, kStackWindow> stack{};
+    std::vector<double> heap;
+    double* scratch = stack.data();
+    if (m_filled > kStackWindow) {
+      heap.resize(m_filled);
+      scratch = heap.data();
+    }
+    std::copy_n(m_ring.begin(), m_filled, scratch);
+    const double median = MedianInPlace(scratch, m_filled);
     if (m_config.kind == FilterKind::Median) {
       value = median;
-    } else if (window.size() >= 3) {
+    } else if (m_filled >= 3) {
       // Hampel gate: the reading stands unless it is an outlier against the window's
       // own spread; an outlier is replaced by the window median.
-      std::vector<double> deviations;
-      deviations.reserve(window.size());
-      for (const double sample : window) deviations.push_back(std::abs(sample - median));
-      const double scale = kMadToSigma * MedianOf(deviations);
+      for (std::size_t k = 0; k < m_filled; ++k) scratch[k] = std::abs(scratch[k] - median);
+      const double scale = kMadToSigma * MedianInPlace(scratch, m_filled);
       const double gate = std::max(m_config.hampel_floor, m_config.hampel_threshold * scale);
       if (std::abs(reading - median) > gate) {
         value = median;
@@ -144,33 +163,53 @@ FilterOutput ScalarFilter::Update(double reading) {
   return out;
 }
 
+std::size_t FilterBank::Slot(std::uint32_t key) const {
+  // Fast paths: the key after the last one looked up, or a new largest key.
+  if (m_cursor < m_keys.size() && m_keys[m_cursor] == key) return m_cursor++;
+  if (m_keys.empty() || m_keys.back() < key) return m_keys.size();
+  const auto it = std::lower_bound(m_keys.begin(), m_keys.end(), key);
+  const auto slot = static_cast<std::size_t>(it - m_keys.begin());
+  if (slot < m_keys.size() && m_keys[slot] == key) {
+    m_cursor = slot + 1;
+    return slot;
+  }
+  return m_keys.size();
+}
+
 std::optional<FilterOutput> FilterBank::Update(std::uint32_t key, std::optional<double> reading) {
-  auto it = m_filters.find(key);
+  std::size_t slot = Slot(key);
+  const bool found = slot < m_keys.size();
   if (!reading) {
-    if (it != m_filters.end()) it->second.Reset();
+    if (found) m_filters[slot].Reset();
     return std::nullopt;
   }
-  if (it == m_filters.end()) it = m_filters.emplace(key, ScalarFilter(m_config)).first;
-  return it->second.Update(*reading);
+  if (!found) {
+    const auto it = std::lower_bound(m_keys.begin(), m_keys.end(), key);
+    slot = static_cast<std::size_t>(it - m_keys.begin());
+    m_keys.insert(it, key);
+    m_filters.insert(m_filters.begin() + static_cast<std::ptrdiff_t>(slot), ScalarFilter(m_config));
+    m_cursor = slot + 1;
+  }
+  return m_filters[slot].Update(*reading);
 }
 
 void FilterBank::Reset(std::uint32_t key) {
-  const auto it = m_filters.find(key);
-  if (it != m_filters.end()) it->second.Reset();
+  const std::size_t slot = Slot(key);
+  if (slot < m_keys.size()) m_filters[slot].Reset();
 }
 
 void FilterBank::ResetAll() {
-  for (auto& [key, filter] : m_filters) filter.Reset();
+  for (ScalarFilter& filter : m_filters) filter.Reset();
 }
 
 const ScalarFilter* FilterBank::Find(std::uint32_t key) const {
-  const auto it = m_filters.find(key);
-  return it == m_filters.end() ? nullptr : &it->second;
+  const std::size_t slot = Slot(key);
+  return slot < m_keys.size() ? &m_filters[slot] : nullptr;
 }
 
 std::int64_t FilterBank::Rejected() const {
   std::int64_t total = 0;
-  for (const auto& [key, filter] : m_filters) total += filter.Rejected();
+  for (const ScalarFilter& filter : m_filters) total += filter.Rejected();
   return total;
 }
 

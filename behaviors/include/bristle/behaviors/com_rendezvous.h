@@ -55,8 +55,23 @@ class ComRendezvousController final : public Controller {
   DerivativeSeeker m_seeker;
   bool m_stopped = false;
   Uid m_leader = 0;
-  FilterBank m_touchReadings;       // per-robot median windows for the touch test
-  std::map<Uid, double> m_touchMedians;  // this round's window medians, by robot
+  // Touch windows: the last touch_window readings of each robot read so far, in one flat
+  // ring per robot. Every reading is stored each round but a median is only taken for the
+  // few robots the touch test asks about (the median of a window changes nothing else).
+  // Keys ascend, so the round's neighbour list (ascending UIDs) walks them with a cursor.
+  struct TouchSlot {
+    std::uint32_t head = 0;    // ring slot the next reading goes to
+    std::uint32_t filled = 0;  // consecutive readings held (<= touch_window)
+    std::int64_t fed = -1;     // Decide count of the last reading stored (-1: none yet)
+  };
+  std::size_t TouchSlotOf(Uid other) const;  // index in m_touchKeys, or m_touchKeys.size()
+  void FeedTouch(Uid other, std::optional<double> reading);
+  std::vector<Uid> m_touchKeys;             // ascending UIDs that have a window
+  std::vector<TouchSlot> m_touchSlots;      // per key
+  std::vector<double> m_touchRing;          // touch_window readings per key
+  std::size_t m_touchCursor = 0;            // slot after the last one fed
+  std::int64_t m_decides = 0;               // Decide calls so far
+  std::vector<Uid> m_stoppedOthers;         // this round's stopped senders (buffer kept across rounds)
   std::optional<double> m_sentSum;  // D_i as broadcast this round (the same value the others use)
   std::int64_t m_resumes = 0;
 };

@@ -69,8 +69,12 @@ class ScalarFilter {
   const FilterConfig& Config() const { return m_config; }
 
  private:
+  // The window as a ring: m_ring holds up to `window` readings (allocated once, on the
+  // first reading, and kept across Reset), m_head is the slot the next reading goes to.
   FilterConfig m_config;
-  std::deque<double> m_window;       // last readings (Median, Hampel)
+  std::vector<double> m_ring;        // last readings (Median, Hampel), oldest first from m_head when full
+  std::size_t m_head = 0;            // next slot to write
+  std::size_t m_filled = 0;          // readings in the ring (<= window)
   std::optional<double> m_lastOut;   // last accepted output, for the finite-difference rate
   int m_sinceLastOut = 1;            // rounds since m_lastOut (more than 1 after Hampel rejections)
   std::optional<double> m_estimate;  // AlphaBeta: position
@@ -80,7 +84,9 @@ class ScalarFilter {
 };
 
 /// One ScalarFilter per target UID (or any integer key), created on first use, so a
-/// robot's readings of different robots never mix.
+/// robot's readings of different robots never mix. Filters sit in one flat array in
+/// ascending key order; a caller that feeds keys in ascending order each round (UIDs of
+/// a neighbour list) finds each one in O(1) through a moving cursor.
 class FilterBank {
  public:
   /// A bank whose filters all use `config`.
@@ -99,8 +105,12 @@ class FilterBank {
   const FilterConfig& Config() const { return m_config; }
 
  private:
+  // Index of `key` in m_keys, or m_keys.size() when absent.
+  std::size_t Slot(std::uint32_t key) const;
   FilterConfig m_config;
-  std::map<std::uint32_t, ScalarFilter> m_filters;
+  std::vector<std::uint32_t> m_keys;    // ascending
+  std::vector<ScalarFilter> m_filters;  // m_filters[i] belongs to m_keys[i]
+  mutable std::size_t m_cursor = 0;     // slot after the last one looked up
 };
 
 /// How many rounds later than the raw finite difference the filter's rate follows a
@@ -110,5 +120,9 @@ double FilterLagRounds(const FilterConfig& config);
 
 /// Median of `values` (NaN when empty); the input is copied, not reordered.
 double MedianOf(const std::vector<double>& values);
+
+/// Median of values[0 .. count) (NaN when count is 0), reordering them in place (the
+/// same number MedianOf gives for the same values, without a copy or a sort).
+double MedianInPlace(double* values, std::size_t count);
 
 }  // namespace bristle
