@@ -12,6 +12,7 @@
 #include "bristle/behaviors/registry.h"
 #include "bristle/scenarios/sweep.h"
 #include "files.h"
+#include "interrupt.h"
 #include "progress.h"
 #include "sweep_command.h"
 #include "sweep_plot.h"
@@ -293,10 +294,13 @@ int CommandReproduce(const ReproduceArgs& args) {
     SweepOptions options;
     options.jobs = threads;
     options.progress = RunsProgressBar(job.id, bar);
+    options.stop = [] { return InterruptSignal() != 0; };
     const auto job_start = std::chrono::steady_clock::now();
     const std::filesystem::path dir = out / "sweeps" / job.id;
     finished.result = RunSweep(finished.plan, dir, options);
     EndRunsProgressBar(bar);
+    // Ctrl-C: every finished run is in its sweep's runs.jsonl; no report over a partial set.
+    ThrowIfInterrupted();
     finished.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - job_start).count();
     finished.plots = WriteSweepPlots(dir, job.id + " (" + job.scenario + ")");
     if (!args.quiet) {

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "files.h"
+#include "interrupt.h"
 #include "progress.h"
 #include "sweep_plot.h"
 
@@ -89,6 +90,7 @@ int CommandSweep(const SweepArgs& args) {
   if (args.run_limit > 0) options.run_limit = args.run_limit;
   const bool bar = !args.quiet && StderrIsTerminal();
   options.progress = RunsProgressBar(plan.Name(), bar);
+  options.stop = [] { return InterruptSignal() != 0; };
   const auto start = std::chrono::steady_clock::now();
   SweepResult result;
   try {
@@ -98,6 +100,15 @@ int CommandSweep(const SweepArgs& args) {
     throw UsageError(error.what());
   }
   EndRunsProgressBar(bar);
+  if (result.stopped) {
+    // Ctrl-C: the finished runs are in runs.jsonl and the tables cover them; the run in flight is dropped.
+    std::fputs(fmt::format("bristle: interrupted; {} of {} runs kept in {}, the tables cover them; rerun the same "
+                           "command to resume\n",
+                           result.skipped + result.ran, result.total, (std::filesystem::path(args.out) / "runs.jsonl").string())
+                   .c_str(),
+               stderr);
+    ThrowIfInterrupted();
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::filesystem::path dir(args.out);
   std::cout << fmt::format("{}: {} runs in {} cells ({} already in {}, {} run now in {:.1f} s on {} threads){}\n",

@@ -128,7 +128,7 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
 
   std::ostringstream script;
   script << "# Written by bristle sweep from table.csv; run `gnuplot plots.gp` in this folder to redraw.\n"
-         << "set terminal pngcairo size 960,600 font 'DejaVu Sans,11'\n"
+         << "set terminal pngcairo noenhanced size 960,600 font 'DejaVu Sans,11'\n"
          << "set grid\nset key outside right top\nset datafile missing 'NaN'\n";
   std::vector<std::string> rate_plots;
   std::vector<std::string> metric_plots;

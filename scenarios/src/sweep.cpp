@@ -245,11 +245,29 @@ Scenario SweepPlan::ScenarioFor(std::size_t index) const {
   return scenario;
 }
 
-nlohmann::json RunScenarioRecord(const Scenario& scenario) {
+namespace {
+
+// Ends a run at a round boundary once a stop was asked for; it watches only, so records do not change.
+class StopObserver final : public Observer {
+ public:
+  explicit StopObserver(const StopRequest& stop) : m_stop(stop) {}
+  void OnRound(const World& world) override {
+    if (m_stop()) throw SweepStopped(fmt::format("stopped in round {}", world.Round()));
+  }
+
+ private:
+  const StopRequest& m_stop;
+};
+
+}  // namespace
+
+nlohmann::json RunScenarioRecord(const Scenario& scenario, const StopRequest& stop) {
   // The same steps as `bristle run` (app/src/run.cpp): build the world, attach the evaluator, run the rounds.
   std::unique_ptr<World> world = BuildWorld(scenario);
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
   std::vector<Observer*> observers{evaluator.get()};
+  StopObserver stop_observer(stop);
+  if (stop) observers.push_back(&stop_observer);
   const auto start = std::chrono::steady_clock::now();
   try {
     RunRounds(*world, scenario.rounds, observers);
@@ -294,9 +312,9 @@ nlohmann::json RunScenarioRecord(const Scenario& scenario) {
   };
 }
 
-nlohmann::json RunOne(const SweepPlan& plan, std::size_t index) {
+nlohmann::json RunOne(const SweepPlan& plan, std::size_t index, const StopRequest& stop) {
   const SweepRun& run = plan.Runs().at(index);
-  nlohmann::json record = RunScenarioRecord(plan.ScenarioFor(index));
+  nlohmann::json record = RunScenarioRecord(plan.ScenarioFor(index), stop);
   nlohmann::json axes = nlohmann::json::object();
   const SweepCell& cell = plan.Cells()[run.cell];
   for (std::size_t a = 0; a < plan.Axes().size(); ++a) axes[plan.Axes()[a]] = cell.axis_values[a];
@@ -446,22 +464,29 @@ SweepResult RunSweep(const SweepPlan& plan, const std::filesystem::path& dir, co
   RunsFile runs(runs_path);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
+  std::atomic<bool> stopped{false};
   std::mutex mutex;
   std::exception_ptr first_error;
   std::size_t done = result.skipped;
   auto work = [&]() {
-    while (!failed.load()) {
+    while (!failed.load() && !stopped.load()) {
+      if (options.stop && options.stop()) {
+        stopped = true;
+        return;
+      }
       const std::size_t slot = next.fetch_add(1);
       if (slot >= todo) return;
       const std::size_t index = pending[slot];
       try {
-        nlohmann::json record = RunOne(plan, index);
+        nlohmann::json record = RunOne(plan, index, options.stop);
         runs.Append(record);
         const std::lock_guard<std::mutex> lock(mutex);
         result.records[index] = std::move(record);
         ++done;
         ++result.ran;
         if (options.progress) options.progress(done, result.total, result.ran);
+      } catch (const SweepStopped&) {
+        stopped = true;  // the run in flight is dropped: it is run again on resume
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!first_error) first_error = std::current_exception();
@@ -476,6 +501,7 @@ SweepResult RunSweep(const SweepPlan& plan, const std::filesystem::path& dir, co
   for (std::thread& thread : threads) thread.join();
   if (first_error) std::rethrow_exception(first_error);
   result.complete = result.skipped + result.ran == result.total;
+  result.stopped = stopped.load();
   WriteTables(plan, result.records, dir);
   return result;
 }

@@ -105,14 +105,24 @@ class SweepPlan {
   std::vector<SweepRun> m_runs;
 };
 
-/// Runs `scenario` as `bristle run` does (same world, evaluator and round loop, no files) and returns its record.
-nlohmann::json RunScenarioRecord(const Scenario& scenario);
+/// Asked between rounds whether to abandon the run in flight (a Ctrl-C); true throws SweepStopped.
+using StopRequest = std::function<bool()>;
+
+/// A run abandoned because StopRequest said so: it has no record and is run again on resume.
+class SweepStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs `scenario` as `bristle run` does (same world, evaluator and round loop, no files) and returns its record;
+/// throws SweepStopped when `stop` (if set) turns true at the end of a round.
+nlohmann::json RunScenarioRecord(const Scenario& scenario, const StopRequest& stop = {});
 
 /// Run `index` of `plan`: RunScenarioRecord of ScenarioFor(index), plus its "key", "cell" and axis values.
 /// The record's fields: key, scenario, behavior, robots, noise, seed, axes{key: value}, rounds, round_limit,
 /// success, success_round (null if none), metrics{name: value|null}, contacts{robot_robot, robot_wall,
 /// robot_robot_rounds, robot_wall_rounds}, bytes_per_robot_round, wall_seconds.
-nlohmann::json RunOne(const SweepPlan& plan, std::size_t index);
+nlohmann::json RunOne(const SweepPlan& plan, std::size_t index, const StopRequest& stop = {});
 
 /// DIR/sweep.json: the plan's fingerprint and scenario. Creates it for a new folder; throws SweepError when the
 /// folder holds a different sweep's runs (the message names both scenarios and says to use a new --out).
@@ -152,6 +162,7 @@ struct SweepOptions {
   int jobs = 1;                           ///< worker threads (each runs whole runs)
   std::optional<std::size_t> run_limit;   ///< stop after this many new runs (tests interrupt a sweep with it)
   SweepProgress progress;                 ///< called after every finished run (from the finishing thread, serialised)
+  StopRequest stop;                       ///< when it turns true, runs in flight are dropped and no new one starts
 };
 
 /// What RunSweep did.
@@ -160,6 +171,7 @@ struct SweepResult {
   std::size_t skipped = 0;    ///< runs found already in runs.jsonl
   std::size_t ran = 0;        ///< runs done by this call
   bool complete = false;      ///< every run of the plan is recorded
+  bool stopped = false;       ///< SweepOptions::stop ended the sweep early (finished runs are kept)
   std::vector<std::optional<nlohmann::json>> records;  ///< per run index (nullopt where not run)
 };
 
