@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "bristle/behaviors/filter_params.h"
@@ -11,6 +12,10 @@
 #include "bristle/behaviors/wire.h"
 
 namespace bristle {
+namespace {
+// Bytes of a com_rendezvous payload: kind, flags and D_i as float32.
+constexpr std::size_t kCentroidPayloadBytes = 1 + 1 + 4;
+}  // namespace
 
 ComRendezvousController::ComRendezvousController(Uid self, int n, const ComRendezvousConfig& config)
     : m_self(self),
@@ -81,7 +86,8 @@ std::optional<double> ComRendezvousController::SumOfDistances(const Perception& 
   // D_i: it skips the round's derivative rather than mixing sums of different terms.
   if (perception.NeighborCount() + 1 < static_cast<std::size_t>(m_n)) return std::nullopt;
   double sum = 0.0;
-  for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
+  const std::size_t neighbors = perception.NeighborCount();
+  for (std::size_t i = 0; i < neighbors; ++i) {
     const std::optional<double> d = perception.Distance(perception.NeighborAt(i));
     if (!d) return std::nullopt;
     sum += *d;
@@ -122,17 +128,22 @@ Decision ComRendezvousController::Decide(const Perception& perception) {
   stoppedOthers.clear();
   for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
     const Message& message = perception.InboxAt(i);
-    PayloadReader reader(message, WireKind::Centroid);
-    const std::optional<std::uint8_t> flags = reader.Get<std::uint8_t>();
-    const std::optional<float> sum = reader.Get<float>();
-    if (!flags || !sum || message.sender == m_self) continue;
-    if ((*flags & 1U) != 0) stoppedOthers.push_back(message.sender);
-    if ((*flags & 2U) == 0) continue;
-    const double value = static_cast<double>(*sum);
+    // [kind, flags, D_i f32] read in place (n messages per robot per round): a shorter or
+    // foreign payload is skipped, as PayloadReader would find it invalid.
+    if (message.size < kCentroidPayloadBytes || message.payload[0] != static_cast<std::uint8_t>(WireKind::Centroid) ||
+        message.sender == m_self) {
+      continue;
+    }
+    const std::uint8_t flags = message.payload[1];
+    if ((flags & 1U) != 0) stoppedOthers.push_back(message.sender);
+    if ((flags & 2U) == 0) continue;
+    float sum = 0.0F;
+    std::memcpy(&sum, message.payload.data() + 2, sizeof sum);
+    const double value = static_cast<double>(sum);
     if (value < leaderSum || (value == leaderSum && message.sender < leader)) {
       leader = message.sender;
       leaderSum = value;
-      leaderStopped = (*flags & 1U) != 0;
+      leaderStopped = (flags & 1U) != 0;
     }
   }
   m_leader = leader;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "bristle/behaviors/filter_params.h"
@@ -11,6 +12,9 @@
 
 namespace bristle {
 namespace {
+// Bytes of a follow_leader payload: kind, flags, hop, parent (u16), speed and turn (f32).
+constexpr std::size_t kFollowPayloadBytes = 1 + 1 + 1 + 2 + 4 + 4;
+
 double WrapAngle(double angle) {
   while (angle > std::numbers::pi) angle -= 2.0 * std::numbers::pi;
   while (angle <= -std::numbers::pi) angle += 2.0 * std::numbers::pi;
@@ -99,29 +103,36 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     const Message& message = perception.InboxAt(i);
     // Messages the loop below would skip whatever they hold: this robot's own, and every
     // follower's once this robot is directly close (hop 1). Skipping them unread changes nothing.
-    if (message.sender == m_self || (hop == 1 && message.sender != m_config.leader)) continue;
-    PayloadReader reader(message, WireKind::Follow);
-    const auto flags = reader.Get<std::uint8_t>();
-    const auto theirHop = reader.Get<std::uint8_t>();
-    const auto theirParent = reader.Get<std::uint16_t>();
-    const auto speed = reader.Get<float>();
-    const auto turn = reader.Get<float>();
-    if (!reader.Valid() || message.sender == m_self) continue;
-    const Command motion{static_cast<double>(*speed), static_cast<double>(*turn)};
-    const bool hasMotion = (*flags & 2U) != 0;
-    if (message.sender == m_config.leader) {
+    const bool fromLeader = message.sender == m_config.leader;
+    if (message.sender == m_self || (hop == 1 && !fromLeader)) continue;
+    // The payload [kind, flags, hop, parent u16, speed f32, turn f32] read in place: this
+    // loop runs n times per robot per round, so it checks the size once instead of per field
+    // (a shorter or foreign message is skipped, as PayloadReader would find it invalid), and
+    // a follower that is not close is skipped before the rest is read.
+    if (message.size < kFollowPayloadBytes || message.payload[0] != static_cast<std::uint8_t>(WireKind::Follow)) continue;
+    const std::uint8_t flags = message.payload[1];
+    if (!fromLeader && (flags & 1U) == 0) continue;
+    const std::uint8_t theirHop = message.payload[2];
+    std::uint16_t theirParent = 0;
+    float speed = 0.0F;
+    float turn = 0.0F;
+    std::memcpy(&theirParent, message.payload.data() + 3, sizeof theirParent);
+    std::memcpy(&speed, message.payload.data() + 5, sizeof speed);
+    std::memcpy(&turn, message.payload.data() + 9, sizeof turn);
+    const Command motion{static_cast<double>(speed), static_cast<double>(turn)};
+    const bool hasMotion = (flags & 2U) != 0;
+    if (fromLeader) {
       if (hasMotion) {
         m_leaderMotion = motion;
         m_haveMotion = true;
       }
       continue;
     }
-    if (hop == 1 || (*flags & 1U) == 0) continue;
-    if (*theirParent == m_self || *theirHop + 1 > m_config.max_hops) continue;
+    if (theirParent == m_self || theirHop + 1 > m_config.max_hops) continue;
     const std::optional<double> gap = perception.Distance(message.sender);
     if (!gap || *gap >= m_config.link_distance) continue;
-    if (hop == 0 || *theirHop + 1 < hop) {
-      hop = *theirHop + 1;
+    if (hop == 0 || theirHop + 1 < hop) {
+      hop = theirHop + 1;
       parent = message.sender;
       if (hasMotion) relayed = motion;
     }

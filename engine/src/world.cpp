@@ -174,28 +174,33 @@ struct World::Impl final : b2ContactListener {
     }
 
    private:
+    // Every path returns its own optional: one built in a stack slot and merged (a byte store
+    // of the flag, then a word load of it for the return registers) stalled store forwarding
+    // and was most of the cost of a noise-free reading.
     std::optional<double> Read(double truth, bool readable, std::uint32_t key_target, bool beacon,
                                Uid logged_target) const {
       const SensingDef& sensing = m_impl.def.sensing;
       const auto observer = static_cast<std::uint32_t>(m_index + 1);
-      std::optional<double> value;
       if (readable && sensing.dropout > 0.0) {
         const std::uint64_t drop_key = ReadingKey(m_impl.def.seed, m_impl.round, observer, key_target);
         readable = UniformFromKey(StreamKey(drop_key, KeyStream::Dropout)) >= sensing.dropout;
       }
-      if (readable) {
-        ++m_taken;
-        // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
-        // Noise-free readings need no key (the hash is most of a reading's cost).
-        value = m_impl.noise_free ? Quantize(truth, sensing.bits, m_impl.full_scale)
-                                  : NoisyDistance(sensing, truth, m_impl.SnapKey(observer, key_target),
-                                                  m_impl.full_scale);
+      if (!readable) {
+        if (m_impl.record_readings) {
+          m_log.push_back({static_cast<Uid>(observer), logged_target, beacon, std::numeric_limits<double>::quiet_NaN()});
+        }
+        return std::nullopt;
       }
-      if (m_impl.record_readings) {
-        m_log.push_back(
-            {static_cast<Uid>(observer), logged_target, beacon, value ? *value : std::numeric_limits<double>::quiet_NaN()});
-      }
-      return value;
+      ++m_taken;
+      // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
+      // Noise-free readings need no key (the hash is most of a reading's cost); without bits
+      // Quantize returns its input.
+      const double value = !m_impl.noise_free ? NoisyDistance(sensing, truth, m_impl.SnapKey(observer, key_target),
+                                                              m_impl.full_scale)
+                           : sensing.bits > 0 ? Quantize(truth, sensing.bits, m_impl.full_scale)
+                                              : truth;
+      if (m_impl.record_readings) m_log.push_back({static_cast<Uid>(observer), logged_target, beacon, value});
+      return std::optional<double>(value);
     }
 
     Impl& m_impl;
