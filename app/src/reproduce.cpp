@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bristle/behaviors/registry.h"
+#include "bristle/scenarios/budget.h"
 #include "bristle/scenarios/sweep.h"
 #include "files.h"
 #include "interrupt.h"
@@ -75,18 +76,21 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"touch_goal_factor", "100", "touches count at any distance from the leader"}}},
       {"B", "follow_leader", "fig2_follow_leader", "8", b_noise, "0.02",
        {{"min_depth", "0", "deep-minimum test off"}, {"restart_on_no_progress", "false", "restart only on a rising derivative"}}},
-      {"C", "circle", "fig3_circle", "15", c_noise, "0.05",
+      // C at 0.01: at 0.05 robust C already fails (docs/behaviors.md), which would hide every change's effect.
+      {"C", "circle", "fig3_circle", "15", c_noise, quick ? "0" : "0.01",
        {{"wide_band", "0", "the paper's narrow band"},
         {"edge_debounce_rounds", "1", "zone changes on one reading"},
         {"outer_approach_rate", "0", "no straight approach from far outside"},
-        {"sanity_check", "false", "neighbour links trusted as found"}}},
+        {"sanity_check", "false", "neighbour links trusted as found"},
+        {"geometry_check_rounds", "0", "links kept while the readings contradict them"}}},
       {"D", "com_rendezvous", "fig4_com_rendezvous", "20", d_noise, "0.1",
        {{"stop_scale", "0", "constant stop threshold"},
         {"min_depth_per_robot", "0", "deep-minimum test off"},
         {"restart_on_no_progress", "false", "restart only on a rising derivative"},
         {"touch_goal_factor", "0", "touches count at any distance"},
         {"single_nucleus", "false", "several stopped nuclei allowed"},
-        {"restart_factor", "1", "restart at the threshold itself"}}},
+        {"restart_factor", "1", "restart at the threshold itself"},
+        {"touch_window", "1", "'directly next to' judged on one reading"}}},
   };
 }
 
@@ -270,7 +274,7 @@ int CommandReproduce(const ReproduceArgs& args) {
   }
   // D gets more resistant as n grows; follow the leader's crowding grows with n.
   jobs.push_back({"D-n", "fig4_com_rendezvous", quick ? std::vector<std::string>{"0.2", "0.3"}
-                                                      : std::vector<std::string>{"0.1", "0.2", "0.3", "0.4"},
+                                                      : std::vector<std::string>{"0.1", "0.2", "0.3", "0.4", "0.5"},
                   quick ? std::vector<std::string>{"10", "40"} : std::vector<std::string>{"10", "20", "40"}, seeds, {}});
   jobs.push_back({"B-crowding", "fig2_follow_leader", {"0"},
                   quick ? std::vector<std::string>{"4", "12"} : std::vector<std::string>{"4", "8", "16", "24"},
@@ -424,10 +428,30 @@ int CommandReproduce(const ReproduceArgs& args) {
       values.push_back(SigmaValue(s, std::stod(dn.job.noise.back())));
       by_n += fmt::format("{}n = {}: {}", by_n.empty() ? "" : "; ", n, SigmaText(s, std::stod(dn.job.noise.back())));
     }
+    // sigma50 is often above the tested range for every n, so the pooled success over the noisy grid
+    // (same seeds and noise levels for every n) carries the comparison as well.
+    std::vector<double> pooled;
+    std::string pooled_text;
+    for (const std::string& n : dn.job.robots) {
+      Count all;
+      for (const std::string& level : dn.job.noise) {
+        const Count c = Query(dn, std::stod(level), std::stoi(n), {}, "");
+        all.successes += c.successes;
+        all.runs += c.runs;
+      }
+      pooled.push_back(all.Rate());
+      pooled_text += fmt::format("{}n = {}: {}", pooled_text.empty() ? "" : "; ", n, RateText(all));
+    }
     bool rising = true;
+    bool pooled_rising = true;
     for (std::size_t i = 1; i < values.size(); ++i) rising = rising && values[i] >= values[i - 1];
-    claim("D: \"the higher n is, the more resistant the algorithm becomes to noise\".", "sigma50 by n: " + by_n,
-          Verdict(rising && values.back() > values.front(), values.back() > values.front()));
+    for (std::size_t i = 1; i < pooled.size(); ++i) pooled_rising = pooled_rising && pooled[i] >= pooled[i - 1];
+    const bool sigma_grows = values.back() > values.front();
+    const bool pooled_grows = pooled.back() > pooled.front();
+    claim("D: \"the higher n is, the more resistant the algorithm becomes to noise\".",
+          fmt::format("sigma50 by n: {}; success pooled over sigma {}..{}: {}", by_n, dn.job.noise.front(), dn.job.noise.back(),
+                      pooled_text),
+          Verdict(rising && pooled_rising && (sigma_grows || pooled_grows), sigma_grows || pooled_grows));
     // Stopping near sigma = one robot size: a rendezvous that keeps moving.
     const double near = quick ? 0.2 : 0.25;
     const Count dn0 = count_of("D", 0.0, robust, "movement_after_stop_mean");
@@ -517,6 +541,33 @@ int CommandReproduce(const ReproduceArgs& args) {
       md << fmt::format("| {} | {} | {} |\n", n, RateText(Query(crowd, 0.0, std::stoi(n), {}, "")),
                         Num(runs > 0 ? rr / runs : NAN));
     }
+  }
+
+  // ---- hardware budgets ----------------------------------------------------------------------------
+  // One probed run per algorithm at the paper's n, sigma 0, seed 1 (bristle budget); the constrained-hardware
+  // sweeps and the instruction counts are in docs/budgets.md (scripts/budget/study.sh: they need callgrind).
+  md << "\n## Hardware budgets (one probed run each: the paper's n, sigma 0, seed 1)\n\n"
+     << "What each algorithm used, per robot per round (`bristle budget SCENARIO`). The smallest sensor, radio and "
+     << "memory that keep each algorithm's success, and instructions per decide call, are in "
+     << "[budgets.md](budgets.md).\n\n"
+     << "| algorithm | success | readings mean (max) | targets | radio bytes mean (peak) | messages per round | "
+        "state bytes per robot |\n|---|---|---|---|---|---|---|\n";
+  for (const BehaviorSetup& setup : setups) {
+    const auto file = FindScenarioFile(setup.scenario);
+    if (!file) continue;
+    const std::vector<Override> paper{{"seed", "1", "bristle reproduce"}, {"sensing.sigma", "0", "bristle reproduce"}};
+    const Scenario scenario = LoadScenarioFile(*file, paper);
+    const BudgetReport report = MeasureBudget(scenario);
+    ThrowIfInterrupted();
+    const ProbeStats& probe = report.probe;
+    md << fmt::format("| {} `{}`, n = {} | {} | {:.2f} ({}) | {} | {:.2f} ({}) | {:.2f} | {} |\n", setup.letter,
+                      report.behavior, report.robots,
+                      report.success ? fmt::format("round {}", report.success_round.value_or(-1)) : std::string("no"),
+                      report.readings_mean, report.readings_max, report.targets, report.bytes_mean, report.bytes_peak,
+                      report.messages_per_round,
+                      probe.state_reported && probe.state_bytes_max
+                          ? fmt::format("{}..{}", *probe.state_bytes_min, *probe.state_bytes_max)
+                          : std::string("not reported"));
   }
 
   // ---- sweeps, plots, parameters ------------------------------------------------------------------

@@ -219,9 +219,13 @@ BudgetReport MeasureBudget(const Scenario& scenario, WorkMeter* meter) {
   report.seed = scenario.world.seed;
 
   const std::vector<Pose> poses = InitialPoses(scenario);
+  // The probe's counters and the work meter are per process, not per thread: measure on one thread
+  // (threads change no result, only the wall time).
+  WorldDef world_def = scenario.world;
+  world_def.threads = 1;
   std::unique_ptr<World> world;
   try {
-    world = std::make_unique<World>(scenario.world, poses,
+    world = std::make_unique<World>(world_def, poses,
                                     MakeProbedFactory(MakeControllerFactory(scenario), report.probe, meter));
   } catch (const DefinitionError& error) {
     throw scenario.ErrorAt(error.Key(), error.what());
