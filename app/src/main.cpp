@@ -31,7 +31,7 @@ constexpr int kExitFailure = 1;
 
 struct RunArgs {
   std::string scenario;
-  std::string seed, noise, robots, rounds, every, size, video, out;
+  std::string seed, noise, robots, rounds, every, size, video, out, background, antialias;
   std::vector<std::string> sets;
   bool frames = false, trace = false, contacts = false, figure = false, quiet = false, viewer = false, viewer_detail = false;
 };
@@ -59,6 +59,11 @@ std::vector<Override> RunOverrides(const RunArgs& args) {
   add(args.robots, "robots", "--robots");
   add(args.rounds, "rounds", "--rounds");
   add(args.every, "render.every", "--every");
+  add(args.antialias, "render.antialias", "--antialias");
+  // Quoted, so the loader reads the colour as text and reports a bad one at render.background.
+  if (!args.background.empty()) {
+    overrides.push_back({"render.background", "\"" + args.background + "\"", "--background " + args.background});
+  }
   if (!args.size.empty()) {
     const std::size_t x = args.size.find_first_of("xX");
     if (x == std::string::npos || x == 0 || x + 1 == args.size.size()) {
@@ -194,6 +199,10 @@ int Main(int argc, char** argv) {
   run->add_flag("--frames", run_args.frames, "write frames/frame_NNNNNN.png");
   run->add_option("--every", run_args.every, "a frame every K rounds (sets render.every)");
   run->add_option("--size", run_args.size, "frame size WIDTHxHEIGHT in pixels (sets render.width, render.height)");
+  run->add_option("--background", run_args.background,
+                  "background colour #rrggbb or #rrggbbaa (sets render.background; other colours: --set render.palette.NAME=#rrggbb)");
+  run->add_option("--antialias", run_args.antialias,
+                  "anti-aliasing samples per pixel: 1 (off), 4, 9 or 16 (sets render.antialias)");
   run->add_option("--video", run_args.video, "write a video (.mp4 or .gif; needs ffmpeg)");
   run->add_flag("--figure", run_args.figure, "write figure.png with the panels of render.panels");
   run->add_flag("--trace", run_args.trace, "write trace.csv (round,uid,x,y,heading,status)");

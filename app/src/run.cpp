@@ -20,6 +20,56 @@
 namespace bristle::app {
 namespace {
 
+// The scenario's colours (render.background, render.palette.*) over the paper's palette. The
+// loader has checked the texts and names already; should it ever accept what the renderer does
+// not, the key that set the value is still named.
+render::Palette PaletteOf(const Scenario& scenario) {
+  render::Palette palette;
+  auto set = [&](const std::string& key, const std::string& name, const std::string& text) {
+    render::Rgba* slot = render::PaletteColor(palette, name);
+    if (slot == nullptr) {
+      std::string names;
+      for (const std::string& known : render::PaletteColorNames()) names += (names.empty() ? "" : ", ") + known;
+      throw scenario.ErrorAt(key, "unknown palette name '" + name + "'", names);
+    }
+    const std::optional<render::Rgba> colour = render::ParseColor(text);
+    if (!colour) throw scenario.ErrorAt(key, "'" + text + "' is not a colour", "\"#rrggbb\" or \"#rrggbbaa\"");
+    *slot = *colour;
+  };
+  const bool from_palette = scenario.sources.count("render.palette.background") != 0;
+  set(from_palette ? "render.palette.background" : "render.background", "background", scenario.render.background);
+  for (const auto& [name, text] : scenario.render.palette) set("render.palette." + name, name, text);
+  return palette;
+}
+
+// How frames and figure panels look: size, trails, anti-aliasing and colours from render.*.
+render::FrameStyle StyleOf(const Scenario& scenario) {
+  render::FrameStyle style;
+  style.width = scenario.render.width;
+  style.height = scenario.render.height;
+  style.trail_length = scenario.render.trail;
+  style.antialias = scenario.render.antialias;
+  style.palette = PaletteOf(scenario);
+  return style;
+}
+
+// The viewer draws with the PNG frames' palette (its ring and band keep their opacity; the
+// other colours are drawn opaque, as the defaults are).
+ViewerColors ViewerColorsOf(const render::Palette& palette) {
+  const auto rgb = [](const render::Rgba& c) { return Rgb{c.r, c.g, c.b}; };
+  ViewerColors colors;
+  for (std::size_t s = 0; s < colors.status.size(); ++s) colors.status[s] = rgb(palette.status[s]);
+  colors.background = rgb(palette.background);
+  colors.wall = rgb(palette.wall);
+  colors.beacon = rgb(palette.beacon);
+  colors.ring = rgb(palette.ring);
+  colors.ring_alpha = palette.ring.a;
+  colors.band = rgb(palette.band);
+  colors.band_alpha = palette.band.a;
+  colors.trail = rgb(palette.trail);
+  return colors;
+}
+
 // Keeps the scenes of the figure panels in the order the scenario lists them; "success"
 // is caught the round the evaluator first reports it, "end" at the finish.
 class PanelRecorder final : public Observer {
@@ -54,16 +104,15 @@ class PanelRecorder final : public Observer {
   }
 
   render::Image Compose(const Scenario& scenario) const {
-    render::FrameStyle style;
-    style.width = scenario.render.width;
-    style.height = scenario.render.height;
-    style.trail_length = scenario.render.trail;
+    render::FrameStyle style = StyleOf(scenario);
     // The caption under each panel names its round; a corner label would repeat it (and can hide a robot).
     style.show_round = false;
     render::Renderer renderer;
     std::vector<render::Image> images;
     render::FigureOptions options;
     options.columns = m_panels.size() > 4 ? 4 : 0;
+    options.background = style.palette.background;
+    options.text = style.palette.text;
     for (std::size_t i = 0; i < m_panels.size(); ++i) {
       images.push_back(renderer.Render(*m_scenes[i], style));
       options.captions.push_back(m_captions[i]);
@@ -117,6 +166,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
   // Everything that can reject the input happens before the output folder is touched.
   std::unique_ptr<World> world = BuildWorld(scenario);
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
+  const render::FrameStyle style = StyleOf(scenario);
   const std::filesystem::path& dir = options.out_dir;
   std::optional<std::filesystem::path> video_target;
   if (!scenario.output.video.empty()) {
@@ -145,9 +195,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     render::FrameWriterOptions frame_options;
     if (write_frames) frame_options.folder = pending.Add(TempPathFor(dir / "frames"), dir / "frames");
     frame_options.every = static_cast<int>(std::min<std::int64_t>(scenario.render.every, 1'000'000'000));
-    frame_options.style.width = scenario.render.width;
-    frame_options.style.height = scenario.render.height;
-    frame_options.style.trail_length = scenario.render.trail;
+    frame_options.style = style;
     frame_options.threads = std::max(1, options.render_threads);
     if (video_target) {
       render::VideoOptions video;
@@ -179,6 +227,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     viewer_options.readings = options.viewer_detail;
     viewer_options.messages = options.viewer_detail;
     viewer_options.title = fmt::format("{} (seed {})", scenario.name, scenario.world.seed);
+    viewer_options.colors = ViewerColorsOf(style.palette);
     viewer = std::make_unique<ViewerRecorder>(std::move(viewer_options));
     viewer->Prepare(*world);
     observers.push_back(viewer.get());

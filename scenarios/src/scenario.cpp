@@ -14,6 +14,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "bristle/api/controller.h"
 #include "bristle/behaviors/registry.h"
 
 namespace bristle {
@@ -167,6 +168,25 @@ std::string NodeTypeWord(const toml::node& node) {
   return "nothing";
 }
 
+// ---- colours --------------------------------------------------------------------------------
+
+// The names of render.palette.NAME. The renderer (which this library does not link) has the same
+// list as bristle::render::PaletteColorNames(); tests/scenarios checks that they are equal.
+std::vector<std::string> MakePaletteNames() {
+  std::vector<std::string> names;
+  for (int i = 0; i < kStatusCount; ++i) names.emplace_back(StatusName(static_cast<Status>(i)));
+  for (const char* name : {"background", "wall", "beacon", "ring", "band", "trail", "text"}) names.emplace_back(name);
+  return names;
+}
+
+std::string PaletteNameList() {
+  std::string list;
+  for (const std::string& name : PaletteNames()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
+
+constexpr const char* kColorForms = "\"#rrggbb\" or \"#rrggbbaa\" (hex digits; aa = opacity, ff opaque)";
+
 // ---- the key table -------------------------------------------------------------------------
 
 // Defaults of world keys are read from WorldDef, so the table never disagrees with the engine.
@@ -247,6 +267,13 @@ std::vector<KeySpec> MakeKeys() {
       {"render.every", KeyType::Int, "10", "1 .. 1000000000", "rounds", "a frame after every k-th round"},
       {"render.trail", KeyType::Int, "0", "0 .. 100000", "rounds", "trail of the last k positions (0 = none)"},
       {"render.fps", KeyType::Int, "30", "1 .. 240", "frames per second", "video frame rate"},
+      {"render.background", KeyType::Text, "\"#ffffff\"", "\"#rrggbb\" or \"#rrggbbaa\"", "",
+       "background of frames, figures and viewer.html (the same colour as render.palette.background)"},
+      {"render.palette.NAME", KeyType::Text, "the paper's palette (docs/rendering.md)",
+       "\"#rrggbb\" or \"#rrggbbaa\"; NAME one of " + PaletteNameList(), "",
+       "colour of one thing drawn in frames, figures and viewer.html, such as render.palette.leader = \"#d62728\""},
+      {"render.antialias", KeyType::Int, "4", "1 (off), 4 (2 x 2), 9 (3 x 3), 16 (4 x 4)", "samples per pixel",
+       "anti-aliasing of frames and figures: each pixel averages K samples (supersampling)"},
       {"render.panels", KeyType::List, "[\"start\", \"end\"]",
        "rounds (integers >= 0) and the words \"start\", \"success\", \"end\"; 1 .. 8 panels", "",
        "figure panels (a), (b), ... in order"},
@@ -280,7 +307,10 @@ const KeySpec* FindKey(std::string_view path) {
 
 std::vector<std::string> AllPaths() {
   std::vector<std::string> paths;
-  for (const KeySpec& spec : ScenarioKeys()) paths.push_back(spec.path);
+  for (const KeySpec& spec : ScenarioKeys()) {
+    if (spec.path != "render.palette.NAME") paths.push_back(spec.path);
+  }
+  for (const std::string& name : PaletteNames()) paths.push_back("render.palette." + name);
   paths.push_back("placement.robots");
   return paths;
 }
@@ -383,6 +413,21 @@ class Loader {
         continue;  // checked against the behavior's own parameter list
       }
       if (path == "placement.robots") continue;  // checked when poses are read
+      if (path == "render.palette") {
+        if (!node.is_table()) {
+          throw ErrorAt(path, &node, "must be a table of colours, found " + NodeTypeWord(node),
+                        "a table such as render.palette.leader = \"#d62728\"");
+        }
+        for (auto&& [name, colour] : *node.as_table()) {
+          const std::string entry = path + "." + std::string(name.str());
+          const auto& names = PaletteNames();
+          if (std::find(names.begin(), names.end(), name.str()) == names.end()) {
+            throw ErrorAt(entry, &colour, "unknown palette name '" + std::string(name.str()) + "'", PaletteNameList(),
+                          NearestKey(name.str(), names));
+          }
+        }
+        continue;  // the colours are checked when the render settings are read
+      }
       const bool is_table = std::find(KnownTables().begin(), KnownTables().end(), path) != KnownTables().end();
       if (is_table) {
         if (!node.is_table()) throw ErrorAt(path, &node, "must be a table, found " + NodeTypeWord(node), "a table");
@@ -474,6 +519,20 @@ class Loader {
     Record(scenario, path, node);
     const auto value = node->value_exact<std::string>();
     if (!value) throw ErrorAt(path, node, "must be a string, found " + NodeTypeWord(*node), "a quoted string");
+    return value;
+  }
+
+  // A colour text "#rrggbb" or "#rrggbbaa" (what bristle::render::ParseColor reads).
+  std::optional<std::string> Color(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const auto value = node->value_exact<std::string>();
+    if (!value) throw ErrorAt(path, node, "must be a colour string, found " + NodeTypeWord(*node), kColorForms);
+    if (!IsColorText(*value)) {
+      std::string shown = value->substr(0, 40);
+      throw ErrorAt(path, node, "'" + shown + (value->size() > 40 ? "...'" : "'") + " is not a colour", kColorForms);
+    }
     return value;
   }
 
@@ -747,6 +806,29 @@ class Loader {
     if (auto value = Int(scenario, "render.every", 1, kMaxRounds)) render.every = *value;
     if (auto value = Int(scenario, "render.trail", 0, 100000)) render.trail = static_cast<int>(*value);
     if (auto value = Int(scenario, "render.fps", 1, 240)) render.fps = static_cast<int>(*value);
+    if (auto value = Int(scenario, "render.antialias", 1, 16)) {
+      if (*value != 1 && *value != 4 && *value != 9 && *value != 16) {
+        throw ErrorAt("render.antialias", Node("render.antialias"),
+                      "render.antialias = " + std::to_string(*value) + " is not a square number of samples",
+                      "1 (off), 4 (2 x 2), 9 (3 x 3) or 16 (4 x 4) samples per pixel");
+      }
+      render.antialias = static_cast<int>(*value);
+    }
+    if (auto value = Color(scenario, "render.background")) render.background = *value;
+    for (const std::string& name : PaletteNames()) {
+      const std::string path = "render.palette." + name;
+      auto value = Color(scenario, path);
+      if (!value) continue;
+      if (name == "background") {
+        if (scenario.sources.count("render.background") != 0) {
+          throw ErrorAt(path, Node(path), "render.palette.background and render.background both set the background",
+                        "set one of them (they are the same colour)");
+        }
+        render.background = *value;
+      } else {
+        render.palette[name] = *value;
+      }
+    }
     render.panels = {{PanelSpec::Kind::Start, 0}, {PanelSpec::Kind::End, 0}};
     const toml::node* node = Node("render.panels");
     if (node == nullptr) return;
@@ -880,6 +962,8 @@ toml::table ResolvedTable(const Scenario& s) {
       case PanelSpec::Kind::End: panels.push_back("end"); break;
     }
   }
+  toml::table palette;
+  for (const auto& [name, colour] : s.render.palette) palette.insert(name, colour);
   const BeaconDef* field = nullptr;
   for (const BeaconDef& beacon : w.beacons) {
     if (beacon.name == "P") field = &beacon;
@@ -948,7 +1032,10 @@ toml::table ResolvedTable(const Scenario& s) {
                              {"every", s.render.every},
                              {"trail", s.render.trail},
                              {"fps", s.render.fps},
-                             {"panels", std::move(panels)}}},
+                             {"panels", std::move(panels)},
+                             {"background", s.render.background},
+                             {"antialias", s.render.antialias},
+                             {"palette", std::move(palette)}}},
       {"output", toml::table{{"dir", s.output.dir},
                              {"trace", s.output.trace},
                              {"contacts", s.output.contacts},
@@ -1150,6 +1237,16 @@ std::optional<std::filesystem::path> FindScenarioFile(std::string_view name_or_p
     if (std::filesystem::is_regular_file(candidate, error)) return candidate;
   }
   return std::nullopt;
+}
+
+std::span<const std::string> PaletteNames() {
+  static const std::vector<std::string> names = MakePaletteNames();
+  return names;
+}
+
+bool IsColorText(std::string_view text) {
+  if ((text.size() != 7 && text.size() != 9) || text[0] != '#') return false;
+  return std::all_of(text.begin() + 1, text.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
 }
 
 std::string NearestKey(std::string_view key, std::span<const std::string> candidates) {

@@ -39,12 +39,14 @@ TEST(ViewerPalette, EqualsThePngRenderersDefaults) {
   }
   const std::pair<Rgb, render::Rgba> others[] = {{viewer.background, png.background}, {viewer.wall, png.wall},
                                                  {viewer.beacon, png.beacon},         {viewer.ring, png.ring},
-                                                 {viewer.trail, png.trail}};
+                                                 {viewer.trail, png.trail},           {viewer.band, png.band}};
   for (const auto& [a, b] : others) {
     EXPECT_EQ(a.r, b.r);
     EXPECT_EQ(a.g, b.g);
     EXPECT_EQ(a.b, b.b);
   }
+  EXPECT_EQ(viewer.ring_alpha, png.ring.a);
+  EXPECT_EQ(viewer.band_alpha, png.band.a);
 }
 
 TEST(ViewerTrace, PageIsSelfContained) {

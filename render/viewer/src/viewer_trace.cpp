@@ -338,6 +338,8 @@ std::string ViewerTrace::HeaderJson(std::size_t compressedBytes) const {
   }
   j += "],\"background\":" + ColorJson(colors.background) + ",\"wall\":" + ColorJson(colors.wall) +
        ",\"beacon\":" + ColorJson(colors.beacon) + ",\"ring\":" + ColorJson(colors.ring) +
+       ",\"ring_alpha\":" + std::to_string(colors.ring_alpha) + ",\"band\":" + ColorJson(colors.band) +
+       ",\"band_alpha\":" + std::to_string(colors.band_alpha) +
        ",\"trail\":" + ColorJson(colors.trail) + ",\"contact\":" + ColorJson(colors.contact) +
        ",\"selection\":" + ColorJson(colors.selection) + "}}";
   return j;

@@ -257,14 +257,14 @@
       const cx = px(v, b.x), cy = py(v, b.y);
       if (b.ring_radius > 0) {
         if (b.ring_band > 0) {
-          ctx.globalAlpha = 40 / 255;
-          ctx.fillStyle = colors.ring;
+          ctx.globalAlpha = colors.band_alpha / 255;
+          ctx.fillStyle = colors.band;
           ctx.beginPath();
           ctx.arc(cx, cy, (b.ring_radius + b.ring_band / 2) * v.scale, 0, 2 * Math.PI);
           ctx.arc(cx, cy, Math.max(0, b.ring_radius - b.ring_band / 2) * v.scale, 0, 2 * Math.PI, true);
           ctx.fill();
         }
-        ctx.globalAlpha = 160 / 255;
+        ctx.globalAlpha = colors.ring_alpha / 255;
         ctx.strokeStyle = colors.ring;
         ctx.lineWidth = 2;
         ctx.beginPath();

@@ -81,6 +81,11 @@ struct RenderSettings {
   int trail = 0;                    ///< trail of the last k positions drawn behind each robot (rounds; 0 = none)
   int fps = 30;                     ///< video frame rate (frames per second)
   std::vector<PanelSpec> panels;    ///< figure panels (a), (b), ... in order
+  std::string background = "#ffffff";  ///< background colour, "#rrggbb" or "#rrggbbaa" (checked by the loader)
+  /// Palette entries given (render.palette.NAME = colour text), NAME one of PaletteNames(); every
+  /// other colour keeps the renderer's default (the paper's). Never holds "background" (see above).
+  std::map<std::string, std::string, std::less<>> palette;
+  int antialias = 4;                ///< anti-aliasing samples per pixel: 1 (off), 4 (2 x 2), 9 (3 x 3) or 16 (4 x 4)
 };
 
 /// What a run writes (output.*); the command line can turn each on.
@@ -154,6 +159,13 @@ std::filesystem::path ShippedScenarioDir();
 
 /// `name_or_path` if it is a file; else the shipped scenario of that name (with or without .toml); nullopt if neither.
 std::optional<std::filesystem::path> FindScenarioFile(std::string_view name_or_path);
+
+/// The colour names render.palette.NAME accepts: the status words, then "background", "wall", "beacon",
+/// "ring", "band", "trail", "text" (the same list as bristle::render::PaletteColorNames(); a test keeps them equal).
+std::span<const std::string> PaletteNames();
+
+/// Whether `text` is a colour the renderer reads: "#rrggbb" or "#rrggbbaa" (hex digits, either case).
+bool IsColorText(std::string_view text);
 
 /// The key among `candidates` nearest to `key` by edit distance, or "" when none is close.
 std::string NearestKey(std::string_view key, std::span<const std::string> candidates);

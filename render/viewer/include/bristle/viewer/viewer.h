@@ -40,7 +40,10 @@ struct ViewerColors {
   Rgb background{255, 255, 255};  ///< floor of the room and the margin around it
   Rgb wall{60, 60, 60};           ///< the four walls
   Rgb beacon{200, 120, 0};        ///< beacon marker
-  Rgb ring{120, 120, 200};        ///< target circle (drawn at opacity 160/255) and band (40/255)
+  Rgb ring{120, 120, 200};        ///< target circle around a beacon
+  std::uint8_t ring_alpha = 160;  ///< opacity of the target circle (0 .. 255)
+  Rgb band{120, 120, 200};        ///< band either side of the target circle
+  std::uint8_t band_alpha = 40;   ///< opacity of the band (0 .. 255)
   Rgb trail{150, 150, 150};       ///< trails of past positions (faded towards the oldest)
   Rgb contact{255, 140, 0};       ///< contact marks (viewer only; the PNG frames draw none)
   Rgb selection{0, 170, 255};     ///< ring around the followed robot (viewer only)
