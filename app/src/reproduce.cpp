@@ -268,7 +268,10 @@ int CommandReproduce(const ReproduceArgs& args) {
     }
     // The paper's future work: distance filters, when the behavior offers them.
     if (const ParamSpec* filter = FindParam(setup.behavior, "filter"); filter != nullptr && filter->choices.size() > 1) {
-      jobs.push_back({setup.letter + "-filters", setup.scenario, setup.noise, {setup.robots}, seeds,
+      // A's filters push sigma50 past the main grid: two more levels let the fit find it rather than say "above".
+      std::vector<std::string> filter_noise = setup.noise;
+      if (setup.letter == "A" && !quick) filter_noise.insert(filter_noise.end(), {"0.4", "0.5"});
+      jobs.push_back({setup.letter + "-filters", setup.scenario, filter_noise, {setup.robots}, seeds,
                       {"behavior.params.filter=" + JoinList(filter->choices)}});
     }
   }
@@ -521,6 +524,31 @@ int CommandReproduce(const ReproduceArgs& args) {
   }
   if (!any_filter) {
     md << "No behavior registered a `filter` parameter when this report was generated, so no filter was measured.\n";
+  }
+  // The target for the future work: the best filter at least doubles A's sigma50 and keeps its sigma-0 success.
+  if (done.contains("A-filters")) {
+    const Finished& f = done.at("A-filters");
+    const double top = std::stod(f.job.noise.back());
+    const AxisMatch none{{"behavior.params.filter", "none"}};
+    const double base = SigmaValue(SigmaOf(f, std::nullopt, none), top);
+    const Count base0 = Query(f, 0.0, std::nullopt, none, "");
+    std::string best = "none";
+    double best_value = base;
+    for (const std::string& choice : FindParam("rendezvous_leader", "filter")->choices) {
+      const double value = SigmaValue(SigmaOf(f, std::nullopt, {{"behavior.params.filter", choice}}), top);
+      if (value > best_value) {
+        best_value = value;
+        best = choice;
+      }
+    }
+    const Count best0 = Query(f, 0.0, std::nullopt, {{"behavior.params.filter", best}}, "");
+    const bool doubles = base > 0.0 && best_value >= 2.0 * base;
+    const bool kept = best0.successes >= base0.successes;
+    md << fmt::format("\nTarget (A): the best filter at least doubles sigma50 and keeps success at sigma 0. Best: `{}`, "
+                      "sigma50 {} against {} without a filter ({}x{}); at sigma 0 {} against {} (paired: {}). Verdict: {}.\n",
+                      best, Num(best_value), Num(base), Num(base > 0.0 ? best_value / base : NAN, 2),
+                      best_value >= top ? ", a lower bound: above the tested range" : "", RateText(best0),
+                      RateText(base0), PairedText(best0, base0), Verdict(doubles && kept, doubles || kept));
   }
 
   // ---- crowding ------------------------------------------------------------------------------------
