@@ -290,7 +290,8 @@ std::vector<KeySpec> MakeKeys() {
 // Tables that may appear, and the keys of one listed robot.
 const std::vector<std::string>& KnownTables() {
   static const std::vector<std::string> tables = {"behavior", "behavior.params", "room", "robot", "sensing", "radio",
-                                                  "faults", "physics", "placement", "field", "render", "output"};
+                                                  "faults", "physics", "placement", "field", "render", "render.palette",
+                                                  "output"};
   return tables;
 }
 const std::vector<std::string>& PoseKeys() {

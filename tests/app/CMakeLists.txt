@@ -5,3 +5,8 @@ add_dependencies(cli_test bristle)
 target_compile_definitions(cli_test PRIVATE
   BRISTLE_BINARY="$<TARGET_FILE:bristle>"
   BRISTLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# bristle run's render options, checked in the PNG pixels it writes (ReadPng from the renderer).
+bristle_add_test(cli_render_test SOURCES render_options_test.cpp LIBS bristle_render)
+add_dependencies(cli_render_test bristle)
+target_compile_definitions(cli_render_test PRIVATE BRISTLE_BINARY="$<TARGET_FILE:bristle>")

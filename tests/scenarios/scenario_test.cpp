@@ -179,6 +179,79 @@ TEST(ScenarioTest, SetOptionNeedsAnEqualsSign) {
   EXPECT_EQ(error.File(), "--set robot.diamter=0.3");
 }
 
+TEST(ScenarioTest, RenderColoursAndAntialias) {
+  const Scenario defaults = ParseScenario("behavior.name = \"scripted\"\n", "t.toml");
+  EXPECT_EQ(defaults.render.background, "#ffffff");
+  EXPECT_TRUE(defaults.render.palette.empty());
+  EXPECT_EQ(defaults.render.antialias, 4);
+
+  const Scenario s = ParseScenario(
+      "behavior.name = \"scripted\"\n[render]\nbackground = \"#203040\"\nantialias = 9\n"
+      "[render.palette]\nleader = \"#d62728\"\nring = \"#7878C880\"\n",
+      "t.toml", std::vector<Override>{ParseSetOption("render.palette.searching=#ABCDEF")});
+  EXPECT_EQ(s.render.background, "#203040");
+  EXPECT_EQ(s.render.antialias, 9);
+  ASSERT_EQ(s.render.palette.size(), 3u);
+  EXPECT_EQ(s.render.palette.at("leader"), "#d62728");
+  EXPECT_EQ(s.render.palette.at("ring"), "#7878C880");
+  EXPECT_EQ(s.render.palette.at("searching"), "#ABCDEF");  // a bare --set value is text
+  EXPECT_EQ(s.sources.at("render.palette.leader").line, 6);
+
+  // render.palette.background is the background.
+  const Scenario b = ParseScenario("behavior.name = \"scripted\"\nrender.palette.background = \"#000000\"\n", "t.toml");
+  EXPECT_EQ(b.render.background, "#000000");
+  EXPECT_TRUE(b.render.palette.empty());
+
+  // The resolved scenario keeps them and loads back to the same text.
+  const std::string text = ResolvedToml(s);
+  EXPECT_NE(text.find("background = \"#203040\""), std::string::npos) << text;
+  EXPECT_NE(text.find("[render.palette]"), std::string::npos) << text;
+  EXPECT_EQ(ResolvedToml(ParseScenario(text, "again.toml")), text);
+}
+
+TEST(ScenarioTest, BadColourNamesKeyLineAndForms) {
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n[render]\nbackground = \"#12345g\"\n");
+  EXPECT_EQ(error.Key(), "render.background");
+  EXPECT_EQ(error.Line(), 3);
+  EXPECT_NE(error.Allowed().find("#rrggbb"), std::string::npos) << error.what();
+  EXPECT_NE(std::string(error.what()).find("test.toml:3:"), std::string::npos) << error.what();
+  for (const char* bad : {"\"ffffff\"", "\"#fff\"", "\"#ff ff ff\"", "\"#1234567\"", "\"#-12345\"", "16777215", "\"\""}) {
+    EXPECT_EQ(ErrorOf(std::string("behavior.name = \"scripted\"\nrender.palette.wall = ") + bad + "\n").Key(),
+              "render.palette.wall")
+        << bad;
+  }
+  const ScenarioError option = ErrorOf("behavior.name = \"scripted\"\n", {{"render.background", "\"#zz0000\"", "--background #zz0000"}});
+  EXPECT_EQ(option.File(), "--background #zz0000");
+  EXPECT_EQ(option.Key(), "render.background");
+}
+
+TEST(ScenarioTest, UnknownPaletteNameSuggestsTheNearest) {
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n\n[render.palette]\nleadr = \"#d62728\"\n");
+  EXPECT_EQ(error.Key(), "render.palette.leadr");
+  EXPECT_EQ(error.Line(), 4);
+  EXPECT_EQ(error.Suggestion(), "leader");
+  EXPECT_NE(error.Allowed().find("on_circle"), std::string::npos) << error.what();
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrender.palette = \"#d62728\"\n").Key(), "render.palette");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrender.palete.leader = \"#d62728\"\n").Suggestion(), "render.palette");
+  // Both spellings of the background at once is ambiguous.
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[render]\nbackground = \"#000000\"\npalette.background = \"#ffffff\"\n")
+                .Key(),
+            "render.palette.background");
+}
+
+TEST(ScenarioTest, AntialiasIsASquareSampleCount) {
+  for (const int good : {1, 4, 9, 16}) {
+    EXPECT_EQ(ParseScenario("behavior.name = \"scripted\"\nrender.antialias = " + std::to_string(good) + "\n", "t.toml")
+                  .render.antialias,
+              good);
+  }
+  for (const char* bad : {"0", "2", "3", "17", "4.0", "\"4\""}) {
+    const ScenarioError error = ErrorOf(std::string("behavior.name = \"scripted\"\nrender.antialias = ") + bad + "\n");
+    EXPECT_EQ(error.Key(), "render.antialias") << bad;
+    EXPECT_EQ(error.Line(), 2) << bad;
+  }
+}
+
 TEST(ScenarioTest, DocsListEveryKey) {
   std::ifstream in(std::string(BRISTLE_SOURCE_DIR) + "/docs/scenarios.md");
   ASSERT_TRUE(in) << "docs/scenarios.md is missing";

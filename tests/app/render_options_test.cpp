@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: MIT
+// `bristle run` with the render options: the background and palette reach the PNG frames (pixels
+// checked, not whole images) and viewer.html; anti-aliasing 1 and the default both draw; bad
+// colours and names exit 2 naming the key.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "bristle/render/render.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using bristle::render::Rgba;
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string Show(Rgba c) {
+  char text[16];
+  std::snprintf(text, sizeof text, "#%02x%02x%02x%02x", c.r, c.g, c.b, c.a);
+  return text;
+}
+
+bool Near(Rgba a, Rgba b, int tolerance = 2) {
+  return std::abs(a.r - b.r) <= tolerance && std::abs(a.g - b.g) <= tolerance && std::abs(a.b - b.b) <= tolerance;
+}
+
+// One scripted robot standing still at the centre of a 10 x 10 room, heading +x, body 0.25 (the paper's).
+const std::string kOneRobot =
+    "behavior.name = \"scripted\"\nrounds = 2\n[behavior.params]\nspeed = 0.0\nturn_deg = 0.0\n"
+    "[[placement.robots]]\nx = 5.0\ny = 5.0\nheading_deg = 0.0\n";
+
+class CliRender : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    m_dir = fs::temp_directory_path() / ("bristle-cli-render-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(m_dir);
+    fs::create_directories(m_dir);
+    std::ofstream(m_dir / "one.toml") << kOneRobot;
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(m_dir);
+  }
+
+  Result Bristle(const std::string& args) {
+    const fs::path err = m_dir / "stderr.txt";
+    const std::string command =
+        "cd '" + m_dir.string() + "' && '" BRISTLE_BINARY "' " + args + " >/dev/null 2>'" + err.string() + "'";
+    const int status = std::system(command.c_str());
+    Result result;
+    result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.err = ReadFile(err);
+    fs::remove(err);
+    return result;
+  }
+
+  // Pixel of `image` (800 x 800, the default size) under room point (x, y).
+  static Rgba PixelAt(const bristle::render::Image& image, double x, double y) {
+    bristle::render::Scene scene;  // room 10, robot 0.25: only the layout matters
+    bristle::render::FrameStyle style;
+    style.width = image.width;
+    style.height = image.height;
+    const bristle::render::Point p = bristle::render::RoomToPixel(scene, style, {x, y});
+    return image.At(static_cast<int>(p.x), static_cast<int>(p.y));
+  }
+
+  fs::path m_dir;
+};
+
+TEST_F(CliRender, BackgroundAndPaletteReachTheFramesAndTheViewer) {
+  const Rgba background{32, 48, 64, 255};
+  const Rgba arrow{0, 200, 255, 255};
+  for (const char* antialias : {"", " --antialias 1", " --antialias 16"}) {
+    SCOPED_TRACE(std::string("options:") + antialias);
+    fs::remove_all(m_dir / "o");
+    const Result r = Bristle(std::string("run one.toml --out o --frames --viewer --quiet --every 1 --background '#203040'"
+                                         " --set 'render.palette.scripted=\"#00c8ff\"'") +
+                             antialias);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const bristle::render::Image frame = bristle::render::ReadPng(m_dir / "o" / "frames" / "frame_000000.png");
+    ASSERT_EQ(frame.width, 800);
+    ASSERT_EQ(frame.height, 800);
+    // The floor far from the robot, and a margin pixel outside the walls.
+    EXPECT_TRUE(Near(PixelAt(frame, 2.0, 8.0), background)) << Show(PixelAt(frame, 2.0, 8.0));
+    EXPECT_TRUE(Near(frame.At(2, 799), background)) << Show(frame.At(2, 799));
+    // Inside the arrowhead (0.3 r ahead of the centre, on the axis; r = 0.125): the arrow colour.
+    EXPECT_TRUE(Near(PixelAt(frame, 5.0 + 0.3 * 0.125, 5.0), arrow)) << Show(PixelAt(frame, 5.0 + 0.3 * 0.125, 5.0));
+    const std::string html = ReadFile(m_dir / "o" / "viewer.html");
+    EXPECT_NE(html.find("\"background\":\"#203040\""), std::string::npos);
+    EXPECT_NE(html.find("\"#00c8ff\""), std::string::npos);
+  }
+}
+
+TEST_F(CliRender, AntialiasingChangesEdgesOnly) {
+  ASSERT_EQ(Bristle("run one.toml --out a1 --frames --quiet --antialias 1").code, 0);
+  ASSERT_EQ(Bristle("run one.toml --out a4 --frames --quiet").code, 0);
+  const bristle::render::Image off = bristle::render::ReadPng(m_dir / "a1" / "frames" / "frame_000000.png");
+  const bristle::render::Image on = bristle::render::ReadPng(m_dir / "a4" / "frames" / "frame_000000.png");
+  ASSERT_EQ(off.pixels.size(), on.pixels.size());
+  EXPECT_NE(off.pixels, on.pixels);  // the default (4 samples) softens the edges
+  const Rgba scripted = bristle::render::Palette{}.For(bristle::Status::Scripted);
+  EXPECT_TRUE(Near(PixelAt(off, 5.0 + 0.3 * 0.125, 5.0), scripted));
+  EXPECT_TRUE(Near(PixelAt(on, 5.0 + 0.3 * 0.125, 5.0), scripted));
+  EXPECT_TRUE(Near(PixelAt(on, 2.0, 8.0), Rgba{255, 255, 255, 255}));
+}
+
+TEST_F(CliRender, BadColourOrNameExitsTwoNamingTheKey) {
+  Result r = Bristle("run one.toml --out o --frames --quiet --background '#12345g'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("render.background"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("#rrggbb"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(m_dir / "o"));
+
+  std::ofstream(m_dir / "bad.toml") << kOneRobot << "[render.palette]\nleadr = \"#d62728\"\n";
+  for (const char* command : {"validate bad.toml", "run bad.toml --out o --quiet"}) {
+    r = Bristle(command);
+    EXPECT_EQ(r.code, 2) << command;
+    EXPECT_NE(r.err.find("bad.toml:11:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("render.palette.leadr"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("did you mean 'leader'"), std::string::npos) << r.err;
+  }
+  r = Bristle("run one.toml --out o --quiet --antialias 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("render.antialias"), std::string::npos) << r.err;
+}
+
+}  // namespace
