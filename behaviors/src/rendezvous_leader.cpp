@@ -39,16 +39,19 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
   const std::optional<double> toLeader =
       m_config.filter_stop && filtered && raw ? std::optional<double>(std::max(*filtered, *raw)) : raw;
   bool stopNow = toLeader && *toLeader < m_config.stop_radius;
-  if (!stopNow && m_config.touch_stop && toLeader &&
-      *toLeader < m_config.touch_goal_factor * m_config.stop_radius) {
-    for (std::size_t i = 0; i < perception.InboxSize() && !stopNow; ++i) {
+  const double touchBound = m_config.touch_goal_factor * m_config.stop_radius;
+  const double blockedBound = m_config.blocked_touch_factor * m_config.stop_radius;
+  bool touching = false;  // within touch_gap of a robot that broadcasts "stopped"
+  if (!stopNow && m_config.touch_stop && toLeader && *toLeader < std::max(touchBound, blockedBound)) {
+    for (std::size_t i = 0; i < perception.InboxSize() && !touching; ++i) {
       const Message& message = perception.InboxAt(i);
       PayloadReader reader(message, WireKind::Rendezvous);
       const std::optional<std::uint8_t> flags = reader.Get<std::uint8_t>();
       if (!flags || (*flags & 1U) == 0) continue;
       const std::optional<double> gap = perception.Distance(message.sender);
-      stopNow = gap && *gap < m_config.diameter + m_config.touch_gap;
+      touching = gap && *gap < m_config.diameter + m_config.touch_gap;
     }
+    stopNow = touching && *toLeader < touchBound;
   }
   // A stop condition must hold confirm_rounds rounds running: one noisy reading alone
   // does not end the search for good.
@@ -57,7 +60,23 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
     m_stopped = true;
     return {{0.0, 0.0}, Status::Stopped};
   }
-  return {m_seeker.Act(), Status::Searching};
+  const std::int64_t restartsBefore = m_seeker.Restarts();
+  const Command command = m_seeker.Act();
+  // Blocked stop: a straight run that ends (no progress) while touching a stopped robot
+  // within blocked_touch_factor * stop radius has reached the crowd's edge on its best
+  // heading. When the leader is near a wall the crowd is one-sided and its edge lies past
+  // touch_goal_factor, so the robot would circle and push there for good (at sigma 0 the
+  // loop repeats exactly). blocked_restarts such runs in a row stop it; any other restart
+  // starts the count again.
+  if (m_config.blocked_touch_factor > 0.0 && m_seeker.Restarts() > restartsBefore) {
+    const bool blocked = touching && *toLeader < blockedBound;
+    m_blockedRuns = blocked ? m_blockedRuns + 1 : 0;
+    if (m_blockedRuns >= m_config.blocked_restarts) {
+      m_stopped = true;
+      return {{0.0, 0.0}, Status::Stopped};
+    }
+  }
+  return {command, Status::Searching};
 }
 
 std::vector<std::pair<std::string, std::int64_t>> RendezvousLeaderController::Counters() const {
@@ -98,6 +117,15 @@ std::vector<ParamSpec> RendezvousLeaderParams() {
       {"touch_goal_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "robust: a touch counts only while d_iL < touch_goal_factor * stop radius, so touches far from the leader "
        "cannot grow a one-sided crowd; 1.2 keeps touch-stops, even noisy ones, inside the rendezvous radius (stop radius + 1 diameter)"},
+      {"blocked_touch_factor", ParamType::Real, 1.35, 0.0, 100.0, {},
+       "robust (with touch_stop): a straight run that ends blocked (restart) while touching a stopped robot with "
+       "d_iL < blocked_touch_factor * stop radius counts as reaching the crowd's edge; blocked_restarts such runs in a "
+       "row stop the robot. A leader near a wall makes the crowd one-sided and its edge lies past touch_goal_factor, "
+       "where the last robots circled and pushed for good (random leader, sigma 0: 14/20 without, see "
+       "docs/behaviors.md); 1.35 stays inside the rendezvous radius (1.37 * stop radius for n = 15); 0 = off"},
+      {"blocked_restarts", ParamType::Int, std::int64_t{2}, 1, 100, {},
+       "robust: blocked straight runs in a row (see blocked_touch_factor) that stop the robot; 2 = it stops on its "
+       "second time through, so one noisy touch at a restart does not stop it"},
   });
 }
 
@@ -112,6 +140,8 @@ RendezvousLeaderConfig MakeRendezvousLeaderConfig(const ControllerContext& conte
   config.touch_gap = params.Real("touch_gap");
   config.confirm_rounds = IsRobust(params) ? static_cast<int>(params.Int("confirm_rounds")) : 1;
   config.touch_goal_factor = params.Real("touch_goal_factor");
+  config.blocked_touch_factor = RobustAmount(params, "blocked_touch_factor");
+  config.blocked_restarts = static_cast<int>(params.Int("blocked_restarts"));
   config.max_bytes = context.max_message_bytes;
   config.seeker.speed = context.limits.max_step;
   config.seeker.turn = context.limits.max_turn;

@@ -79,6 +79,79 @@ TEST(RendezvousLeader, RobustStopsOnTouchingAStoppedRobotOnlyNearTheGoal) {
   EXPECT_EQ(far.Decide(touching(2, 3.0)).status, Status::Searching);
 }
 
+// One search cycle ending against the crowd's edge: turn until the minimum (found on the
+// fifth reading), correct, then one straight round with no progress (a restart). Only the
+// restart round may show a touch on stopped robot 3. Returns the last decision.
+Decision BlockedCycle(RendezvousLeaderController& robot, std::int64_t& round, double edge, bool touch) {
+  Message stopped;
+  stopped.sender = 3;
+  stopped.Append(static_cast<std::uint8_t>(WireKind::Rendezvous));
+  stopped.Append(std::uint8_t{1});
+  for (const double d : {edge + 0.26, edge + 0.23, edge + 0.16, edge + 0.07, edge}) robot.Decide(Reading(++round, d));
+  EXPECT_EQ(robot.Seeker().CurrentPhase(), DerivativeSeeker::Phase::Straight);
+  StaticPerception blocked = Reading(++round, edge);  // derivative 0: no progress
+  if (touch) {
+    blocked.distances[3] = 0.255;
+    blocked.inbox = {stopped};
+  }
+  return robot.Decide(blocked);
+}
+
+RendezvousLeaderConfig RobustWith(const std::string& key, ParamValue value) {
+  ControllerContext context;
+  context.uid = 2;
+  context.robot_count = 15;
+  const BehaviorInfo* info = FindBehavior("rendezvous_leader");
+  return MakeRendezvousLeaderConfig(context, ResolveParams(info->params, {{"variant", std::string("robust")}, {key, value}}));
+}
+
+TEST(RendezvousLeader, RobustStopsWhenBlockedTwiceRunningAtTheCrowdsEdge) {
+  const RendezvousLeaderConfig config = Config("robust");
+  // Past the touch bound (1.2 x stop radius = 0.82), inside the blocked bound (1.35 x = 0.92).
+  const double edge = 1.27 * config.stop_radius;
+  ASSERT_GT(edge, config.touch_goal_factor * config.stop_radius);
+  ASSERT_LT(edge, config.blocked_touch_factor * config.stop_radius);
+  {
+    RendezvousLeaderController robot(2, config);
+    std::int64_t round = 0;
+    EXPECT_EQ(BlockedCycle(robot, round, edge, true).status, Status::Searching);  // first time through
+    EXPECT_EQ(robot.Seeker().Restarts(), 1);
+    const Decision second = BlockedCycle(robot, round, edge, true);
+    EXPECT_EQ(second.status, Status::Stopped);  // second time through
+    EXPECT_DOUBLE_EQ(second.command.speed, 0.0);
+    EXPECT_TRUE(robot.Stopped());
+  }
+  {
+    // Switched off alone: the robot keeps circling and pushing.
+    RendezvousLeaderController robot(2, RobustWith("blocked_touch_factor", 0.0));
+    std::int64_t round = 0;
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(BlockedCycle(robot, round, edge, true).status, Status::Searching);
+  }
+  {
+    // A restart without a touch starts the count again.
+    RendezvousLeaderController robot(2, config);
+    std::int64_t round = 0;
+    BlockedCycle(robot, round, edge, true);
+    BlockedCycle(robot, round, edge, false);
+    EXPECT_EQ(BlockedCycle(robot, round, edge, true).status, Status::Searching);
+    EXPECT_EQ(BlockedCycle(robot, round, edge, true).status, Status::Stopped);
+  }
+  {
+    // Blocked beyond the bound: no stop.
+    RendezvousLeaderController robot(2, config);
+    std::int64_t round = 0;
+    const double far = 1.4 * config.stop_radius;
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(BlockedCycle(robot, round, far, true).status, Status::Searching);
+  }
+  {
+    // Literal: the rule is off (and literal has no touch stop).
+    RendezvousLeaderController robot(2, Config("literal"));
+    std::int64_t round = 0;
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(BlockedCycle(robot, round, edge, true).status, Status::Searching);
+    EXPECT_DOUBLE_EQ(Config("literal").blocked_touch_factor, 0.0);
+  }
+}
+
 TEST(RendezvousLeader, LeaderStandsStillAndMissingReadingDoesNotCrash) {
   RendezvousLeaderController leader(1, Config("robust"));
   StaticPerception p;

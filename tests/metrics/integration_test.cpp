@@ -53,6 +53,18 @@ TEST(Integration, RendezvousLeaderRobustSucceedsAtSigmaZero) {
   EXPECT_GE(RunSeeds("rendezvous_leader", 15, 0.0, "robust", 3000, false, true).success, 19);
 }
 
+TEST(Integration, RendezvousLeaderRobustSucceedsAtSigmaZeroWithTheLeaderAnywhere) {
+  // The fig1 scenario: the leader is scattered like everyone else and often stands near a
+  // wall, where the crowd is one-sided and its edge lies past the touch bound. The blocked
+  // stop (blocked_touch_factor) lets the last robots stop there (measured: 20/20 against
+  // 14/20 without it, docs/behaviors.md); the paired check runs seeds 1-10 (2, 7, 9, 10 fail without).
+  const Tally with = RunSeeds("rendezvous_leader", 15, 0.0, "robust", 3000, false, false);
+  EXPECT_GE(with.success, 19);
+  const Tally without =
+      RunSeeds("rendezvous_leader", 15, 0.0, "robust", 3000, false, false, {{"blocked_touch_factor", 0.0}}, 10);
+  EXPECT_GE(PairedLead(with, without), 3);  // over the first 10 seeds, paired
+}
+
 TEST(Integration, RendezvousLeaderRobustBeatsLiteralAtSigmaPointOne) {
   const Tally robust = RunSeeds("rendezvous_leader", 15, 0.1, "robust", 3000, false, true);
   const Tally literal = RunSeeds("rendezvous_leader", 15, 0.1, "literal", 3000, false, true);
