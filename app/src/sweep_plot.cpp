@@ -164,14 +164,14 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
            << "set xlabel 'distance noise sigma (room units)'\nset ylabel 'success rate'\nset yrange [-0.05:1.05]\n"
            << "set offsets graph 0.02, graph 0.02, 0, 0\n"
            << "plot " << join(rate_plots) << "\n";
-    images.push_back("rate.png");
+    images.emplace_back("rate.png");
     if (!metric_plots.empty()) {
       std::string names;
       for (const auto& name : metric_names) names += (names.empty() ? "" : ", ") + name;
       script << "set output 'metric.png'\nset title " << GnuplotString(title + ": main metric (mean over runs)") << "\n"
              << "set ylabel " << GnuplotString(names + " (room units or fraction)") << "\nset autoscale y\n"
              << "plot " << join(metric_plots) << "\n";
-      images.push_back("metric.png");
+      images.emplace_back("metric.png");
     }
   }
   if (robot_counts.size() > 1) {
@@ -204,7 +204,7 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
            << "set xlabel 'robots n'\nset ylabel 'contacts per robot-round'\nset autoscale y\nset yrange [0:*]\n"
            << "set offsets graph 0.02, graph 0.02, 0, 0\n"
            << "plot " << join(contact_plots) << "\n";
-    images.push_back("contacts.png");
+    images.emplace_back("contacts.png");
   }
   if (images.empty()) {
     result.note = "no plots: the sweep has one noise level and one n";

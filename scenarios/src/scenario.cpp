@@ -312,7 +312,7 @@ std::vector<std::string> AllPaths() {
     if (spec.path != "render.palette.NAME") paths.push_back(spec.path);
   }
   for (const std::string& name : PaletteNames()) paths.push_back("render.palette." + name);
-  paths.push_back("placement.robots");
+  paths.emplace_back("placement.robots");
   return paths;
 }
 

@@ -141,7 +141,7 @@ class RendezvousEvaluator final : public BaseEvaluator {
       m_path.assign(robots.size(), 0.0);
       m_initial.resize(robots.size());
       for (const RobotState& robot : robots) {
-        m_last.push_back({robot.x, robot.y});
+        m_last.emplace_back(robot.x, robot.y);
         m_initial[robot.uid - 1] = m_leader <= robots.size() ? world.TrueDistance(robot.uid, m_leader) : kNaN;
       }
       return;
@@ -406,7 +406,7 @@ class ComEvaluator final : public BaseEvaluator {
   void Observe(const World& world) override {
     const auto robots = world.Robots();
     if (m_last.empty()) {
-      for (const RobotState& robot : robots) m_last.push_back({robot.x, robot.y});
+      for (const RobotState& robot : robots) m_last.emplace_back(robot.x, robot.y);
       m_stoppedOnce.assign(robots.size(), false);
       m_afterStop.assign(robots.size(), 0.0);
       return;
