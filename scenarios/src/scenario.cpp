@@ -518,7 +518,7 @@ class Loader {
     const toml::node* node = Node(path);
     if (node == nullptr) return std::nullopt;
     Record(scenario, path, node);
-    const auto value = node->value_exact<std::string>();
+    auto value = node->value_exact<std::string>();
     if (!value) throw ErrorAt(path, node, "must be a string, found " + NodeTypeWord(*node), "a quoted string");
     return value;
   }
@@ -528,7 +528,7 @@ class Loader {
     const toml::node* node = Node(path);
     if (node == nullptr) return std::nullopt;
     Record(scenario, path, node);
-    const auto value = node->value_exact<std::string>();
+    auto value = node->value_exact<std::string>();
     if (!value) throw ErrorAt(path, node, "must be a colour string, found " + NodeTypeWord(*node), kColorForms);
     if (!IsColorText(*value)) {
       std::string shown = value->substr(0, 40);
