@@ -942,7 +942,9 @@ toml::array UidArray(const std::vector<Uid>& uids) {
 toml::table ResolvedTable(const Scenario& s) {
   const WorldDef& w = s.world;
   toml::table params;
-  for (const auto& [name, value] : s.params.Values()) {
+  // Not a structured binding: clang before 16 (clang-tidy 14) cannot capture one in a lambda.
+  for (const auto& entry : s.params.Values()) {
+    const auto& name = entry.first;
     std::visit(
         [&](const auto& typed) {
           using T = std::decay_t<decltype(typed)>;
@@ -952,7 +954,7 @@ toml::table ResolvedTable(const Scenario& s) {
             params.insert(name, typed);
           }
         },
-        value);
+        entry.second);
   }
   toml::array panels;
   for (const PanelSpec& panel : s.render.panels) {
