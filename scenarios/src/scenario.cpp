@@ -1130,7 +1130,7 @@ void EmitTable(const toml::table& table, const std::string& prefix, std::string&
 
 }  // namespace
 
-ScenarioError::ScenarioError(std::string where, std::string file, int line, int column, std::string key,
+ScenarioError::ScenarioError(const std::string& where, std::string file, int line, int column, std::string key,
                              std::string problem, std::string allowed, std::string suggestion)
     : std::runtime_error(ComposeMessage(where, key, problem, allowed, suggestion)),
       m_file(std::move(file)),

@@ -23,8 +23,8 @@ namespace bristle {
 class ScenarioError : public std::runtime_error {
  public:
   /// `where` is "file:line:column" or the command-line option that set the key; `line`/`column` are 0 when unknown.
-  ScenarioError(std::string where, std::string file, int line, int column, std::string key, std::string problem,
-                std::string allowed, std::string suggestion);
+  ScenarioError(const std::string& where, std::string file, int line, int column, std::string key,
+                std::string problem, std::string allowed, std::string suggestion);
   /// Scenario file path, or the command-line option ("--set robots=0") that gave the value.
   const std::string& File() const { return m_file; }
   /// 1-based line in File(), 0 when the value did not come from a file line.
