@@ -351,7 +351,7 @@ RankProblem AgreeOnProblems(const MpiSession& session, const RankProblem& mine) 
   if (root) {
     int total = 0;
     for (int r = 0; r < size; ++r) {
-      lengths.push_back(headers[static_cast<std::size_t>(2 * r + 1)]);
+      lengths.push_back(headers[2 * static_cast<std::size_t>(r) + 1]);
       offsets.push_back(total);
       total += lengths.back();
     }
@@ -365,7 +365,7 @@ RankProblem AgreeOnProblems(const MpiSession& session, const RankProblem& mine) 
   if (root) {
     std::vector<std::string> seen;
     for (int r = 0; r < size; ++r) {
-      const int code = headers[static_cast<std::size_t>(2 * r)];
+      const int code = headers[2 * static_cast<std::size_t>(r)];
       if (code == 0) continue;
       // A usage error (2) or a signal (128 + n) outranks a plain failure (1): it says more.
       agreed.code = std::max(agreed.code, code);
