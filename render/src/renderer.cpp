@@ -316,7 +316,6 @@ void DrawSceneText(Image& image, const Scene& scene, const FrameStyle& style, co
 }  // namespace detail
 
 Renderer::Renderer() = default;
-Renderer::~Renderer() = default;
 
 Image Renderer::Render(const Scene& scene, const FrameStyle& style) {
   Image image;

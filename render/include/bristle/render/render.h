@@ -178,7 +178,7 @@ class Renderer {
   /// A renderer; the GL context is made on the first frame drawn on each thread.
   Renderer();
   /// Contexts stay with their threads (freed when the thread ends), so nothing is released here.
-  ~Renderer();
+  ~Renderer() = default;
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
