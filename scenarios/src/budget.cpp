@@ -117,9 +117,9 @@ class BudgetObserver final : public Observer {
       if (std::isnan(record.value)) continue;
       used[record.observer - 1].insert({record.beacon, record.target});
     }
-    for (std::size_t i = 0; i < used.size(); ++i) {
+    for (const auto& targets : used) {
       std::int64_t others = 0;
-      for (const auto& [beacon, target] : used[i]) {
+      for (const auto& [beacon, target] : targets) {
         if (beacon) {
           ++m_beacon;
         } else if (target == m_leader) {
@@ -130,7 +130,7 @@ class BudgetObserver final : public Observer {
       }
       m_others += others;
       m_othersMax = std::max(m_othersMax, others);
-      const auto total = static_cast<std::int64_t>(used[i].size());
+      const auto total = static_cast<std::int64_t>(targets.size());
       m_readings += total;
       m_readingsMax = std::max(m_readingsMax, total);
     }
