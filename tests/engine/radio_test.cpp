@@ -94,6 +94,12 @@ TEST(Radio, OversizedMessageIsRefusedWithTheRobotNamed) {
   }
 }
 
+// GCC 12 with -fsanitize=address,undefined (the asan preset) inlines Read<double>(60) and warns
+// -Warray-bounds about the memcpy on the path its size check has already excluded.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
 TEST(Radio, PayloadHelpersRefuseToOverflow) {
   Message message;
   for (std::size_t i = 0; i < kMaxPayloadBytes / 8; ++i) EXPECT_TRUE(message.Append(static_cast<double>(i)));
@@ -102,6 +108,9 @@ TEST(Radio, PayloadHelpersRefuseToOverflow) {
   EXPECT_EQ(*message.Read<double>(8), 1.0);
   EXPECT_FALSE(message.Read<double>(kMaxPayloadBytes - 4).has_value());
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 }  // namespace
 }  // namespace bristle
