@@ -146,8 +146,29 @@ void CircleController::DropLinks() {
   m_linkAge = 0;
 }
 
-void CircleController::Discover(const Perception& perception, const std::map<Uid, Heard>& heard) {
-  std::vector<std::pair<double, Uid>> readings;
+const double* CircleController::Heard::Listed(Uid uid) const {
+  for (std::size_t i = 0; i < listed; ++i) {
+    if (nearest[i].first == uid) return &nearest[i].second;
+  }
+  return nullptr;
+}
+
+void CircleController::HeardList::Finish() {
+  // Inboxes arrive in sender order already; the stable sort keeps a duplicate's arrival order.
+  std::stable_sort(m_items.begin(), m_items.end(), [](const Heard& a, const Heard& b) { return a.sender < b.sender; });
+  auto last = std::unique(m_items.rbegin(), m_items.rend(), [](const Heard& a, const Heard& b) { return a.sender == b.sender; });
+  m_items.erase(m_items.begin(), last.base());
+}
+
+const CircleController::Heard* CircleController::HeardList::Find(Uid uid) const {
+  const auto it = std::lower_bound(m_items.begin(), m_items.end(), uid,
+                                   [](const Heard& entry, Uid key) { return entry.sender < key; });
+  return it != m_items.end() && it->sender == uid ? &*it : nullptr;
+}
+
+void CircleController::Discover(const Perception& perception, const HeardList& heard) {
+  std::vector<std::pair<double, Uid>>& readings = m_readings;
+  readings.clear();
   for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
     const Uid other = perception.NeighborAt(i);
     if (const auto d = perception.Distance(other)) readings.emplace_back(*d, other);
@@ -156,17 +177,16 @@ void CircleController::Discover(const Perception& perception, const std::map<Uid
   std::sort(readings.begin(), readings.end());
   // The nearest robot must be a neighbour on the circle.
   const Uid nearest = readings.front().second;
-  const auto it = heard.find(nearest);
-  if (it == heard.end() || (it->second.flags & kPartTwo) == 0) return;  // its list has not arrived yet
-  const std::map<Uid, double>& list = it->second.nearest;
+  const Heard* list = heard.Find(nearest);
+  if (list == nullptr || (list->flags & kPartTwo) == 0) return;  // its list has not arrived yet
   // The other neighbour lies on this robot's far side from the nearest one: the closest
   // robot that is farther from the nearest robot than from this one. A robot missing from
   // the nearest robot's list is farther from it than everything listed.
   Uid second = 0;
   for (std::size_t i = 1; i < readings.size(); ++i) {
     const Uid candidate = readings[i].second;
-    const auto entry = list.find(candidate);
-    const double fromNearest = entry == list.end() ? std::numeric_limits<double>::infinity() : entry->second;
+    const double* entry = list->Listed(candidate);
+    const double fromNearest = entry == nullptr ? std::numeric_limits<double>::infinity() : *entry;
     if (fromNearest > readings[i].first) {
       second = candidate;
       break;
@@ -180,7 +200,7 @@ void CircleController::Discover(const Perception& perception, const std::map<Uid
   m_linkAge = 0;
 }
 
-bool CircleController::LinksContradicted(const Perception& perception, const std::map<Uid, Heard>& heard) const {
+bool CircleController::LinksContradicted(const Perception& perception, const HeardList& heard) const {
   // (1) The nearest robot must be a neighbour on the circle.
   std::optional<std::pair<double, Uid>> nearest;
   for (std::size_t i = 0; i < perception.NeighborCount(); ++i) {
@@ -199,45 +219,57 @@ bool CircleController::LinksContradicted(const Perception& perception, const std
   const Uid farther = aNearer ? m_linkB : m_linkA;
   const double toFarther = aNearer ? *db : *da;
   for (const auto& [owner, listed] : {std::make_pair(nearer, farther), std::make_pair(farther, nearer)}) {
-    const auto it = heard.find(owner);
-    if (it == heard.end()) continue;
-    const auto entry = it->second.nearest.find(listed);
-    if (entry != it->second.nearest.end() && entry->second < toFarther) return true;
+    const Heard* message = heard.Find(owner);
+    if (message == nullptr) continue;
+    const double* entry = message->Listed(listed);
+    if (entry != nullptr && *entry < toFarther) return true;
   }
   return false;
 }
 
 Decision CircleController::Decide(const Perception& perception) {
-  std::map<Uid, Heard> heard;
+  HeardList& heard = m_heard;
+  heard.Clear();
   for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
     const Message& message = perception.InboxAt(i);
     PayloadReader reader(message, WireKind::Circle);
     const auto flags = reader.Get<std::uint8_t>();
     if (!flags || message.sender == m_self) continue;
-    Heard entry;
+    Heard& entry = heard.Add();
+    entry.sender = message.sender;
     entry.flags = *flags;
     if ((*flags & kPartTwo) != 0) {
       const auto a = reader.Get<std::uint16_t>();
       const auto b = reader.Get<std::uint16_t>();
-      if (!a || !b) continue;
+      if (!a || !b) {
+        heard.DropLast();  // a truncated list counts as unheard
+        continue;
+      }
       entry.linkA = *a;
       entry.linkB = *b;
       while (true) {
         const auto uid = reader.Get<std::uint16_t>();
         const auto quanta = reader.Get<std::uint16_t>();
         if (!uid || !quanta) break;
-        entry.nearest[*uid] = DequantizeDistance(*quanta);
+        const double distance = DequantizeDistance(*quanta);
+        std::size_t slot = 0;
+        while (slot < entry.listed && entry.nearest[slot].first != *uid) ++slot;
+        if (slot < entry.listed) {
+          entry.nearest[slot].second = distance;  // a repeated entry: the later one counts
+        } else if (entry.listed < Heard::kMaxListed) {
+          entry.nearest[entry.listed++] = {*uid, distance};
+        }
       }
     }
-    heard[message.sender] = std::move(entry);
   }
+  heard.Finish();
 
   // Part 2 starts when every robot has reported being in the band for settle_rounds rounds
   // running (or when any robot says it has started, so late listeners follow).
   const bool wasInBand = m_haveZone && m_zone == BandZone::Band;
   if (!m_partTwo) {
     bool all = wasInBand && heard.size() + 1 >= static_cast<std::size_t>(m_n);
-    for (const auto& [uid, entry] : heard) {
+    for (const Heard& entry : heard) {
       all = all && (entry.flags & kInBand) != 0;
       if ((entry.flags & kPartTwo) != 0) m_partTwo = true;
     }
@@ -263,11 +295,11 @@ Decision CircleController::Decide(const Perception& perception) {
     Discover(perception, heard);
   } else {
     ++m_linkAge;
-    const auto a = heard.find(m_linkA);
-    const auto b = heard.find(m_linkB);
-    if (m_config.sanity_check && m_linkAge >= kLinkGraceRounds && a != heard.end() && b != heard.end()) {
-      const Heard& ha = a->second;
-      const Heard& hb = b->second;
+    const Heard* a = heard.Find(m_linkA);
+    const Heard* b = heard.Find(m_linkB);
+    if (m_config.sanity_check && m_linkAge >= kLinkGraceRounds && a != nullptr && b != nullptr) {
+      const Heard& ha = *a;
+      const Heard& hb = *b;
       const bool answered = (ha.flags & kHasLinks) != 0 && (hb.flags & kHasLinks) != 0;
       const bool mutual = (ha.linkA == m_self || ha.linkB == m_self) && (hb.linkA == m_self || hb.linkB == m_self);
       // With orientation known on both sides, my front must see me as its back and vice versa.
@@ -299,14 +331,14 @@ Decision CircleController::Decide(const Perception& perception) {
   if (linked && !m_aware && m_probeLeft == 0) {
     // The ripple: a neighbour that knows its orientation tells me mine by elimination.
     for (const Uid neighbour : {m_linkA, m_linkB}) {
-      const auto it = heard.find(neighbour);
-      if (m_aware || it == heard.end() || (it->second.flags & kAware) == 0) continue;
+      const Heard* it = heard.Find(neighbour);
+      if (m_aware || it == nullptr || (it->flags & kAware) == 0) continue;
       const Uid other = neighbour == m_linkA ? m_linkB : m_linkA;
-      if (it->second.linkB == m_self) {  // I am its back, so it is my front
+      if (it->linkB == m_self) {  // I am its back, so it is my front
         m_linkA = neighbour;
         m_linkB = other;
         m_aware = true;
-      } else if (it->second.linkA == m_self) {  // I am its front, so it is my back
+      } else if (it->linkA == m_self) {  // I am its front, so it is my back
         m_linkA = other;
         m_linkB = neighbour;
         m_aware = true;
@@ -319,12 +351,13 @@ Decision CircleController::Decide(const Perception& perception) {
     // unaware robots that no ripple is about to reach.
     bool pending = false;
     for (const Uid neighbour : {m_linkA, m_linkB}) {
-      const auto it = heard.find(neighbour);
-      pending = pending || (it != heard.end() && (it->second.flags & kAware) != 0);
+      const Heard* it = heard.Find(neighbour);
+      pending = pending || (it != nullptr && (it->flags & kAware) != 0);
     }
     m_ripplePending = pending;
     bool lowest = !pending;
-    for (const auto& [uid, entry] : heard) {
+    for (const Heard& entry : heard) {
+      const Uid uid = entry.sender;
       if ((entry.flags & kProbing) != 0) lowest = false;
       const bool eligible = (entry.flags & kConsistent) != 0 && (entry.flags & kAware) == 0 &&
                             (entry.flags & kRipplePending) == 0;
@@ -373,7 +406,7 @@ std::vector<std::pair<std::string, std::int64_t>> CircleController::Counters() c
 
 std::optional<std::size_t> CircleController::StateBytes() const {
   // The inbox digest (heard lists) is rebuilt every round, so only the beacon name is kept off the object.
-  return sizeof(*this) + m_config.beacon.size();
+  return sizeof(*this) - sizeof(m_heard) - sizeof(m_readings) + m_config.beacon.size();
 }
 
 std::vector<ParamSpec> CircleParams() {

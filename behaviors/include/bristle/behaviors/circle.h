@@ -2,6 +2,7 @@
 // `circle`: equidistant circular travel around the potential field P (paper III.C, Fig. 3).
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
@@ -73,16 +74,42 @@ class CircleController final : public Controller {
   Command BandCommand(std::optional<double> toP);
 
  private:
+  // One neighbour's message of this round. Flat and fixed-size: the inbox digest is rebuilt every
+  // round, and a map per robot per round was most of circle's cost at n = 1,000.
   struct Heard {
+    static constexpr std::size_t kMaxListed = 16;  // a 64-byte payload holds at most 14 entries
+    Uid sender = 0;
     std::uint8_t flags = 0;
     Uid linkA = 0;
     Uid linkB = 0;
-    std::map<Uid, double> nearest;
+    std::size_t listed = 0;
+    std::array<std::pair<Uid, double>, kMaxListed> nearest{};
+    /// The listed distance (room units) from the sender to `uid`, or null when not listed.
+    const double* Listed(Uid uid) const;
+  };
+  // This round's messages by sender (ascending), reused between rounds.
+  class HeardList {
+   public:
+    void Clear() { m_items.clear(); }
+    Heard& Add() { return m_items.emplace_back(); }
+    void DropLast() { m_items.pop_back(); }
+    /// Sorts by sender, a later message from the same sender replacing an earlier one.
+    void Finish();
+    /// The message of `uid` this round, or null.
+    const Heard* Find(Uid uid) const;
+    std::size_t size() const { return m_items.size(); }
+    std::vector<Heard>::const_iterator begin() const { return m_items.begin(); }
+    std::vector<Heard>::const_iterator end() const { return m_items.end(); }
+
+   private:
+    std::vector<Heard> m_items;
   };
   void DropLinks();
-  void Discover(const Perception& perception, const std::map<Uid, Heard>& heard);
+  void Discover(const Perception& perception, const HeardList& heard);
   // True when this round's readings or the neighbours' lists contradict the current links.
-  bool LinksContradicted(const Perception& perception, const std::map<Uid, Heard>& heard) const;
+  bool LinksContradicted(const Perception& perception, const HeardList& heard) const;
+  HeardList m_heard;                // scratch, rebuilt each round (not state: StateBytes leaves it out)
+  std::vector<std::pair<double, Uid>> m_readings;  // scratch for Discover
   Uid m_self;
   int m_n;
   CircleConfig m_config;
