@@ -66,11 +66,15 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
   // within blocked_touch_factor * stop radius has reached the crowd's edge on its best
   // heading. When the leader is near a wall the crowd is one-sided and its edge lies past
   // touch_goal_factor, so the robot would circle and push there for good (at sigma 0 the
-  // loop repeats exactly). blocked_restarts such runs in a row stop it; any other restart
-  // starts the count again.
+  // loop repeats exactly). blocked_restarts such runs in a row, each blocked within touch_gap
+  // of the same d_iL as the first, stop it; any other restart starts the count again. The
+  // same-place test keeps noisy readings (which rarely repeat) from stopping robots just
+  // outside the rendezvous radius.
   if (m_config.blocked_touch_factor > 0.0 && m_seeker.Restarts() > restartsBefore) {
     const bool blocked = touching && *toLeader < blockedBound;
-    m_blockedRuns = blocked ? m_blockedRuns + 1 : 0;
+    const bool samePlace = m_blockedRuns > 0 && std::abs(*toLeader - m_blockedAt) <= m_config.touch_gap;
+    m_blockedRuns = blocked ? (samePlace ? m_blockedRuns + 1 : 1) : 0;
+    if (blocked && m_blockedRuns == 1) m_blockedAt = *toLeader;
     if (m_blockedRuns >= m_config.blocked_restarts) {
       m_stopped = true;
       return {{0.0, 0.0}, Status::Stopped};
@@ -124,8 +128,9 @@ std::vector<ParamSpec> RendezvousLeaderParams() {
        "where the last robots circled and pushed for good (random leader, sigma 0: 14/20 without, see "
        "docs/behaviors.md); 1.35 stays inside the rendezvous radius (1.37 * stop radius for n = 15); 0 = off"},
       {"blocked_restarts", ParamType::Int, std::int64_t{2}, 1, 100, {},
-       "robust: blocked straight runs in a row (see blocked_touch_factor) that stop the robot; 2 = it stops on its "
-       "second time through, so one noisy touch at a restart does not stop it"},
+       "robust: blocked straight runs in a row, each within touch_gap of the first one's d_iL (see "
+       "blocked_touch_factor), that stop the robot; 2 = it stops on its second time through (1 fell to 12/20 at "
+       "sigma 0.1, random leader)"},
   });
 }
 

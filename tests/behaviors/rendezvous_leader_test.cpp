@@ -137,6 +137,15 @@ TEST(RendezvousLeader, RobustStopsWhenBlockedTwiceRunningAtTheCrowdsEdge) {
     EXPECT_EQ(BlockedCycle(robot, round, edge, true).status, Status::Stopped);
   }
   {
+    // Blocked twice, but not at the same place (d_iL 0.05 apart, more than touch_gap): a noisy
+    // reading, not the crowd's edge, so the count starts again.
+    RendezvousLeaderController robot(2, config);
+    std::int64_t round = 0;
+    BlockedCycle(robot, round, edge, true);
+    EXPECT_EQ(BlockedCycle(robot, round, edge - 0.05, true).status, Status::Searching);
+    EXPECT_EQ(BlockedCycle(robot, round, edge - 0.05 + 0.01, true).status, Status::Stopped);
+  }
+  {
     // Blocked beyond the bound: no stop.
     RendezvousLeaderController robot(2, config);
     std::int64_t round = 0;

@@ -24,9 +24,9 @@ struct RendezvousLeaderConfig {
   double touch_goal_factor = 1.2;  ///< a touch counts only while d_iL < touch_goal_factor * stop_radius
   int confirm_rounds = 1;      ///< robust: a stop condition must hold this many rounds running
   /// Robust: a straight run that ends blocked (restart while touching a stopped robot with
-  /// d_iL < blocked_touch_factor * stop_radius) for blocked_restarts times running stops the
-  /// robot: the crowd's edge lies beyond touch_goal_factor when the leader is near a wall.
-  /// 0 = off (literal).
+  /// d_iL < blocked_touch_factor * stop_radius), blocked_restarts times running at the same
+  /// d_iL (within touch_gap), stops the robot: the crowd's edge lies beyond touch_goal_factor
+  /// when the leader is near a wall. 0 = off (literal).
   double blocked_touch_factor = 0.0;
   int blocked_restarts = 2;    ///< robust: blocked straight runs in a row that stop the robot
   bool filter_stop = true;     ///< the stop tests need the seeker's filtered d_iL below the bound as well as the raw reading
@@ -62,6 +62,7 @@ class RendezvousLeaderController final : public Controller {
   bool m_stopped = false;
   int m_stopRounds = 0;  // rounds running in which a stop condition held
   int m_blockedRuns = 0;  // straight runs in a row that ended blocked against the crowd
+  double m_blockedAt = 0.0;  // d_iL at the first of them
 };
 
 /// Parameters of `rendezvous_leader`.
