@@ -349,10 +349,10 @@ class Loader {
   }
 
  private:
-  static ScenarioError Error(std::string where, std::string file, int line, int column, std::string key,
+  static ScenarioError Error(const std::string& where, std::string file, int line, int column, std::string key,
                              std::string problem, std::string allowed, std::string suggestion) {
-    return ScenarioError(std::move(where), std::move(file), line, column, std::move(key), std::move(problem),
-                         std::move(allowed), std::move(suggestion));
+    return ScenarioError(where, std::move(file), line, column, std::move(key), std::move(problem), std::move(allowed),
+                         std::move(suggestion));
   }
 
   SourceRef RefOf(const std::string& path, const toml::node* node) const {
