@@ -44,6 +44,7 @@ struct Ablation {
   std::string param;
   std::string off;
   std::string what;
+  std::string noise = {};  // sigma where the change matters, when not the behavior's ablation sigma
 };
 
 struct BehaviorSetup {
@@ -73,7 +74,9 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"restart_on_no_progress", "false", "restart only on a rising derivative"},
         {"touch_stop", "false", "no stop on touching a stopped robot"},
         {"confirm_rounds", "1", "stop on one reading"},
-        {"touch_goal_factor", "100", "touches count at any distance from the leader"}}},
+        {"touch_goal_factor", "100", "touches count at any distance from the leader"},
+        // The blocked stop only acts at sigma 0, where nothing breaks a robot's loop at the crowd's edge.
+        {"blocked_touch_factor", "0", "no stop after two blocked runs at the crowd's edge", "0"}}},
       {"B", "follow_leader", "fig2_follow_leader", "8", b_noise, "0.02",
        {{"min_depth", "0", "deep-minimum test off"}, {"restart_on_no_progress", "false", "restart only on a rising derivative"}}},
       // C at 0.01: at 0.05 robust C already fails (docs/behaviors.md), which would hide every change's effect.
@@ -263,7 +266,8 @@ int CommandReproduce(const ReproduceArgs& args) {
                     {"behavior.params.variant=robust,literal"}});
     for (const Ablation& ablation : setup.ablations) {
       if (!HasParam(setup.behavior, ablation.param)) continue;
-      jobs.push_back({setup.letter + "-no-" + ablation.param, setup.scenario, {setup.ablation_noise}, {setup.robots},
+      jobs.push_back({setup.letter + "-no-" + ablation.param, setup.scenario,
+                      {ablation.noise.empty() ? setup.ablation_noise : ablation.noise}, {setup.robots},
                       ablation_seeds, {"behavior.params." + ablation.param + "=" + ablation.off}});
     }
     // The paper's future work: distance filters, when the behavior offers them.
@@ -501,9 +505,12 @@ int CommandReproduce(const ReproduceArgs& args) {
         md << fmt::format("| {} | {} | `{}` | parameter not registered | |\n", setup.letter, setup.ablation_noise, ablation.param);
         continue;
       }
-      const Count a = Query(done.at(id), level, std::nullopt, {}, "");
-      md << fmt::format("| {} | {} | `{} = {}` ({}) | {} | {} |\n", setup.letter, setup.ablation_noise, ablation.param,
-                        ablation.off, ablation.what, RateText(a), PairedText(r, a));
+      const std::string& sigma = ablation.noise.empty() ? setup.ablation_noise : ablation.noise;
+      const Count a = Query(done.at(id), std::stod(sigma), std::nullopt, {}, "");
+      const Count base = ablation.noise.empty() ? r : count_of(setup.letter, std::stod(sigma), robust);
+      md << fmt::format("| {} | {} | `{} = {}` ({}){} | {} | {} |\n", setup.letter, sigma, ablation.param, ablation.off,
+                        ablation.what, ablation.noise.empty() ? "" : fmt::format("; robust here: {}", RateText(base)),
+                        RateText(a), PairedText(base, a));
     }
   }
 
