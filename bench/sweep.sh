@@ -6,7 +6,7 @@
 #   bench/sweep.sh [path/to/bristle] [scratch dir]
 # Prints one line per measurement; every sweep writes into a fresh folder (no resume).
 set -euo pipefail
-BRISTLE=${1:-build/release/app/bristle}
+BRISTLE=${1:-build/release/bristle}
 SCRATCH=${2:-$(mktemp -d)}
 NOISE=0,0.01,0.02,0.05,0.1,0.15,0.2,0.3
 
