@@ -34,7 +34,10 @@ class FixtureController final : public Controller {
     (void)perception.BeaconDistance("P");
     static constexpr Status kBefore[] = {Status::Leader, Status::Searching, Status::Close, Status::Aware, Status::Stopped};
     static constexpr Status kAfter[] = {Status::Leader, Status::OnCircle, Status::Unaware, Status::Aware, Status::Scripted};
-    const Status status = (perception.Round() < 40 ? kBefore : kAfter)[(m_uid - 1) % 5];
+    // Index each table on its own: GCC 12 under -fsanitize (the asan preset) took the selected array
+    // for an uninitialised temporary (-Wmaybe-uninitialized).
+    const std::size_t slot = (m_uid - 1) % 5;
+    const Status status = perception.Round() < 40 ? kBefore[slot] : kAfter[slot];
     return {{m_speed, m_turn}, status};
   }
 
