@@ -53,6 +53,15 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
     }
     stopNow = touching && *toLeader < touchBound;
   }
+  const std::int64_t restartsBefore = m_seeker.Restarts();
+  // With a filter, a straight run pushed against a stopped robot ends on the raw reading's
+  // no progress: the filter's rate would see it only after its lag (a median: (window - 1) / 2
+  // rounds), and the robot would push the crowd outward all that time on every loop.
+  if (m_config.seeker.filter.kind != FilterKind::None && touching && raw && m_lastRaw &&
+      *raw >= *m_lastRaw && m_seeker.CurrentPhase() == DerivativeSeeker::Phase::Straight) {
+    m_seeker.Restart();
+  }
+  m_lastRaw = raw;
   // A stop condition must hold confirm_rounds rounds running: one noisy reading alone
   // does not end the search for good.
   m_stopRounds = stopNow ? m_stopRounds + 1 : 0;
@@ -60,7 +69,6 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
     m_stopped = true;
     return {{0.0, 0.0}, Status::Stopped};
   }
-  const std::int64_t restartsBefore = m_seeker.Restarts();
   const Command command = m_seeker.Act();
   // Blocked stop: a straight run that ends (no progress) while touching a stopped robot
   // within blocked_touch_factor * stop radius has reached the crowd's edge on its best

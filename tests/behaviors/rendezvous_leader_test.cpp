@@ -2,6 +2,8 @@
 // rendezvous_leader with hand-made perceptions.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "bristle/api/static_perception.h"
 #include "bristle/behaviors/registry.h"
 #include "bristle/behaviors/rendezvous_leader.h"
@@ -159,6 +161,52 @@ TEST(RendezvousLeader, RobustStopsWhenBlockedTwiceRunningAtTheCrowdsEdge) {
     for (int i = 0; i < 3; ++i) EXPECT_EQ(BlockedCycle(robot, round, edge, true).status, Status::Searching);
     EXPECT_DOUBLE_EQ(Config("literal").blocked_touch_factor, 0.0);
   }
+}
+
+// Drives a robot from Turning to a straight run that closes in 0.1 a round, then feeds
+// one reading with no progress (the same d_iL). Returns the restarts that round added.
+std::int64_t RestartsOnABlockedRound(const RendezvousLeaderConfig& config, bool touch) {
+  Message stopped;
+  stopped.sender = 3;
+  stopped.Append(static_cast<std::uint8_t>(WireKind::Rendezvous));
+  stopped.Append(std::uint8_t{1});
+  RendezvousLeaderController robot(2, config);
+  std::int64_t round = 0;
+  // Turning on a circle: d_iL = 3 + 0.5 cos(0.35 t) has a derivative minimum every turn.
+  for (int i = 0; i < 60 && robot.Seeker().CurrentPhase() != DerivativeSeeker::Phase::Straight; ++i) {
+    ++round;
+    robot.Decide(Reading(round, 3.0 + 0.5 * std::cos(0.35 * static_cast<double>(round))));
+  }
+  EXPECT_EQ(robot.Seeker().CurrentPhase(), DerivativeSeeker::Phase::Straight);
+  // Straight in to the crowd's edge, past the touch bound and inside the blocked bound.
+  const double edge = 1.27 * config.stop_radius;
+  // It slows the last rounds (pushing into the crowd), so even the median's lagged value is
+  // inside the blocked bound by then.
+  double d = edge + 0.8;
+  for (int i = 0; i < 7; ++i) robot.Decide(Reading(++round, d -= 0.1));
+  for (int i = 0; i < 10; ++i) robot.Decide(Reading(++round, d -= 0.01));
+  EXPECT_NEAR(d, edge, 1e-9);
+  EXPECT_EQ(robot.Seeker().CurrentPhase(), DerivativeSeeker::Phase::Straight);
+  const std::int64_t before = robot.Seeker().Restarts();
+  StaticPerception blocked = Reading(++round, d);  // pressed against the crowd: no progress
+  if (touch) {
+    blocked.distances[3] = 0.255;
+    blocked.inbox = {stopped};
+  }
+  EXPECT_EQ(robot.Decide(blocked).status, Status::Searching);
+  return robot.Seeker().Restarts() - before;
+}
+
+TEST(RendezvousLeader, WithAFilterABlockedRunAgainstAStoppedRobotEndsOnTheRawReading) {
+  // The median (window 9) still falls the round the robot is blocked, so its rate alone would
+  // keep the robot pushing the crowd outward for 4 more rounds on every loop (at sigma 0 the
+  // median filter failed 5/20 random-leader seeds, see docs/behaviors.md).
+  const RendezvousLeaderConfig median = RobustWith("filter", std::string("median"));
+  EXPECT_EQ(RestartsOnABlockedRound(median, true), 1);
+  EXPECT_EQ(RestartsOnABlockedRound(median, false), 0);  // no touch: the filter decides
+  // Without a filter the raw reading is the seeker's signal: it restarts either way.
+  EXPECT_EQ(RestartsOnABlockedRound(Config("robust"), true), 1);
+  EXPECT_EQ(RestartsOnABlockedRound(Config("robust"), false), 1);
 }
 
 TEST(RendezvousLeader, LeaderStandsStillAndMissingReadingDoesNotCrash) {

@@ -65,6 +65,14 @@ TEST(Integration, RendezvousLeaderRobustSucceedsAtSigmaZeroWithTheLeaderAnywhere
   EXPECT_GE(PairedLead(with, without), 3);  // over the first 10 seeds, paired
 }
 
+TEST(Integration, RendezvousLeaderMedianFilterSucceedsAtSigmaZeroWithTheLeaderAnywhere) {
+  // With the median on, a blocked straight run against a stopped robot ends on the raw
+  // reading, not after the filter's lag (measured: 18/20 against 15/20 before, docs/behaviors.md).
+  const Tally median =
+      RunSeeds("rendezvous_leader", 15, 0.0, "robust", 3000, false, false, {{"filter", std::string("median")}});
+  EXPECT_GE(median.success, 18);
+}
+
 TEST(Integration, RendezvousLeaderRobustBeatsLiteralAtSigmaPointOne) {
   const Tally robust = RunSeeds("rendezvous_leader", 15, 0.1, "robust", 3000, false, true);
   const Tally literal = RunSeeds("rendezvous_leader", 15, 0.1, "literal", 3000, false, true);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "bristle/api/controller.h"
@@ -63,6 +64,7 @@ class RendezvousLeaderController final : public Controller {
   int m_stopRounds = 0;  // rounds running in which a stop condition held
   int m_blockedRuns = 0;  // straight runs in a row that ended blocked against the crowd
   double m_blockedAt = 0.0;  // d_iL at the first of them
+  std::optional<double> m_lastRaw;  // last round's raw d_iL
 };
 
 /// Parameters of `rendezvous_leader`.
