@@ -336,11 +336,25 @@ int CommandReproduce(const ReproduceArgs& args) {
      << "Paired comparisons use the same seeds (same placement, same noise draws) and give the discordant pairs "
      << "\"first only / second only\" with an exact McNemar p-value. Success is each behavior's criterion "
      << "(docs/behaviors.md); the round limit is the scenario's (3000).\n\n";
-  md << fmt::format("{} runs in {} sweeps, {:.0f} s wall on {} worker threads{}.\n\n", [&] {
+  {
+    // A resumed report reuses runs, so its wall time says little: the sum of the runs' own times is the
+    // cost of the whole reproduction from scratch on one core.
     std::size_t runs = 0;
-    for (const auto& [id, finished] : done) runs += finished.result.total;
-    return runs;
-  }(), done.size(), total_seconds, threads, quick ? " (quick mode: 4 seeds a cell, coarse grids; read as a smoke test)" : "");
+    std::size_t reused = 0;
+    double run_seconds = 0.0;
+    for (const auto& [id, finished] : done) {
+      runs += finished.result.total;
+      reused += finished.result.skipped;
+      for (const auto& record : finished.result.records) {
+        if (record && record->contains("wall_seconds")) run_seconds += (*record)["wall_seconds"].get<double>();
+      }
+    }
+    md << fmt::format("{} runs in {} sweeps{}, {:.0f} s wall on {} worker threads; the runs' own wall times add up to "
+                      "{:.0f} s (about {:.0f} s on {} free cores; more when the machine was shared while they ran){}.\n\n",
+                      runs, done.size(), reused > 0 ? fmt::format(" ({} reused from an earlier invocation)", reused) : "",
+                      total_seconds, threads, run_seconds, run_seconds / std::max(threads, 1), threads,
+                      quick ? " (quick mode: 4 seeds a cell, coarse grids; read as a smoke test)" : "");
+  }
 
   const AxisMatch robust{{"behavior.params.variant", "robust"}};
   const AxisMatch literal{{"behavior.params.variant", "literal"}};
