@@ -350,7 +350,8 @@ int CommandReproduce(const ReproduceArgs& args) {
       }
     }
     md << fmt::format("{} runs in {} sweeps{}, {:.0f} s wall on {} worker threads; the runs' own wall times add up to "
-                      "{:.0f} s (about {:.0f} s on {} free cores; more when the machine was shared while they ran){}.\n\n",
+                      "{:.0f} s as they ran (a shared machine inflates them), so the whole reproduction takes at most about {:.0f} s "
+                      "on {} cores{}.\n\n",
                       runs, done.size(), reused > 0 ? fmt::format(" ({} reused from an earlier invocation)", reused) : "",
                       total_seconds, threads, run_seconds, run_seconds / std::max(threads, 1), threads,
                       quick ? " (quick mode: 4 seeds a cell, coarse grids; read as a smoke test)" : "");
