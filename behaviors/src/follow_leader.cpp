@@ -165,7 +165,7 @@ std::vector<std::pair<std::string, std::int64_t>> FollowLeaderController::Counte
 std::optional<std::size_t> FollowLeaderController::StateBytes() const {
   std::size_t table_bytes = 0;
   for (const ParamTable* table : {&m_config.course.waypoints, &m_config.course.program}) {
-    for (const auto& row : *table) table_bytes += sizeof(row) + row.size() * sizeof(double);
+    for (const auto& row : *table) table_bytes += sizeof(ParamTable::value_type) + row.size() * sizeof(double);
   }
   // The Course keeps its own copy of the course tables.
   return sizeof(*this) + 2 * table_bytes;
