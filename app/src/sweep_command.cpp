@@ -66,21 +66,25 @@ CLI::App* AddSweepCommand(CLI::App& app, SweepArgs& args) {
   return sweep;
 }
 
-int CommandSweep(const SweepArgs& args) {
+SweepSpec SweepSpecFromArgs(const SweepArgs& args) {
   SweepSpec spec;
+  const auto file = FindScenarioFile(args.scenario);
+  if (!file) {
+    throw UsageError(fmt::format("scenario '{}' not found: not a file, and not a shipped scenario in {} (see `bristle list`)",
+                                 args.scenario, ShippedScenarioDir().string()));
+  }
+  spec.scenario_file = *file;
+  if (!args.noise.empty()) spec.noise = ParseSweepList(args.noise, "--noise");
+  if (!args.robots.empty()) spec.robots = ParseSweepList(args.robots, "--robots");
+  std::tie(spec.seed_first, spec.seed_last) = ParseSeedRange(args.seeds);
+  for (const std::string& set : args.sets) AddSetOption(spec, set);
+  return spec;
+}
+
+int CommandSweep(const SweepArgs& args) {
   SweepPlan plan;
   try {
-    const auto file = FindScenarioFile(args.scenario);
-    if (!file) {
-      throw UsageError(fmt::format("scenario '{}' not found: not a file, and not a shipped scenario in {} (see `bristle list`)",
-                                   args.scenario, ShippedScenarioDir().string()));
-    }
-    spec.scenario_file = *file;
-    if (!args.noise.empty()) spec.noise = ParseSweepList(args.noise, "--noise");
-    if (!args.robots.empty()) spec.robots = ParseSweepList(args.robots, "--robots");
-    std::tie(spec.seed_first, spec.seed_last) = ParseSeedRange(args.seeds);
-    for (const std::string& set : args.sets) AddSetOption(spec, set);
-    plan = SweepPlan::Expand(spec);
+    plan = SweepPlan::Expand(SweepSpecFromArgs(args));
   } catch (const SweepError& error) {
     throw UsageError(error.what());
   }

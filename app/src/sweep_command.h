@@ -29,6 +29,9 @@ struct SweepArgs {
 /// Adds the `sweep` subcommand to `app`, filling `args`; returns it.
 CLI::App* AddSweepCommand(CLI::App& app, SweepArgs& args);
 
+/// The grid `args` describe (scenario found, lists parsed); throws UsageError or SweepError on bad input.
+SweepSpec SweepSpecFromArgs(const SweepArgs& args);
+
 /// Runs `bristle sweep`; bad input throws UsageError or ScenarioError (exit 2).
 int CommandSweep(const SweepArgs& args);
 

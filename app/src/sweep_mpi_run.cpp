@@ -91,22 +91,6 @@ Resume ClaimAndResume(const SweepPlan& plan, const std::filesystem::path& dir, c
   return resume;
 }
 
-// The grid of `bristle sweep`'s options, checked as the local sweep checks them.
-SweepSpec SweepSpecFromArgs(const SweepArgs& args) {
-  SweepSpec spec;
-  const auto file = FindScenarioFile(args.scenario);
-  if (!file) {
-    throw UsageError(fmt::format("scenario '{}' not found: not a file, and not a shipped scenario in {} (see `bristle list`)",
-                                 args.scenario, ShippedScenarioDir().string()));
-  }
-  spec.scenario_file = *file;
-  if (!args.noise.empty()) spec.noise = ParseSweepList(args.noise, "--noise");
-  if (!args.robots.empty()) spec.robots = ParseSweepList(args.robots, "--robots");
-  std::tie(spec.seed_first, spec.seed_last) = ParseSeedRange(args.seeds);
-  for (const std::string& set : args.sets) AddSetOption(spec, set);
-  return spec;
-}
-
 void DrawPlots(const std::filesystem::path& dir, const std::string& title) {
   const PlotResult plots = WriteSweepPlots(dir, title);
   for (const auto& image : plots.images) std::cout << "wrote " << image.string() << "\n";
