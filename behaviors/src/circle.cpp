@@ -406,7 +406,8 @@ std::vector<std::pair<std::string, std::int64_t>> CircleController::Counters() c
 
 std::optional<std::size_t> CircleController::StateBytes() const {
   // The inbox digest (heard lists) is rebuilt every round, so only the beacon name is kept off the object.
-  return sizeof(*this) - sizeof(m_heard) - sizeof(m_readings) + m_config.beacon.size();
+  // sizeof the member types: the scratch containers' own headers are what is left out.
+  return sizeof(*this) - sizeof(HeardList) - sizeof(decltype(m_readings)) + m_config.beacon.size();
 }
 
 std::vector<ParamSpec> CircleParams() {

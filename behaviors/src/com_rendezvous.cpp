@@ -81,12 +81,29 @@ std::optional<double> ComRendezvousController::TouchDistance(const Perception& p
   return MedianInPlace(scratch, window);
 }
 
-std::optional<double> ComRendezvousController::SumOfDistances(const Perception& perception) const {
+std::optional<double> ComRendezvousController::SumOfDistances(const Perception& perception) {
   // Eqn (8). A robot that cannot read every other robot this round has no comparable
   // D_i: it skips the round's derivative rather than mixing sums of different terms.
-  if (perception.NeighborCount() + 1 < static_cast<std::size_t>(m_n)) return std::nullopt;
-  double sum = 0.0;
   const std::size_t neighbors = perception.NeighborCount();
+  const bool complete = neighbors + 1 >= static_cast<std::size_t>(m_n);
+  if (m_config.touch_window > 1) {
+    // The touch windows take every neighbour's reading this round anyway: read each once here.
+    m_roundReadings.resize(neighbors);
+    m_readingsRound = perception.Round();
+    double sum = 0.0;
+    bool all = complete;
+    for (std::size_t i = 0; i < neighbors; ++i) {
+      m_roundReadings[i] = perception.Distance(perception.NeighborAt(i));
+      if (m_roundReadings[i]) {
+        sum += *m_roundReadings[i];
+      } else {
+        all = false;
+      }
+    }
+    return all ? std::optional<double>(sum) : std::nullopt;
+  }
+  if (!complete) return std::nullopt;
+  double sum = 0.0;
   for (std::size_t i = 0; i < neighbors; ++i) {
     const std::optional<double> d = perception.Distance(perception.NeighborAt(i));
     if (!d) return std::nullopt;
@@ -108,11 +125,13 @@ Decision ComRendezvousController::Decide(const Perception& perception) {
   ++m_decides;
   if (m_config.touch_window > 1) {
     // Robust touch windows: every robot's readings feed its own median window each round.
+    // Communicate read them this round (unless it was not called, e.g. a dead radio).
     m_touchCursor = 0;
     const std::size_t neighbors = perception.NeighborCount();
+    const bool read = m_readingsRound == perception.Round() && m_roundReadings.size() == neighbors;
     for (std::size_t i = 0; i < neighbors; ++i) {
       const Uid other = perception.NeighborAt(i);
-      FeedTouch(other, perception.Distance(other));
+      FeedTouch(other, read ? m_roundReadings[i] : perception.Distance(other));
     }
   }
   // Leader election: lowest D_i among this round's broadcasts and the robot's own (ties: lower UID).
@@ -198,7 +217,9 @@ std::vector<std::pair<std::string, std::int64_t>> ComRendezvousController::Count
   return {{"restarts", m_seeker.Restarts()}, {"minima", m_seeker.Minima()}, {"resumes", m_resumes}};
 }
 
-std::optional<std::size_t> ComRendezvousController::StateBytes() const { return sizeof(*this); }
+std::optional<std::size_t> ComRendezvousController::StateBytes() const {
+  return sizeof(*this) - sizeof(decltype(m_roundReadings)) - sizeof(m_readingsRound);
+}
 
 std::vector<ParamSpec> ComRendezvousParams() {
   return WithFilterParams({

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-add_executable(bench_engine engine_bench.cpp)
+add_executable(bench_engine engine_bench.cpp physics_replica.cpp)
 target_link_libraries(bench_engine PRIVATE bristle_engine bristle_behaviors box2d::box2d benchmark::benchmark)
 bristle_warnings(bench_engine)
 
@@ -7,3 +7,12 @@ bristle_warnings(bench_engine)
 add_executable(bench_digest digest.cpp)
 target_link_libraries(bench_digest PRIVATE bristle_engine bristle_behaviors box2d::box2d)
 bristle_warnings(bench_digest)
+
+# The physics baseline is only a baseline if it is the same physics: every Physics/ benchmark
+# first replays its World run's commands and compares StateHash, and reports an error on a
+# mismatch. This runs that check for every behavior at the paper's sizes (no timing is judged).
+add_test(NAME bench_engine_replica_matches_world
+         COMMAND bench_engine "--benchmark_filter=^Physics/.*/allpairs/(8|20)$" --benchmark_min_time=0.001)
+set_tests_properties(bench_engine_replica_matches_world PROPERTIES
+                     FAIL_REGULAR_EXPRESSION "diverged;ERROR OCCURRED"
+                     PASS_REGULAR_EXPRESSION "Physics/com_rendezvous/allpairs/20")

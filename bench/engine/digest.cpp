@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Bit-identity check for performance work: runs every registered behavior under a set of
 // sensing, radio and filter settings and prints one line per case with a digest of the
-// bodies' exact float state (World::StateHash after every round), the readings taken,
-// the bytes sent, the statuses and the controllers' counters. Build it against the code
-// before and after an optimization and diff the two outputs: any change to a result shows.
+// bodies' exact float state (World::StateHash after every round), the bytes sent, the
+// statuses and the controllers' counters, then the number of readings taken (apart, so a
+// change that only reads less, such as a controller reusing a reading of the same round,
+// shows as that and nothing else). Build it against the code before and after an
+// optimization and diff the two outputs: any change to a result shows.
 //   bench_digest [rounds]      (default 300)
 #include <cinttypes>
 #include <cstdio>
@@ -29,7 +31,12 @@ struct Case {
   std::map<std::string, bristle::ParamValue, std::less<>> params;
 };
 
-std::uint64_t Digest(const std::string& behavior, const Case& c, int rounds) {
+struct CaseDigest {
+  std::uint64_t digest = 0;    // state, statuses, bytes, counters
+  std::uint64_t readings = 0;  // World::ReadingsTaken at the end
+};
+
+CaseDigest Digest(const std::string& behavior, const Case& c, int rounds) {
   bristle::WorldDef def;
   def.room_size = c.room;
   def.sensing.sigma = c.sigma;
@@ -40,7 +47,7 @@ std::uint64_t Digest(const std::string& behavior, const Case& c, int rounds) {
   def.seed = 7;
   def.beacons.push_back({"P", c.room / 2.0, c.room / 2.0, 0.0, 0.0});
   const bristle::BehaviorInfo* info = bristle::FindBehavior(behavior);
-  if (info == nullptr) return 0;
+  if (info == nullptr) return {};
   // Only the parameters this behavior has (scripted robots have no variant or filter).
   std::map<std::string, bristle::ParamValue, std::less<>> given;
   for (const auto& [name, value] : c.params) {
@@ -59,12 +66,11 @@ std::uint64_t Digest(const std::string& behavior, const Case& c, int rounds) {
     add(world.StateHash());
     for (const bristle::RobotState& robot : world.Robots()) add(static_cast<std::uint64_t>(robot.status));
   }
-  add(world.ReadingsTaken());
   add(world.BytesSent());
   for (bristle::Uid uid = 1; uid <= static_cast<bristle::Uid>(c.n); ++uid) {
     for (const auto& [name, value] : world.CountersOf(uid)) add(static_cast<std::uint64_t>(value));
   }
-  return hash;
+  return {hash, world.ReadingsTaken()};
 }
 
 }  // namespace
@@ -86,7 +92,8 @@ int main(int argc, char** argv) {
   for (const char* behavior : {"scripted", "rendezvous_leader", "follow_leader", "circle", "com_rendezvous"}) {
     for (const Case& c : cases) {
       const int r = c.n >= 200 ? rounds / 3 : rounds;
-      std::printf("%-18s %-40s %016" PRIx64 "\n", behavior, c.label, Digest(behavior, c, r));
+      const auto [digest, readings] = Digest(behavior, c, r);
+      std::printf("%-18s %-40s %016" PRIx64 " %12" PRIu64 "\n", behavior, c.label, digest, readings);
       std::fflush(stdout);
     }
   }

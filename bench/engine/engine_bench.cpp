@@ -1,166 +1,167 @@
 // SPDX-License-Identifier: MIT
 // Round throughput against the physics limit (issue: performance; docs/performance.md).
-//   FullRound/<behavior>/<n>          a World stepped round by round with a registered behavior,
-//                                     all-pairs sensing and radio (room 10 for n <= 20, else density 0.4)
-//   BM_PhysicsAlone/<n>               the same bodies, joints, substeps and forces in bare Box2D, same room
-//   FullRound/<behavior>_range/<n>    sensing and radio range 1.0, room grown to the paper's density (0.15)
-//   BM_PhysicsAloneRange/<n>          bare Box2D in that grown room
-// Report robot-rounds per second (items_per_second) and the full / physics ratio from one run.
+//
+// Every benchmark times one fixed episode per iteration: a fresh World (or replica) is built
+// and warmed up untimed, then a fixed number of rounds is timed. The cost of a round depends
+// on how far a run has got (robots that have stopped or touch cost differently), so timing
+// "the next rounds of one long run" would make the result depend on the iteration count.
+//
+//   Full/<behavior>/<sensing>/<n>      bristle::World with a registered behavior
+//   Physics/<behavior>/<sensing>/<n>   PhysicsReplica: the same Box2D bodies driven by the
+//                                      commands that World run issued, and nothing else
+// <sensing> is "allpairs" (every robot reads and hears every other; room 10 for n <= 20, else
+// 0.4 robots per square unit) or "range" (sensing and radio range 1.0 in a room grown to the
+// paper's density, 15 robots per 100 square units). items_per_second is robot-rounds per
+// second; bench/engine/report.py turns the JSON output into ratios and log-log slopes.
 #include <benchmark/benchmark.h>
-#include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
-#include <numbers>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "bristle/behaviors/registry.h"
 #include "bristle/engine/world.h"
+#include "physics_replica.h"
 
 namespace {
 
+using bristle::bench::CommandLog;
+using bristle::bench::PhysicsReplica;
+
 // The paper's density: 15 robots in a 10 x 10 room.
 constexpr double kPaperDensity = 15.0 / 100.0;
+// Dense rooms for the all-pairs runs above the paper's sizes (robots per square unit).
+constexpr double kAllPairsDensity = 0.4;
+constexpr int kWarmupRounds = 5;
 
-double RoomFor(int n, double density) { return std::max(10.0, std::sqrt(n / density)); }
-
-std::unique_ptr<bristle::World> MakeWorld(const std::string& behavior, int n, double room, double range) {
-  bristle::WorldDef def;
-  def.room_size = room;
-  def.sensing.range = range;
-  def.radio.range = range;
-  def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
-  const bristle::BehaviorInfo* info = bristle::FindBehavior(behavior);
-  if (info == nullptr) return nullptr;
-  std::map<std::string, bristle::ParamValue, std::less<>> given;
-  if (behavior == "scripted") given["turn_deg"] = 4.0;  // wandering circles that meet each other
-  const bristle::Params params = bristle::ResolveParams(info->params, given);
-  const auto poses = bristle::RandomPlacement(def, n, 1);
-  return std::make_unique<bristle::World>(def, poses, [&](const bristle::ControllerContext& context) {
-    return info->make(context, params);
-  });
+// Timed rounds per episode: about the same work per iteration at every n.
+int TimedRounds(int n) {
+  if (n <= 20) return 200;
+  if (n <= 300) return 40;
+  if (n <= 1000) return 20;
+  if (n <= 3000) return 8;
+  return 4;
 }
 
-void FullRound(benchmark::State& state, const std::string& behavior, double range) {
+struct Scene {
+  bristle::WorldDef def;
+  std::vector<bristle::Pose> poses;
+  const bristle::BehaviorInfo* info = nullptr;
+  bristle::Params params;
+
+  std::unique_ptr<bristle::World> Build() const {
+    return std::make_unique<bristle::World>(def, poses, [this](const bristle::ControllerContext& context) {
+      return info->make(context, params);
+    });
+  }
+};
+
+Scene MakeScene(const std::string& behavior, int n, bool ranged) {
+  Scene scene;
+  const double room = ranged ? std::max(10.0, std::sqrt(n / kPaperDensity))
+                             : (n <= 20 ? 10.0 : std::sqrt(n / kAllPairsDensity));
+  const double range = ranged ? 1.0 : 0.0;
+  scene.def.room_size = room;
+  scene.def.sensing.range = range;
+  scene.def.radio.range = range;
+  scene.def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
+  scene.info = bristle::FindBehavior(behavior);
+  if (scene.info == nullptr) return scene;
+  std::map<std::string, bristle::ParamValue, std::less<>> given;
+  if (behavior == "scripted") given["turn_deg"] = 4.0;  // wandering circles that meet each other
+  scene.params = bristle::ResolveParams(scene.info->params, given);
+  scene.poses = bristle::RandomPlacement(scene.def, n, 1);
+  return scene;
+}
+
+void SetCounters(benchmark::State& state, int n, int rounds) {
+  state.SetItemsProcessed(state.iterations() * rounds * n);
+  state.counters["rounds_per_s"] = benchmark::Counter(rounds, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void FullRound(benchmark::State& state, const std::string& behavior, bool ranged) {
   const int n = static_cast<int>(state.range(0));
-  const double room = range > 0.0 ? RoomFor(n, kPaperDensity) : RoomFor(n, n <= 20 ? kPaperDensity : 0.4 / 0.05);
-  auto world = MakeWorld(behavior, n, range > 0.0 ? room : (n <= 20 ? 10.0 : std::sqrt(n / 0.4)), range);
-  if (!world) {
+  const Scene scene = MakeScene(behavior, n, ranged);
+  if (scene.info == nullptr) {
     state.SkipWithError("behavior not registered");
     return;
   }
-  for (int warm = 0; warm < 5; ++warm) world->Step();
-  for (auto _ : state) world->Step();
-  state.SetItemsProcessed(state.iterations() * n);
+  const int rounds = TimedRounds(n);
+  std::unique_ptr<bristle::World> world;
+  for (auto _ : state) {
+    state.PauseTiming();
+    world = scene.Build();  // also destroys the previous episode's world, untimed
+    for (int r = 0; r < kWarmupRounds; ++r) world->Step();
+    state.ResumeTiming();
+    for (int r = 0; r < rounds; ++r) world->Step();
+  }
+  SetCounters(state, n, rounds);
 }
 
-// Bare Box2D: walls, n circles tied by friction joints to kinematic control bodies moving at a
-// wandering command, the same substeps, iterations, caps and scaling as the engine.
-void PhysicsAlone(benchmark::State& state, double room) {
+void PhysicsRound(benchmark::State& state, const std::string& behavior, bool ranged) {
   const int n = static_cast<int>(state.range(0));
-  const bristle::WorldDef def;
-  bristle::WorldDef placed = def;
-  placed.room_size = room;
-  const auto poses = bristle::RandomPlacement(placed, n, 1);
-  constexpr float kScale = 4.0F;
-  b2World world(b2Vec2(0.0F, 0.0F));
-  world.SetAllowSleeping(false);
-  const auto size = static_cast<float>(room) * kScale;
-  const struct { float cx, cy, hw, hh; } walls[] = {{-2, size / 2, 2, size / 2 + 4}, {size + 2, size / 2, 2, size / 2 + 4},
-                                                    {size / 2, -2, size / 2 + 4, 2}, {size / 2, size + 2, size / 2 + 4, 2}};
-  for (const auto& w : walls) {
-    b2BodyDef wall_def;
-    wall_def.position.Set(w.cx, w.cy);
-    b2PolygonShape box;
-    box.SetAsBox(w.hw, w.hh);
-    world.CreateBody(&wall_def)->CreateFixture(&box, 0.0F);
+  const Scene scene = MakeScene(behavior, n, ranged);
+  if (scene.info == nullptr) {
+    state.SkipWithError("behavior not registered");
+    return;
   }
-  std::vector<b2Body*> bodies, controls;
-  const float radius = 0.125F * kScale;
-  for (const auto& pose : poses) {
-    b2BodyDef body_def;
-    body_def.type = b2_dynamicBody;
-    body_def.position.Set(static_cast<float>(pose.x) * kScale, static_cast<float>(pose.y) * kScale);
-    body_def.angle = static_cast<float>(pose.heading);
-    b2Body* body = world.CreateBody(&body_def);
-    b2CircleShape circle;
-    circle.m_radius = radius;
-    b2FixtureDef fixture;
-    fixture.shape = &circle;
-    fixture.density = 1.0F / (std::numbers::pi_v<float> * radius * radius);
-    fixture.friction = 0.1F;
-    body->CreateFixture(&fixture);
-    b2BodyDef control_def;
-    control_def.type = b2_kinematicBody;
-    control_def.position = body_def.position;
-    b2Body* control = world.CreateBody(&control_def);
-    b2FrictionJointDef joint;
-    joint.bodyA = control;
-    joint.bodyB = body;
-    joint.maxForce = static_cast<float>(def.physics.drive_force) * kScale;
-    joint.maxTorque = static_cast<float>(def.physics.drive_torque) * kScale * kScale;
-    world.CreateJoint(&joint);
-    bodies.push_back(body);
-    controls.push_back(control);
-  }
-  const float dt = 1.0F / static_cast<float>(def.physics.substeps);
-  const float turn = static_cast<float>(4.0 * std::numbers::pi / 180.0);
-  for (auto _ : state) {
-    for (int step = 0; step < def.physics.substeps; ++step) {
-      for (std::size_t i = 0; i < bodies.size(); ++i) {
-        const float heading = bodies[i]->GetAngle() + 0.5F * turn * dt;
-        controls[i]->SetLinearVelocity(0.4F * b2Vec2(std::cos(heading), std::sin(heading)));
-        controls[i]->SetAngularVelocity(turn);
-      }
-      world.Step(dt, def.physics.velocity_iterations, def.physics.position_iterations);
-      for (b2Body* body : bodies) {
-        const b2Vec2 forward(std::cos(body->GetAngle()), std::sin(body->GetAngle()));
-        const float along = b2Dot(body->GetLinearVelocity(), forward);
-        if (along < 0.0F) body->SetLinearVelocity(body->GetLinearVelocity() - along * forward);
-      }
+  const int rounds = TimedRounds(n);
+  // The episode's commands, from one World run; the replica must then end where World did.
+  CommandLog log;
+  {
+    const auto world = scene.Build();
+    log = bristle::bench::RecordCommands(*world, kWarmupRounds + rounds);
+    PhysicsReplica check(world->Def(), scene.poses);
+    for (const auto& commands : log) check.Round(commands);
+    if (check.StateHash() != world->StateHash()) {
+      state.SkipWithError("PhysicsReplica diverged from World: physics_replica.cpp no longer copies world.cpp");
+      return;
     }
   }
-  state.SetItemsProcessed(state.iterations() * n);
+  std::unique_ptr<PhysicsReplica> replica;
+  for (auto _ : state) {
+    state.PauseTiming();
+    replica = std::make_unique<PhysicsReplica>(scene.def, scene.poses);
+    for (int r = 0; r < kWarmupRounds; ++r) replica->Round(log[r]);
+    state.ResumeTiming();
+    for (int r = kWarmupRounds; r < kWarmupRounds + rounds; ++r) replica->Round(log[r]);
+  }
+  SetCounters(state, n, rounds);
 }
 
-void BM_PhysicsAlone(benchmark::State& state) {
-  const auto n = static_cast<double>(state.range(0));
-  PhysicsAlone(state, n <= 20 ? 10.0 : std::sqrt(n / 0.4));
-}
-
-void BM_PhysicsAloneRange(benchmark::State& state) {
-  PhysicsAlone(state, RoomFor(static_cast<int>(state.range(0)), kPaperDensity));
-}
-
-void PaperSizes(benchmark::internal::Benchmark* b) {
-  for (const int n : {8, 15, 20, 1000}) b->Arg(n);
-  b->Unit(benchmark::kMicrosecond);
-}
-
-void ScalingSizes(benchmark::internal::Benchmark* b) {
-  for (const int n : {100, 300, 1000, 3000, 10000}) b->Arg(n);
-  b->Unit(benchmark::kMillisecond);
+// Registers the Full and Physics pair of one behavior, sensing mode and set of sizes.
+void RegisterPair(const std::string& behavior, bool ranged, const std::vector<int>& sizes) {
+  const std::string suffix = behavior + (ranged ? "/range" : "/allpairs");
+  for (const int n : sizes) {
+    const auto unit = n <= 20 ? benchmark::kMicrosecond : benchmark::kMillisecond;
+    benchmark::RegisterBenchmark(("Full/" + suffix).c_str(), FullRound, behavior, ranged)->Arg(n)->Unit(unit);
+    benchmark::RegisterBenchmark(("Physics/" + suffix).c_str(), PhysicsRound, behavior, ranged)->Arg(n)->Unit(unit);
+  }
 }
 
 }  // namespace
 
-// Paper sizes and n = 1,000, all-pairs.
-BENCHMARK(BM_PhysicsAlone)->Apply(PaperSizes);
-BENCHMARK_CAPTURE(FullRound, scripted, std::string("scripted"), 0.0)->Apply(PaperSizes);
-BENCHMARK_CAPTURE(FullRound, rendezvous_leader, std::string("rendezvous_leader"), 0.0)->Apply(PaperSizes);
-BENCHMARK_CAPTURE(FullRound, follow_leader, std::string("follow_leader"), 0.0)->Apply(PaperSizes);
-BENCHMARK_CAPTURE(FullRound, circle, std::string("circle"), 0.0)->Apply(PaperSizes);
-BENCHMARK_CAPTURE(FullRound, com_rendezvous, std::string("com_rendezvous"), 0.0)->Apply(PaperSizes);
-// All-pairs scaling (scripted robots read nothing; follow_leader parses every inbox message).
-BENCHMARK(BM_PhysicsAlone)->Arg(100)->Arg(300)->Arg(3000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(FullRound, scripted_allpairs, std::string("scripted"), 0.0)->Apply(ScalingSizes);
-BENCHMARK_CAPTURE(FullRound, rendezvous_leader_allpairs, std::string("rendezvous_leader"), 0.0)->Apply(ScalingSizes);
-BENCHMARK_CAPTURE(FullRound, follow_leader_allpairs, std::string("follow_leader"), 0.0)
-    ->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Unit(benchmark::kMillisecond);
-// Range 1.0 at the paper's density: the scaling runs and n = 10,000 for every behavior.
-BENCHMARK(BM_PhysicsAloneRange)->Apply(ScalingSizes);
-BENCHMARK_CAPTURE(FullRound, scripted_range, std::string("scripted"), 1.0)->Apply(ScalingSizes);
-BENCHMARK_CAPTURE(FullRound, rendezvous_leader_range, std::string("rendezvous_leader"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(FullRound, follow_leader_range, std::string("follow_leader"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(FullRound, circle_range, std::string("circle"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(FullRound, com_rendezvous_range, std::string("com_rendezvous"), 1.0)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const std::vector<std::string> behaviors = {"scripted", "rendezvous_leader", "follow_leader", "circle",
+                                              "com_rendezvous"};
+  // The paper's sizes and n = 1,000, all-pairs, every behavior.
+  for (const auto& behavior : behaviors) RegisterPair(behavior, false, {8, 15, 20, 1000});
+  // All-pairs scaling (scripted robots read nothing; rendezvous_leader reads a few robots;
+  // follow_leader parses every inbox message).
+  RegisterPair("scripted", false, {100, 300, 3000, 10000});
+  RegisterPair("rendezvous_leader", false, {100, 300, 3000, 10000});
+  RegisterPair("follow_leader", false, {100, 300, 3000});
+  // Range 1.0 at the paper's density: scaling of scripted robots, and n = 1,000 and 10,000 for every behavior.
+  RegisterPair("scripted", true, {100, 300, 1000, 3000, 10000});
+  for (const auto& behavior : behaviors) {
+    if (behavior != "scripted") RegisterPair(behavior, true, {1000, 10000});
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

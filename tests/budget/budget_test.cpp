@@ -222,7 +222,9 @@ TEST(BudgetCounts, ComRendezvousMatchesHandCounts) {
   EXPECT_EQ(report.messages_peak, 3);
   EXPECT_DOUBLE_EQ(report.channel_bytes_mean, 18.0);
   EXPECT_EQ(report.channel_bytes_peak, 18);
-  EXPECT_EQ(report.probe.state_bytes_min, sizeof(ComRendezvousController));
+  // The round's reading buffer (a vector and its round number) is scratch, not state.
+  EXPECT_EQ(report.probe.state_bytes_min,
+            sizeof(ComRendezvousController) - sizeof(std::vector<std::optional<double>>) - sizeof(std::int64_t));
 }
 
 // A meter sees balanced Resume/Pause pairs, one per controller call plus one per sensor call.

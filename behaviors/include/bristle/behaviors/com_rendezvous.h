@@ -47,7 +47,7 @@ class ComRendezvousController final : public Controller {
   const DerivativeSeeker& Seeker() const { return m_seeker; }
 
  private:
-  std::optional<double> SumOfDistances(const Perception& perception) const;
+  std::optional<double> SumOfDistances(const Perception& perception);
   std::optional<double> TouchDistance(const Perception& perception, Uid other) const;
   Uid m_self;
   int m_n;
@@ -73,6 +73,12 @@ class ComRendezvousController final : public Controller {
   std::int64_t m_decides = 0;               // Decide calls so far
   std::vector<Uid> m_stoppedOthers;         // this round's stopped senders (buffer kept across rounds)
   std::optional<double> m_sentSum;  // D_i as broadcast this round (the same value the others use)
+  // Robust: this round's readings of every neighbour (by neighbour index), taken in Communicate
+  // and fed to the touch windows in Decide. A sensor is read once a round, and a second read in
+  // the same round returns the same value, so this halves the readings without changing one.
+  // Scratch, not state: StateBytes leaves it out.
+  std::vector<std::optional<double>> m_roundReadings;
+  std::int64_t m_readingsRound = -1;  // Perception::Round() of m_roundReadings (-1: none)
   std::int64_t m_resumes = 0;
 };
 

@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Tables from a bench_engine JSON file: full round against physics alone, and scaling slopes.
+
+    bench_engine --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+        --benchmark_out=engine.json --benchmark_out_format=json
+    python3 bench/engine/report.py engine.json
+
+Uses the median of the repetitions (or the single run when there are none). The ratio is
+Full/<behavior>/<sensing>/<n> over Physics/<behavior>/<sensing>/<n> in CPU time per round,
+both from the same file, i.e. the same binary and run. Slopes are least-squares fits of
+log(CPU time per round) against log(n).
+"""
+import json
+import math
+import sys
+
+
+def load(path):
+    try:
+        with open(path, encoding="utf-8") as handle:
+            data = json.load(handle)
+    except (OSError, json.JSONDecodeError) as error:
+        sys.exit(f"report.py: cannot read {path}: {error}")
+    runs = {}
+    for bench in data.get("benchmarks", []):
+        if bench.get("error_occurred"):
+            sys.exit(f"report.py: {bench['name']} failed: {bench.get('error_message', '')}")
+        kind = bench.get("aggregate_name", "")
+        if kind not in ("", "median"):
+            continue
+        # run_name: Full/<behavior>/<sensing>/<n> (without the aggregate suffix).
+        parts = bench.get("run_name", bench["name"]).split("/")
+        if len(parts) != 4:
+            continue
+        side, behavior, sensing, n = parts
+        # Google Benchmark divides rate counters by the CPU time.
+        cpu_per_round = 1.0 / bench["rounds_per_s"]
+        if kind == "median" or (side, behavior, sensing, int(n)) not in runs:
+            runs[(side, behavior, sensing, int(n))] = cpu_per_round
+    return runs
+
+
+def slope(points):
+    xs = [math.log(n) for n, _ in points]
+    ys = [math.log(t) for _, t in points]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    den = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / den if den > 0 else float("nan")
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: report.py BENCH_ENGINE_JSON")
+    runs = load(sys.argv[1])
+    keys = sorted({(b, s, n) for (_, b, s, n) in runs})
+    print("| behavior | sensing | n | full (ms/round) | physics (ms/round) | full robot-rounds/s | ratio full / physics |")
+    print("|---|---|---|---|---|---|---|")
+    for behavior, sensing, n in keys:
+        full = runs.get(("Full", behavior, sensing, n))
+        physics = runs.get(("Physics", behavior, sensing, n))
+        if full is None or physics is None:
+            continue
+        print(f"| {behavior} | {sensing} | {n:,} | {full * 1e3:.3f} | {physics * 1e3:.3f} | "
+              f"{n / full / 1e3:.1f}k | {full / physics:.2f} |")
+    print()
+    print("| series | sizes | slope |")
+    print("|---|---|---|")
+    for behavior, sensing in sorted({(b, s) for (b, s, _) in keys}):
+        for side in ("Full", "Physics"):
+            points = sorted((n, t) for (k, b, s, n), t in runs.items() if (k, b, s) == (side, behavior, sensing))
+            if len(points) < 3:
+                continue
+            print(f"| {side} {behavior} {sensing} | {points[0][0]:,} .. {points[-1][0]:,} | {slope(points):.2f} |")
+            upper = [(n, t) for n, t in points if n >= 1000]
+            if len(upper) >= 2 and len(upper) < len(points):
+                print(f"| {side} {behavior} {sensing} | {upper[0][0]:,} .. {upper[-1][0]:,} | {slope(upper):.2f} |")
+
+
+if __name__ == "__main__":
+    main()
