@@ -154,8 +154,11 @@ const double* CircleController::Heard::Listed(Uid uid) const {
 }
 
 void CircleController::HeardList::Finish() {
-  // Inboxes arrive in sender order already; the stable sort keeps a duplicate's arrival order.
-  std::stable_sort(m_items.begin(), m_items.end(), [](const Heard& a, const Heard& b) { return a.sender < b.sender; });
+  // Inboxes arrive in sender order already, so the sort is skipped when it would change nothing
+  // (it moved ~300-byte entries through a temporary buffer every round); the stable sort keeps
+  // a duplicate's arrival order.
+  const auto by_sender = [](const Heard& a, const Heard& b) { return a.sender < b.sender; };
+  if (!std::is_sorted(m_items.begin(), m_items.end(), by_sender)) std::stable_sort(m_items.begin(), m_items.end(), by_sender);
   auto last = std::unique(m_items.rbegin(), m_items.rend(), [](const Heard& a, const Heard& b) { return a.sender == b.sender; });
   m_items.erase(m_items.begin(), last.base());
 }

@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: MIT
-add_executable(bench_engine engine_bench.cpp physics_replica.cpp)
+add_executable(bench_engine engine_bench.cpp)
 target_link_libraries(bench_engine PRIVATE bristle_engine bristle_behaviors box2d::box2d benchmark::benchmark)
+# The physics-alone baseline is the engine's own RoomPhysics (an internal header).
+target_include_directories(bench_engine PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 bristle_warnings(bench_engine)
 
 # Bit-identity digest (not a timing): diff its output before and after a hot-path change.
@@ -9,8 +11,8 @@ target_link_libraries(bench_digest PRIVATE bristle_engine bristle_behaviors box2
 bristle_warnings(bench_digest)
 
 # The physics baseline is only a baseline if it is the same physics: every Physics/ benchmark
-# first replays its World run's commands and compares StateHash, and reports an error on a
-# mismatch. This runs that check for every behavior at the paper's sizes (no timing is judged).
+# first replays its World run's commands in RoomPhysics alone and compares StateHash, and
+# reports an error on a mismatch (say, if World started to change bodies outside RoomPhysics). This runs that check for every behavior at the paper's sizes (no timing is judged).
 add_test(NAME bench_engine_replica_matches_world
          COMMAND bench_engine "--benchmark_filter=^Physics/.*/allpairs/(8|20)$" --benchmark_min_time=0.001)
 set_tests_properties(bench_engine_replica_matches_world PROPERTIES

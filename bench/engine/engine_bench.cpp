@@ -7,8 +7,9 @@
 // "the next rounds of one long run" would make the result depend on the iteration count.
 //
 //   Full/<behavior>/<sensing>/<n>      bristle::World with a registered behavior
-//   Physics/<behavior>/<sensing>/<n>   PhysicsReplica: the same Box2D bodies driven by the
-//                                      commands that World run issued, and nothing else
+//   Physics/<behavior>/<sensing>/<n>   the engine's own RoomPhysics (engine/src/room_physics.h)
+//                                      alone: the same Box2D bodies driven by the commands that
+//                                      World run issued, and nothing else
 // <sensing> is "allpairs" (every robot reads and hears every other; room 10 for n <= 20, else
 // 0.4 robots per square unit) or "range" (sensing and radio range 1.0 in a room grown to the
 // paper's density, 15 robots per 100 square units). items_per_second is robot-rounds per
@@ -24,12 +25,32 @@
 
 #include "bristle/behaviors/registry.h"
 #include "bristle/engine/world.h"
-#include "physics_replica.h"
+#include "room_physics.h"
 
 namespace {
 
-using bristle::bench::CommandLog;
-using bristle::bench::PhysicsReplica;
+using bristle::detail::RoomPhysics;
+
+// The commands of every round of a World run: log[r][i] is robot i's command in round r + 1.
+using CommandLog = std::vector<std::vector<bristle::Command>>;
+
+CommandLog RecordCommands(bristle::World& world, int rounds) {
+  CommandLog log;
+  for (int r = 0; r < rounds; ++r) {
+    world.Step();
+    std::vector<bristle::Command>& commands = log.emplace_back();
+    for (const bristle::RobotState& robot : world.Robots()) commands.push_back(robot.command);
+  }
+  return log;
+}
+
+// The room of `def` with robots at `poses` in RoomPhysics alone, as World builds it.
+std::unique_ptr<RoomPhysics> BuildRoom(const bristle::WorldDef& def, const std::vector<bristle::Pose>& poses) {
+  auto room = std::make_unique<RoomPhysics>();
+  room->BuildWalls(def);
+  for (const bristle::Pose& pose : poses) room->AddRobot(def, pose);
+  return room;
+}
 
 // The paper's density: 15 robots in a 10 x 10 room.
 constexpr double kPaperDensity = 15.0 / 100.0;
@@ -109,25 +130,27 @@ void PhysicsRound(benchmark::State& state, const std::string& behavior, bool ran
     return;
   }
   const int rounds = TimedRounds(n);
-  // The episode's commands, from one World run; the replica must then end where World did.
+  // The episode's commands, from one World run. Replayed, they must bring the bare room to
+  // exactly where World ended (no commands issued under faults, and nothing but the
+  // contact listener added to the physics); otherwise this is not the same physics.
   CommandLog log;
   {
     const auto world = scene.Build();
-    log = bristle::bench::RecordCommands(*world, kWarmupRounds + rounds);
-    PhysicsReplica check(world->Def(), scene.poses);
-    for (const auto& commands : log) check.Round(commands);
-    if (check.StateHash() != world->StateHash()) {
-      state.SkipWithError("PhysicsReplica diverged from World: physics_replica.cpp no longer copies world.cpp");
+    log = RecordCommands(*world, kWarmupRounds + rounds);
+    const auto check = BuildRoom(scene.def, scene.poses);
+    for (const auto& commands : log) check->Round(scene.def.physics, commands);
+    if (check->StateHash() != world->StateHash()) {
+      state.SkipWithError("RoomPhysics alone diverged from World on the same commands");
       return;
     }
   }
-  std::unique_ptr<PhysicsReplica> replica;
+  std::unique_ptr<RoomPhysics> room;
   for (auto _ : state) {
     state.PauseTiming();
-    replica = std::make_unique<PhysicsReplica>(scene.def, scene.poses);
-    for (int r = 0; r < kWarmupRounds; ++r) replica->Round(log[r]);
+    room = BuildRoom(scene.def, scene.poses);
+    for (int r = 0; r < kWarmupRounds; ++r) room->Round(scene.def.physics, log[r]);
     state.ResumeTiming();
-    for (int r = kWarmupRounds; r < kWarmupRounds + rounds; ++r) replica->Round(log[r]);
+    for (int r = kWarmupRounds; r < kWarmupRounds + rounds; ++r) room->Round(scene.def.physics, log[r]);
   }
   SetCounters(state, n, rounds);
 }

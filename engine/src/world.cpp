@@ -1,37 +1,12 @@
 // SPDX-License-Identifier: MIT
-// The round loop and the car force model on top of Box2D 2.4.
+// The round loop: sense, communicate, decide, move (paper II.B), faults, contacts and readings.
 //
-// Units. Scenario and API values are in room units and rounds (the paper's). Box2D
-// wants bodies of about 0.1-10 m, and its slop (0.005 m) must be small against the
-// 0.01 overlap tolerance, so lengths are scaled by kMetersPerUnit = 4 (a robot is
-// 1 m across, the room 40 m) and one round lasts one Box2D second. Robot mass is 1.
-//
-// Motion model (ARGoS's 2D dynamics approach). Each robot has a kinematic "control
-// body" moving with the commanded velocity and a Box2D friction joint tying the robot
-// to it. The joint makes the robot track the command with a capped force and torque
-// (the bristles' grip, PhysicsDef::drive_force / drive_torque). The cap is what makes
-// contacts behave as the paper says: into a wall or robot the contact wins and motion
-// stops; along it and in rotation the joint keeps tracking. A robot commanded to stand
-// still tracks zero velocity with the cap times ground_friction, solved in the same
-// constraint pass as the contact, so one driving robot cannot shove it (a stalemate,
-// not a creep). Bristles do not slide backwards: after every substep the velocity
-// component against the robot's heading is removed.
-//
-// Defaults, measured (tests/engine and a probe of 400 robots x 200 rounds, 2026-12-13):
-//   substeps  back-slide of a robot hit head-on  shove after 56 rounds  400-robot cost
-//       5           0.0133                         0.0144                 1.0x
-//      10           0.0006                         0.0006                 1.7x
-//      20           0.0001                         0.0001                 3.4x
-// (ground_friction 2, 8 velocity iterations). With ground_friction 1 the impact of a
-// driving robot adds to its drive and the pusher wins (2.6 shoved in 56 rounds); 1.5
-// and above hold. Ten substeps are the cheapest setting inside the 1e-3 back-slide and
-// 0.02 shove limits; the commanded arc is met to 0.1% of a step at every setting.
+// The Box2D side (units, walls, bodies, the car force model) is in room_physics.cpp.
 #include "bristle/engine/world.h"
 
 #include <box2d/box2d.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -40,19 +15,13 @@
 #include "bristle/engine/noise.h"
 #include "grid.h"
 #include "phase_pool.h"
+#include "room_physics.h"
 
 namespace bristle {
 namespace {
 
-constexpr double kMetersPerUnit = 4.0;
-// Fixture tags: robots are index + 1; walls carry this bit plus their side.
-constexpr std::uintptr_t kWallTag = std::uintptr_t{1} << 30U;
-// Walls are boxes this thick (room units) outside the room, so nothing tunnels through them.
-constexpr double kWallThickness = 1.0;
-
-b2Vec2 ToBox2d(double x, double y) {
-  return {static_cast<float>(x * kMetersPerUnit), static_cast<float>(y * kMetersPerUnit)};
-}
+using detail::kMetersPerUnit;
+using detail::kWallTag;
 
 double WrapAngle(double angle) {
   angle = std::remainder(angle, 2.0 * std::numbers::pi);
@@ -71,10 +40,7 @@ struct World::Impl final : b2ContactListener {
   WorldDef def;
   std::int64_t round = 0;
   std::size_t count = 0;
-  b2World physics{b2Vec2(0.0F, 0.0F)};
-  std::vector<b2Body*> bodies;
-  std::vector<b2Body*> controls;
-  std::vector<b2FrictionJoint*> joints;
+  detail::RoomPhysics room;  // the Box2D bodies and the force model
   std::vector<RobotState> states;
   std::vector<Command> actuated;  // commands as the motors realize them this round (faults applied)
   std::vector<std::unique_ptr<Controller>> controllers;
@@ -228,35 +194,6 @@ struct World::Impl final : b2ContactListener {
   }
 
   // ---- construction
-  void BuildWalls() {
-    const double size = def.room_size;
-    const double t = kWallThickness;
-    struct WallBox {
-      WallSide side;
-      double cx, cy, half_w, half_h;
-    };
-    const WallBox walls[] = {
-        {WallSide::Left, -t / 2.0, size / 2.0, t / 2.0, size / 2.0 + t},
-        {WallSide::Right, size + t / 2.0, size / 2.0, t / 2.0, size / 2.0 + t},
-        {WallSide::Bottom, size / 2.0, -t / 2.0, size / 2.0 + t, t / 2.0},
-        {WallSide::Top, size / 2.0, size + t / 2.0, size / 2.0 + t, t / 2.0},
-    };
-    for (const WallBox& wall : walls) {
-      b2BodyDef body_def;
-      body_def.type = b2_staticBody;
-      body_def.position = ToBox2d(wall.cx, wall.cy);
-      b2Body* body = physics.CreateBody(&body_def);
-      b2PolygonShape box;
-      box.SetAsBox(static_cast<float>(wall.half_w * kMetersPerUnit), static_cast<float>(wall.half_h * kMetersPerUnit));
-      b2FixtureDef fixture;
-      fixture.shape = &box;
-      fixture.friction = static_cast<float>(def.physics.contact_friction);
-      fixture.restitution = 0.0F;
-      fixture.userData.pointer = kWallTag | static_cast<std::uintptr_t>(wall.side);
-      body->CreateFixture(&fixture);
-    }
-  }
-
   // Marks the robots named in the fault lists; a UID outside 1..n is a definition error.
   void ApplyFaultLists() {
     auto mark = [this](const std::vector<Uid>& uids, std::vector<std::uint8_t>& flags, const char* key) {
@@ -306,44 +243,6 @@ struct World::Impl final : b2ContactListener {
       });
       grid.Insert(static_cast<std::uint32_t>(i), p.x, p.y);
     }
-  }
-
-  void AddRobot(const Pose& pose) {
-    const double r = def.robot.diameter / 2.0;
-    b2BodyDef body_def;
-    body_def.type = b2_dynamicBody;
-    body_def.position = ToBox2d(pose.x, pose.y);
-    body_def.angle = static_cast<float>(pose.heading);
-    body_def.allowSleep = false;  // controllers change commands every round; sleeping bodies would miss them
-    b2Body* body = physics.CreateBody(&body_def);
-    b2CircleShape circle;
-    circle.m_radius = static_cast<float>(r * kMetersPerUnit);
-    b2FixtureDef fixture;
-    fixture.shape = &circle;
-    // Density for a mass of exactly 1, so forces in the definitions read as accelerations.
-    fixture.density = static_cast<float>(1.0 / (std::numbers::pi * circle.m_radius * circle.m_radius));
-    fixture.friction = static_cast<float>(def.physics.contact_friction);
-    fixture.restitution = 0.0F;
-    fixture.userData.pointer = bodies.size() + 1;
-    body->CreateFixture(&fixture);
-
-    b2BodyDef control_def;
-    control_def.type = b2_kinematicBody;
-    control_def.position = body_def.position;
-    control_def.angle = body_def.angle;
-    b2Body* control = physics.CreateBody(&control_def);
-
-    b2FrictionJointDef joint_def;
-    joint_def.bodyA = control;
-    joint_def.bodyB = body;
-    joint_def.localAnchorA.SetZero();
-    joint_def.localAnchorB.SetZero();
-    joint_def.collideConnected = false;
-    auto* joint = static_cast<b2FrictionJoint*>(physics.CreateJoint(&joint_def));
-
-    bodies.push_back(body);
-    controls.push_back(control);
-    joints.push_back(joint);
   }
 
   // ReadingKey(def.seed, snap_round, observer, target), its first two mixes done once a refresh.
@@ -529,34 +428,9 @@ struct World::Impl final : b2ContactListener {
   }
 
   void Move() {
-    const PhysicsDef& physics_def = def.physics;
-    const double dt = 1.0 / physics_def.substeps;  // one round is one Box2D second
-    const auto force = static_cast<float>(physics_def.drive_force * kMetersPerUnit);
-    const auto torque = static_cast<float>(physics_def.drive_torque * kMetersPerUnit * kMetersPerUnit);
-    const auto hold = static_cast<float>(physics_def.ground_friction);
-    for (std::size_t i = 0; i < count; ++i) {
-      actuated[i] = Actuate(i);
-      const bool standing = actuated[i].speed == 0.0;
-      joints[i]->SetMaxForce(standing ? force * hold : force);
-      joints[i]->SetMaxTorque(standing && actuated[i].turn == 0.0 ? torque * hold : torque);
-      // The control body's position is irrelevant to the joint (anchors at the centres);
-      // keeping it on the robot avoids float drift over very long runs.
-      controls[i]->SetTransform(bodies[i]->GetPosition(), bodies[i]->GetAngle());
-    }
-    for (int step = 0; step < physics_def.substeps; ++step) {
-      for (std::size_t i = 0; i < count; ++i) {
-        const Command& command = actuated[i];
-        // Aim along the heading at the middle of the substep: the polygon of substeps then
-        // follows the commanded arc to second order.
-        const double heading = bodies[i]->GetAngle() + 0.5 * command.turn * dt;
-        const double speed = command.speed * kMetersPerUnit;
-        controls[i]->SetLinearVelocity({static_cast<float>(speed * std::cos(heading)),
-                                        static_cast<float>(speed * std::sin(heading))});
-        controls[i]->SetAngularVelocity(static_cast<float>(command.turn));
-      }
-      physics.Step(static_cast<float>(dt), physics_def.velocity_iterations, physics_def.position_iterations);
-      if (physics_def.no_reverse) Ratchet();
-    }
+    for (std::size_t i = 0; i < count; ++i) actuated[i] = Actuate(i);
+    room.Round(def.physics, actuated);
+    const std::vector<b2Body*>& bodies = room.Bodies();
     for (std::size_t i = 0; i < count; ++i) {
       const b2Vec2 p = bodies[i]->GetPosition();
       states[i].x = p.x / kMetersPerUnit;
@@ -584,21 +458,6 @@ struct World::Impl final : b2ContactListener {
       turn += faults.turn_noise * NormalFromKey(StreamKey(ReadingKey(def.seed, round, uid, 0), KeyStream::TurnNoise));
     }
     return {std::clamp(speed, 0.0, def.robot.max_step), std::clamp(turn, -def.robot.max_turn, def.robot.max_turn)};
-  }
-
-  // Bristles block backward sliding: remove the velocity component against the heading.
-  // (Undoing backward displacement too was tried and rejected: two robots meeting
-  // head-on then both refuse to yield and their overlap never resolves.) Within the
-  // substep of an impact the solver may still move a robot back a little: 0.0006 per
-  // round at the default hold; below ground_friction 1.5 a pusher can win outright.
-  void Ratchet() {
-    for (b2Body* body : bodies) {
-      const float angle = body->GetAngle();
-      const b2Vec2 forward(std::cos(angle), std::sin(angle));
-      const b2Vec2 v = body->GetLinearVelocity();
-      const float along = b2Dot(v, forward);
-      if (along < 0.0F) body->SetLinearVelocity(v - along * forward);
-    }
   }
 
   // ---- contacts (b2ContactListener); called inside physics.Step
@@ -652,9 +511,8 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   Impl& impl = *m_impl;
   impl.def = def;
   impl.CheckPoses(poses);
-  impl.physics.SetContactListener(&impl);
-  impl.physics.SetAllowSleeping(false);
-  impl.BuildWalls();
+  impl.room.Box2d().SetContactListener(&impl);
+  impl.room.BuildWalls(def);
   impl.count = poses.size();
   impl.states.resize(impl.count);
   // Small swarms are cheaper on one thread; the result is the same either way.
@@ -703,7 +561,7 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   context.limits = {def.robot.diameter, def.robot.max_step, def.robot.max_turn};
   context.max_message_bytes = def.radio.max_bytes;
   for (std::size_t i = 0; i < impl.count; ++i) {
-    impl.AddRobot(poses[i]);
+    impl.room.AddRobot(def, poses[i]);
     RobotState& state = impl.states[i];
     state.uid = static_cast<Uid>(i + 1);
     state.x = poses[i].x;
@@ -716,14 +574,14 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   }
   // The poses are doubles but bodies are floats: report what the bodies really hold.
   for (std::size_t i = 0; i < impl.count; ++i) {
-    const b2Vec2 p = impl.bodies[i]->GetPosition();
+    const b2Vec2 p = impl.room.Bodies()[i]->GetPosition();
     impl.states[i].x = p.x / kMetersPerUnit;
     impl.states[i].y = p.y / kMetersPerUnit;
   }
 }
 
 World::~World() {
-  if (m_impl) m_impl->physics.SetContactListener(nullptr);
+  if (m_impl) m_impl->room.Box2d().SetContactListener(nullptr);
 }
 
 void World::Step() {
@@ -760,20 +618,7 @@ void World::RecordReadings(bool on) {
 }
 std::span<const ReadingRecord> World::LastReadings() const { return m_impl->reading_log; }
 
-std::uint64_t World::StateHash() const {
-  std::uint64_t hash = 0x6A09E667F3BCC909ULL;
-  auto add = [&hash](float value) { hash = Mix64(hash ^ std::bit_cast<std::uint32_t>(value)); };
-  for (const b2Body* body : m_impl->bodies) {
-    const b2Transform& xf = body->GetTransform();
-    add(xf.p.x);
-    add(xf.p.y);
-    add(body->GetAngle());
-    add(body->GetLinearVelocity().x);
-    add(body->GetLinearVelocity().y);
-    add(body->GetAngularVelocity());
-  }
-  return hash;
-}
+std::uint64_t World::StateHash() const { return m_impl->room.StateHash(); }
 
 double World::TrueDistance(Uid a, Uid b) const {
   const auto& states = m_impl->states;

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: MIT
+// The car force model on top of Box2D 2.4.
+//
+// Motion model (ARGoS's 2D dynamics approach). Each robot has a kinematic "control
+// body" moving with the commanded velocity and a Box2D friction joint tying the robot
+// to it. The joint makes the robot track the command with a capped force and torque
+// (the bristles' grip, PhysicsDef::drive_force / drive_torque). The cap is what makes
+// contacts behave as the paper says: into a wall or robot the contact wins and motion
+// stops; along it and in rotation the joint keeps tracking. A robot commanded to stand
+// still tracks zero velocity with the cap times ground_friction, solved in the same
+// constraint pass as the contact, so one driving robot cannot shove it (a stalemate,
+// not a creep). Bristles do not slide backwards: after every substep the velocity
+// component against the robot's heading is removed.
+//
+// Defaults, measured (tests/engine and a probe of 400 robots x 200 rounds, 2026-12-13):
+//   substeps  back-slide of a robot hit head-on  shove after 56 rounds  400-robot cost
+//       5           0.0133                         0.0144                 1.0x
+//      10           0.0006                         0.0006                 1.7x
+//      20           0.0001                         0.0001                 3.4x
+// (ground_friction 2, 8 velocity iterations). With ground_friction 1 the impact of a
+// driving robot adds to its drive and the pusher wins (2.6 shoved in 56 rounds); 1.5
+// and above hold. Ten substeps are the cheapest setting inside the 1e-3 back-slide and
+// 0.02 shove limits; the commanded arc is met to 0.1% of a step at every setting.
+#include "room_physics.h"
+
+#include <bit>
+#include <cmath>
+#include <numbers>
+
+#include "bristle/engine/contacts.h"
+#include "bristle/engine/noise.h"
+
+namespace bristle::detail {
+namespace {
+
+// Walls are boxes this thick (room units) outside the room, so nothing tunnels through them.
+constexpr double kWallThickness = 1.0;
+
+}  // namespace
+
+RoomPhysics::RoomPhysics() { m_world.SetAllowSleeping(false); }
+
+void RoomPhysics::BuildWalls(const WorldDef& def) {
+  const double size = def.room_size;
+  const double t = kWallThickness;
+  struct WallBox {
+    WallSide side;
+    double cx, cy, half_w, half_h;
+  };
+  const WallBox walls[] = {
+      {WallSide::Left, -t / 2.0, size / 2.0, t / 2.0, size / 2.0 + t},
+      {WallSide::Right, size + t / 2.0, size / 2.0, t / 2.0, size / 2.0 + t},
+      {WallSide::Bottom, size / 2.0, -t / 2.0, size / 2.0 + t, t / 2.0},
+      {WallSide::Top, size / 2.0, size + t / 2.0, size / 2.0 + t, t / 2.0},
+  };
+  for (const WallBox& wall : walls) {
+    b2BodyDef body_def;
+    body_def.type = b2_staticBody;
+    body_def.position = ToBox2d(wall.cx, wall.cy);
+    b2Body* body = m_world.CreateBody(&body_def);
+    b2PolygonShape box;
+    box.SetAsBox(static_cast<float>(wall.half_w * kMetersPerUnit), static_cast<float>(wall.half_h * kMetersPerUnit));
+    b2FixtureDef fixture;
+    fixture.shape = &box;
+    fixture.friction = static_cast<float>(def.physics.contact_friction);
+    fixture.restitution = 0.0F;
+    fixture.userData.pointer = kWallTag | static_cast<std::uintptr_t>(wall.side);
+    body->CreateFixture(&fixture);
+  }
+}
+
+void RoomPhysics::AddRobot(const WorldDef& def, const Pose& pose) {
+  const double r = def.robot.diameter / 2.0;
+  b2BodyDef body_def;
+  body_def.type = b2_dynamicBody;
+  body_def.position = ToBox2d(pose.x, pose.y);
+  body_def.angle = static_cast<float>(pose.heading);
+  body_def.allowSleep = false;  // controllers change commands every round; sleeping bodies would miss them
+  b2Body* body = m_world.CreateBody(&body_def);
+  b2CircleShape circle;
+  circle.m_radius = static_cast<float>(r * kMetersPerUnit);
+  b2FixtureDef fixture;
+  fixture.shape = &circle;
+  // Density for a mass of exactly 1, so forces in the definitions read as accelerations.
+  fixture.density = static_cast<float>(1.0 / (std::numbers::pi * circle.m_radius * circle.m_radius));
+  fixture.friction = static_cast<float>(def.physics.contact_friction);
+  fixture.restitution = 0.0F;
+  fixture.userData.pointer = m_bodies.size() + 1;
+  body->CreateFixture(&fixture);
+
+  b2BodyDef control_def;
+  control_def.type = b2_kinematicBody;
+  control_def.position = body_def.position;
+  control_def.angle = body_def.angle;
+  b2Body* control = m_world.CreateBody(&control_def);
+
+  b2FrictionJointDef joint_def;
+  joint_def.bodyA = control;
+  joint_def.bodyB = body;
+  joint_def.localAnchorA.SetZero();
+  joint_def.localAnchorB.SetZero();
+  joint_def.collideConnected = false;
+  auto* joint = static_cast<b2FrictionJoint*>(m_world.CreateJoint(&joint_def));
+
+  m_bodies.push_back(body);
+  m_controls.push_back(control);
+  m_joints.push_back(joint);
+}
+
+void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> commands) {
+  const double dt = 1.0 / physics.substeps;  // one round is one Box2D second
+  const auto force = static_cast<float>(physics.drive_force * kMetersPerUnit);
+  const auto torque = static_cast<float>(physics.drive_torque * kMetersPerUnit * kMetersPerUnit);
+  const auto hold = static_cast<float>(physics.ground_friction);
+  const std::size_t count = m_bodies.size();
+  for (std::size_t i = 0; i < count; ++i) {
+    const bool standing = commands[i].speed == 0.0;
+    m_joints[i]->SetMaxForce(standing ? force * hold : force);
+    m_joints[i]->SetMaxTorque(standing && commands[i].turn == 0.0 ? torque * hold : torque);
+    // The control body's position is irrelevant to the joint (anchors at the centres);
+    // keeping it on the robot avoids float drift over very long runs.
+    m_controls[i]->SetTransform(m_bodies[i]->GetPosition(), m_bodies[i]->GetAngle());
+  }
+  for (int step = 0; step < physics.substeps; ++step) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const Command& command = commands[i];
+      // Aim along the heading at the middle of the substep: the polygon of substeps then
+      // follows the commanded arc to second order.
+      const double heading = m_bodies[i]->GetAngle() + 0.5 * command.turn * dt;
+      const double speed = command.speed * kMetersPerUnit;
+      m_controls[i]->SetLinearVelocity(
+          {static_cast<float>(speed * std::cos(heading)), static_cast<float>(speed * std::sin(heading))});
+      m_controls[i]->SetAngularVelocity(static_cast<float>(command.turn));
+    }
+    m_world.Step(static_cast<float>(dt), physics.velocity_iterations, physics.position_iterations);
+    if (physics.no_reverse) Ratchet();
+  }
+}
+
+// Bristles block backward sliding: remove the velocity component against the heading.
+// (Undoing backward displacement too was tried and rejected: two robots meeting
+// head-on then both refuse to yield and their overlap never resolves.) Within the
+// substep of an impact the solver may still move a robot back a little: 0.0006 per
+// round at the default hold; below ground_friction 1.5 a pusher can win outright.
+void RoomPhysics::Ratchet() {
+  for (b2Body* body : m_bodies) {
+    // The body's rotation already holds (cos, sin) of its angle (b2Rot::Set: cosf, sinf).
+    const b2Rot& q = body->GetTransform().q;
+    const b2Vec2 forward(q.c, q.s);
+    const b2Vec2 v = body->GetLinearVelocity();
+    const float along = b2Dot(v, forward);
+    if (along < 0.0F) body->SetLinearVelocity(v - along * forward);
+  }
+}
+
+std::uint64_t RoomPhysics::StateHash() const {
+  std::uint64_t hash = 0x6A09E667F3BCC909ULL;
+  auto add = [&hash](float value) { hash = Mix64(hash ^ std::bit_cast<std::uint32_t>(value)); };
+  for (const b2Body* body : m_bodies) {
+    const b2Transform& xf = body->GetTransform();
+    add(xf.p.x);
+    add(xf.p.y);
+    add(body->GetAngle());
+    add(body->GetLinearVelocity().x);
+    add(body->GetLinearVelocity().y);
+    add(body->GetAngularVelocity());
+  }
+  return hash;
+}
+
+}  // namespace bristle::detail

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+// The Box2D side of a room: the walls, one robot body per robot tied by a friction joint to a
+// kinematic control body, and one round of the car force model. World steps its robots with
+// it; bench/engine steps the same bodies with it alone to measure the physics limit.
+//
+// Units. Scenario and API values are in room units and rounds (the paper's). Box2D wants
+// bodies of about 0.1-10 m, and its slop (0.005 m) must be small against the 0.01 overlap
+// tolerance, so lengths are scaled by kMetersPerUnit = 4 (a robot is 1 m across, the room
+// 40 m) and one round lasts one Box2D second. Robot mass is 1.
+#pragma once
+
+#include <box2d/box2d.h>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bristle/api/controller.h"
+#include "bristle/engine/defs.h"
+
+namespace bristle::detail {
+
+/// Box2D metres per room unit.
+inline constexpr double kMetersPerUnit = 4.0;
+/// Fixture tag bit of the walls (robots are tagged index + 1; walls this bit plus their WallSide).
+inline constexpr std::uintptr_t kWallTag = std::uintptr_t{1} << 30U;
+
+/// Room units to Box2D metres.
+inline b2Vec2 ToBox2d(double x, double y) {
+  return {static_cast<float>(x * kMetersPerUnit), static_cast<float>(y * kMetersPerUnit)};
+}
+
+/// The Box2D bodies of one room and the car force model that moves them.
+class RoomPhysics {
+ public:
+  /// An empty Box2D world (no gravity, no sleeping).
+  RoomPhysics();
+  RoomPhysics(const RoomPhysics&) = delete;
+  RoomPhysics& operator=(const RoomPhysics&) = delete;
+
+  /// Adds the four walls of `def`'s room (boxes outside it, tagged kWallTag | side).
+  void BuildWalls(const WorldDef& def);
+  /// Adds one robot at `pose` (room units, radians) with its control body and joint; tag = index + 1.
+  void AddRobot(const WorldDef& def, const Pose& pose);
+  /// One round: moves every robot by its command (one per robot, as the motors realize it).
+  void Round(const PhysicsDef& physics, std::span<const Command> commands);
+  /// The Box2D world (for the contact listener).
+  b2World& Box2d() { return m_world; }
+  /// Robot bodies, by robot index.
+  const std::vector<b2Body*>& Bodies() const { return m_bodies; }
+  /// Hash of every robot body's exact position, angle and velocities.
+  std::uint64_t StateHash() const;
+
+ private:
+  void Ratchet();
+  b2World m_world{b2Vec2(0.0F, 0.0F)};
+  std::vector<b2Body*> m_bodies;
+  std::vector<b2Body*> m_controls;
+  std::vector<b2FrictionJoint*> m_joints;
+};
+
+}  // namespace bristle::detail
