@@ -68,7 +68,9 @@ def main():
     print("|---|---|---|")
     for behavior, sensing in sorted({(b, s) for (b, s, _) in keys}):
         for side in ("Full", "Physics"):
-            points = sorted((n, t) for (k, b, s, n), t in runs.items() if (k, b, s) == (side, behavior, sensing))
+            # From n = 100 up: the paper's sizes run in a fixed 10 x 10 room, not at the series' density.
+            points = sorted((n, t) for (k, b, s, n), t in runs.items()
+                            if (k, b, s) == (side, behavior, sensing) and n >= 100)
             if len(points) < 3:
                 continue
             print(f"| {side} {behavior} {sensing} | {points[0][0]:,} .. {points[-1][0]:,} | {slope(points):.2f} |")

@@ -138,6 +138,10 @@ BENCHMARK(BM_RenderAndEncode)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond
 
 /// The FrameWriter pipeline: frames submitted as fast as they are taken, rendered and written as
 /// PNG files by range(1) worker threads; the rate a run's frames can reach with nothing else to do.
+// Frames per writer: a writer starts its worker threads, and each thread makes its GL context
+// and framebuffers on its first frame, as in a run; 16 frames let that start-up dominate.
+constexpr int kFramesPerWriter = 96;
+
 void BM_FrameWriter(benchmark::State& state) {
   const Scene scene = PaperScene();
   const auto folder = std::filesystem::temp_directory_path() / "bristle_bench_frames";
@@ -148,9 +152,9 @@ void BM_FrameWriter(benchmark::State& state) {
     options.style = StyleOf(static_cast<int>(state.range(0)));
     options.threads = static_cast<int>(state.range(1));
     FrameWriter writer(options);
-    for (int i = 0; i < 16; ++i) writer.Submit(scene);
+    for (int i = 0; i < kFramesPerWriter; ++i) writer.Submit(scene);
     writer.Finish();
-    frames += 16;
+    frames += kFramesPerWriter;
   }
   std::filesystem::remove_all(folder);
   state.counters["fps"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
