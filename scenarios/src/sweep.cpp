@@ -3,8 +3,10 @@
 #include "bristle/scenarios/sweep.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
@@ -71,6 +73,27 @@ void WriteWholeAtomic(const std::filesystem::path& target, std::string_view text
   if (error) {
     std::filesystem::remove(temp, error);
     throw SweepError("cannot write '" + target.string() + "': " + error.message());
+  }
+}
+
+// Removes the temporaries WriteWholeAtomic leaves behind when a sweep is killed between writing
+// and renaming (".table.csv.tmp1234"): only those of processes that no longer exist, so a sweep
+// running in the same folder keeps its own.
+void RemoveStaleTemporaries(const std::filesystem::path& dir) {
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    const std::size_t mark = name.rfind(".tmp");
+    if (name.empty() || name[0] != '.' || mark == std::string::npos || mark + 4 == name.size()) continue;
+    const std::string_view digits = std::string_view(name).substr(mark + 4);
+    if (!std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; })) continue;
+    long pid = 0;
+    if (std::from_chars(digits.data(), digits.data() + digits.size(), pid).ec != std::errc() || pid <= 0) continue;
+    if (pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
+      std::error_code ignored;
+      std::filesystem::remove(entry.path(), ignored);
+    }
   }
 }
 
@@ -446,6 +469,7 @@ std::vector<std::optional<nlohmann::json>> MatchRecords(const SweepPlan& plan, s
 
 SweepResult RunSweep(const SweepPlan& plan, const std::filesystem::path& dir, const SweepOptions& options) {
   ClaimSweepDir(plan, dir);
+  RemoveStaleTemporaries(dir);
   const std::filesystem::path runs_path = dir / "runs.jsonl";
   SweepResult result;
   result.total = plan.Runs().size();

@@ -2,6 +2,8 @@
 // The sweep library: Wilson intervals, censored medians, the logistic fit and sigma50, list parsing,
 // plan expansion, runs.jsonl, resume after an interrupted sweep, and -j 1 against -j 2.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -225,6 +227,31 @@ TEST(Sweep, ResumeAndThreadsGiveTheSameTables) {
   EXPECT_NE(table.find("rr_contacts_per_robot_round,rw_contacts_per_robot_round,mean_contact_rounds"), std::string::npos);
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);  // header + 4 cells
   for (const auto& dir : {whole, resumed, threaded}) std::filesystem::remove_all(dir);
+}
+
+// A SIGKILL between writing a table's temporary and renaming it leaves ".table.csv.tmpPID"; the
+// next sweep in the folder removes those of dead processes and keeps a live process's.
+TEST(Sweep, StaleTemporariesOfDeadProcessesAreRemoved) {
+  const SweepPlan plan = SweepPlan::Expand(SmallSpec());
+  const std::filesystem::path dir = TempDir("stale");
+  SweepOptions options;
+  options.jobs = 2;
+  options.run_limit = 2;
+  RunSweep(plan, dir, options);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // now a PID of no process
+  const auto dead = dir / (".table.csv.tmp" + std::to_string(child));
+  const auto live = dir / (".sigma50.csv.tmp" + std::to_string(::getppid()));
+  const auto other = dir / ".notes.tmpx";
+  for (const auto& file : {dead, live, other}) std::ofstream(file) << "partial";
+  options.run_limit.reset();
+  EXPECT_TRUE(RunSweep(plan, dir, options).complete);
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_TRUE(std::filesystem::exists(other));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
