@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "bristle/api/forwarding_perception.h"
 #include "bristle/api/params.h"
 #include "bristle/engine/observer.h"
 #include "bristle/metrics/evaluators.h"
@@ -22,31 +23,23 @@ namespace {
 
 // Forwards every sense to the world's perception, pausing the work meter around the sensor
 // calls: computing a simulated reading (noise, grids) is the simulator's work, not the robot's.
-class MeteredPerception final : public Perception {
+class MeteredPerception final : public ForwardingPerception {
  public:
-  MeteredPerception(const Perception& inner, WorkMeter* meter) : m_inner(inner), m_meter(meter) {}
-  Uid Self() const override { return m_inner.Self(); }
-  std::int64_t Round() const override { return m_inner.Round(); }
-  int RobotCount() const override { return m_inner.RobotCount(); }
-  std::size_t NeighborCount() const override { return m_inner.NeighborCount(); }
-  Uid NeighborAt(std::size_t i) const override { return m_inner.NeighborAt(i); }
+  MeteredPerception(const Perception& inner, WorkMeter* meter) : ForwardingPerception(inner), m_meter(meter) {}
   std::optional<double> Distance(Uid target) const override {
     if (m_meter != nullptr) m_meter->Pause();
-    const std::optional<double> value = m_inner.Distance(target);
+    const std::optional<double> value = Inner().Distance(target);
     if (m_meter != nullptr) m_meter->Resume();
     return value;
   }
   std::optional<double> BeaconDistance(std::string_view name) const override {
     if (m_meter != nullptr) m_meter->Pause();
-    const std::optional<double> value = m_inner.BeaconDistance(name);
+    const std::optional<double> value = Inner().BeaconDistance(name);
     if (m_meter != nullptr) m_meter->Resume();
     return value;
   }
-  std::size_t InboxSize() const override { return m_inner.InboxSize(); }
-  const Message& InboxAt(std::size_t i) const override { return m_inner.InboxAt(i); }
 
  private:
-  const Perception& m_inner;
   WorkMeter* m_meter;
 };
 

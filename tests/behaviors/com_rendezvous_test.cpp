@@ -2,6 +2,7 @@
 // com_rendezvous: leader election, stopping and restarting, with hand-made perceptions.
 #include <gtest/gtest.h>
 
+#include "bristle/api/forwarding_perception.h"
 #include "bristle/api/static_perception.h"
 #include "bristle/behaviors/com_rendezvous.h"
 #include "bristle/behaviors/registry.h"
@@ -121,36 +122,27 @@ TEST(ComRendezvous, RobustTouchIgnoresOccasionalNoisyTouches) {
 }
 
 // Counts the distance readings a controller asks for (the engine's ReadingsTaken, by hand).
-class CountingPerception final : public Perception {
+class CountingPerception final : public ForwardingPerception {
  public:
-  explicit CountingPerception(StaticPerception inner) : m_inner(std::move(inner)) {}
-  StaticPerception& Inner() { return m_inner; }
+  explicit CountingPerception(StaticPerception& inner) : ForwardingPerception(inner) {}
   int Reads() const { return m_reads; }
-  Uid Self() const override { return m_inner.Self(); }
-  std::int64_t Round() const override { return m_inner.Round(); }
-  int RobotCount() const override { return m_inner.RobotCount(); }
-  std::size_t NeighborCount() const override { return m_inner.NeighborCount(); }
-  Uid NeighborAt(std::size_t i) const override { return m_inner.NeighborAt(i); }
   std::optional<double> Distance(Uid target) const override {
     ++m_reads;
-    return m_inner.Distance(target);
+    return Inner().Distance(target);
   }
-  std::optional<double> BeaconDistance(std::string_view name) const override { return m_inner.BeaconDistance(name); }
-  std::size_t InboxSize() const override { return m_inner.InboxSize(); }
-  const Message& InboxAt(std::size_t i) const override { return m_inner.InboxAt(i); }
 
  private:
-  StaticPerception m_inner;
   mutable int m_reads = 0;
 };
 
 TEST(ComRendezvous, RobustReadsEachNeighbourOnceARound) {
   // Communicate reads all three for D_i; Decide's touch windows reuse those readings.
   ComRendezvousController robot(2, 4, Config(4));
-  CountingPerception p(Readings(2, {{1, 0.26}, {3, 0.5}, {4, 0.5}}));
-  p.Inner().inbox = {Broadcast(1, true, 0.9F), Broadcast(3, false, 1.3F), Broadcast(4, false, 1.3F)};
+  StaticPerception senses = Readings(2, {{1, 0.26}, {3, 0.5}, {4, 0.5}});
+  senses.inbox = {Broadcast(1, true, 0.9F), Broadcast(3, false, 1.3F), Broadcast(4, false, 1.3F)};
+  CountingPerception p(senses);
   for (int round = 1; round <= 12; ++round) {
-    p.Inner().round = round;
+    senses.round = round;
     robot.Communicate(p);
     robot.Decide(p);
     EXPECT_EQ(p.Reads(), 3 * round) << "round " << round;
@@ -158,13 +150,14 @@ TEST(ComRendezvous, RobustReadsEachNeighbourOnceARound) {
   // The windows were fed the reused readings: after 12 rounds of 0.26 the robot touches the stopped leader.
   EXPECT_TRUE(robot.Stopped());
   // A Decide without this round's Communicate reads for itself.
-  p.Inner().round = 13;
+  senses.round = 13;
   robot.Decide(p);
   EXPECT_EQ(p.Reads(), 3 * 12 + 3);
   // A robot missing one reading still reads (and feeds) the others once a round, and sends no sum.
   ComRendezvousController partial(2, 4, Config(4));
-  CountingPerception q(Readings(2, {{1, 0.26}, {3, 0.5}}));
-  q.Inner().robot_count = 4;
+  StaticPerception partial_senses = Readings(2, {{1, 0.26}, {3, 0.5}});
+  partial_senses.robot_count = 4;
+  CountingPerception q(partial_senses);
   const auto message = partial.Communicate(q);
   ASSERT_TRUE(message.has_value());
   EXPECT_EQ(*message->Read<std::uint8_t>(1) & 2U, 0U);
