@@ -47,8 +47,7 @@ CommandLog RecordCommands(bristle::World& world, int rounds) {
 // The room of `def` with robots at `poses` in RoomPhysics alone, as World builds it.
 std::unique_ptr<RoomPhysics> BuildRoom(const bristle::WorldDef& def, const std::vector<bristle::Pose>& poses) {
   auto room = std::make_unique<RoomPhysics>();
-  room->BuildWalls(def);
-  for (const bristle::Pose& pose : poses) room->AddRobot(def, pose);
+  room->Populate(def, poses);
   return room;
 }
 

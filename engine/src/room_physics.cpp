@@ -40,6 +40,19 @@ constexpr double kWallThickness = 1.0;
 
 RoomPhysics::RoomPhysics() { m_world.SetAllowSleeping(false); }
 
+void RoomPhysics::Populate(const WorldDef& def, std::span<const Pose> poses) {
+  BuildWalls(def);
+  m_bodies.reserve(poses.size());
+  m_controls.reserve(poses.size());
+  m_joints.reserve(poses.size());
+  for (const Pose& pose : poses) AddRobot(def, pose);
+}
+
+Pose RoomPhysics::PoseOf(std::size_t i) const {
+  const b2Vec2 p = m_bodies[i]->GetPosition();
+  return {p.x / kMetersPerUnit, p.y / kMetersPerUnit, m_bodies[i]->GetAngle()};
+}
+
 void RoomPhysics::BuildWalls(const WorldDef& def) {
   const double size = def.room_size;
   const double t = kWallThickness;

@@ -38,20 +38,22 @@ class RoomPhysics {
   RoomPhysics(const RoomPhysics&) = delete;
   RoomPhysics& operator=(const RoomPhysics&) = delete;
 
-  /// Adds the four walls of `def`'s room (boxes outside it, tagged kWallTag | side).
-  void BuildWalls(const WorldDef& def);
-  /// Adds one robot at `pose` (room units, radians) with its control body and joint; tag = index + 1.
-  void AddRobot(const WorldDef& def, const Pose& pose);
+  /// Builds `def`'s room: the four walls (boxes outside it, tagged kWallTag | side), then one
+  /// robot per pose (room units, radians) with its control body and joint, tagged index + 1.
+  /// Call once, on an empty room.
+  void Populate(const WorldDef& def, std::span<const Pose> poses);
   /// One round: moves every robot by its command (one per robot, as the motors realize it).
   void Round(const PhysicsDef& physics, std::span<const Command> commands);
   /// The Box2D world (for the contact listener).
   b2World& Box2d() { return m_world; }
-  /// Robot bodies, by robot index.
-  const std::vector<b2Body*>& Bodies() const { return m_bodies; }
+  /// Robot `i`'s pose in room units (x, y) and radians (Box2D's angle, not wrapped).
+  Pose PoseOf(std::size_t i) const;
   /// Hash of every robot body's exact position, angle and velocities.
   std::uint64_t StateHash() const;
 
  private:
+  void BuildWalls(const WorldDef& def);
+  void AddRobot(const WorldDef& def, const Pose& pose);
   void Ratchet();
   b2World m_world{b2Vec2(0.0F, 0.0F)};
   std::vector<b2Body*> m_bodies;

@@ -430,13 +430,15 @@ struct World::Impl final : b2ContactListener {
   void Move() {
     for (std::size_t i = 0; i < count; ++i) actuated[i] = Actuate(i);
     room.Round(def.physics, actuated);
-    const std::vector<b2Body*>& bodies = room.Bodies();
-    for (std::size_t i = 0; i < count; ++i) {
-      const b2Vec2 p = bodies[i]->GetPosition();
-      states[i].x = p.x / kMetersPerUnit;
-      states[i].y = p.y / kMetersPerUnit;
-      states[i].heading = WrapAngle(bodies[i]->GetAngle());
-    }
+    for (std::size_t i = 0; i < count; ++i) SetPose(i);
+  }
+
+  // The robot's state as its body holds it (floats, so not exactly the double pose asked for).
+  void SetPose(std::size_t i) {
+    const Pose pose = room.PoseOf(i);
+    states[i].x = pose.x;
+    states[i].y = pose.y;
+    states[i].heading = WrapAngle(pose.heading);
   }
 
   // What the motors really do with the command: faults (bias, noise, stuck motors), then
@@ -512,7 +514,7 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   impl.def = def;
   impl.CheckPoses(poses);
   impl.room.Box2d().SetContactListener(&impl);
-  impl.room.BuildWalls(def);
+  impl.room.Populate(def, poses);
   impl.count = poses.size();
   impl.states.resize(impl.count);
   // Small swarms are cheaper on one thread; the result is the same either way.
@@ -561,22 +563,17 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   context.limits = {def.robot.diameter, def.robot.max_step, def.robot.max_turn};
   context.max_message_bytes = def.radio.max_bytes;
   for (std::size_t i = 0; i < impl.count; ++i) {
-    impl.room.AddRobot(def, poses[i]);
     RobotState& state = impl.states[i];
     state.uid = static_cast<Uid>(i + 1);
-    state.x = poses[i].x;
-    state.y = poses[i].y;
+    // The poses are doubles but bodies are floats: report the position the body really holds.
+    const Pose held = impl.room.PoseOf(i);
+    state.x = held.x;
+    state.y = held.y;
     state.heading = WrapAngle(poses[i].heading);
     context.uid = state.uid;
     impl.controllers.push_back(factory(context));
     if (!impl.controllers.back()) throw DefinitionError("behavior.name", "the controller factory returned no controller");
     state.status = impl.controllers.back()->InitialStatus();
-  }
-  // The poses are doubles but bodies are floats: report what the bodies really hold.
-  for (std::size_t i = 0; i < impl.count; ++i) {
-    const b2Vec2 p = impl.room.Bodies()[i]->GetPosition();
-    impl.states[i].x = p.x / kMetersPerUnit;
-    impl.states[i].y = p.y / kMetersPerUnit;
   }
 }
 

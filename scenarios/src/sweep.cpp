@@ -55,9 +55,12 @@ std::string ReadWhole(const std::filesystem::path& path) {
   return text.str();
 }
 
+// WriteWholeAtomic's temporaries are ".NAME" + kTempMark + PID (RemoveStaleTemporaries reads them).
+constexpr std::string_view kTempMark = ".tmp";
+
 void WriteWholeAtomic(const std::filesystem::path& target, std::string_view text) {
   const std::filesystem::path temp =
-      target.parent_path() / fmt::format(".{}.tmp{}", target.filename().string(), ::getpid());
+      target.parent_path() / fmt::format(".{}{}{}", target.filename().string(), kTempMark, ::getpid());
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     out << text;
@@ -83,9 +86,9 @@ void RemoveStaleTemporaries(const std::filesystem::path& dir) {
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
     const std::string name = entry.path().filename().string();
-    const std::size_t mark = name.rfind(".tmp");
-    if (name.empty() || name[0] != '.' || mark == std::string::npos || mark + 4 == name.size()) continue;
-    const std::string_view digits = std::string_view(name).substr(mark + 4);
+    const std::size_t mark = name.rfind(kTempMark);
+    if (name[0] != '.' || mark == std::string::npos || mark + kTempMark.size() == name.size()) continue;
+    const std::string_view digits = std::string_view(name).substr(mark + kTempMark.size());
     if (!std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; })) continue;
     long pid = 0;
     if (std::from_chars(digits.data(), digits.data() + digits.size(), pid).ec != std::errc() || pid <= 0) continue;
