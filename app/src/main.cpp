@@ -201,8 +201,9 @@ int Main(int argc, char** argv) {
   run->add_option("--size", run_args.size, "frame size WIDTHxHEIGHT in pixels (sets render.width, render.height)");
   run->add_option("--background", run_args.background,
                   "background colour #rrggbb or #rrggbbaa (sets render.background; other colours: --set render.palette.NAME=#rrggbb)");
-  run->add_option("--antialias", run_args.antialias,
-                  "anti-aliasing samples per pixel: 1 (off), 4, 9 or 16 (sets render.antialias)");
+  run->add_option(
+      "--antialias", run_args.antialias,
+      "anti-aliasing: 1 (off), 4 (edge coverage), 9 or 16 (and 3 x 3 or 4 x 4 supersampling) (sets render.antialias)");
   run->add_option("--video", run_args.video, "write a video (.mp4 or .gif; needs ffmpeg)");
   run->add_flag("--figure", run_args.figure, "write figure.png with the panels of render.panels");
   run->add_flag("--trace", run_args.trace, "write trace.csv (round,uid,x,y,heading,status)");

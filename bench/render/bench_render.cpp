@@ -43,9 +43,12 @@ FrameStyle StyleOf(int size) {
   return style;
 }
 
-void BM_Render(benchmark::State& state) {
+/// Renders the paper scene at range(0) pixels a side with `method` at `antialias` samples (1 = off).
+void RenderWith(benchmark::State& state, AntialiasMethod method, int antialias) {
   const Scene scene = PaperScene();
-  const FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
+  FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
+  style.antialias_method = method;
+  style.antialias = antialias;
   Renderer renderer;
   Image image;
   for (auto _ : state) {
@@ -53,37 +56,25 @@ void BM_Render(benchmark::State& state) {
     benchmark::DoNotOptimize(image.pixels.data());
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel(renderer.GlInfo() + ", samples " + std::to_string(renderer.EffectiveSamples(style)));
+  state.SetLabel(renderer.GlInfo() + ", samples drawn " + std::to_string(renderer.EffectiveSamples(style)));
 }
+
+/// The default: edge coverage at the frame's own size.
+void BM_Render(benchmark::State& state) { RenderWith(state, FrameStyle{}.antialias_method, FrameStyle{}.antialias); }
 BENCHMARK(BM_Render)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-void BM_RenderMultisample(benchmark::State& state) {
-  const Scene scene = PaperScene();
-  FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
-  style.antialias_method = AntialiasMethod::Multisample;
-  Renderer renderer;
-  Image image;
-  for (auto _ : state) {
-    renderer.RenderInto(scene, style, image);
-    benchmark::DoNotOptimize(image.pixels.data());
-  }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.SetLabel("samples " + std::to_string(renderer.EffectiveSamples(style)));
-}
+void BM_RenderSupersample(benchmark::State& state) { RenderWith(state, AntialiasMethod::Supersample, 4); }
+BENCHMARK(BM_RenderSupersample)
+    ->Arg(800)
+    ->Arg(1600)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+void BM_RenderMultisample(benchmark::State& state) { RenderWith(state, AntialiasMethod::Multisample, 4); }
 BENCHMARK(BM_RenderMultisample)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-void BM_RenderNoAntialias(benchmark::State& state) {
-  const Scene scene = PaperScene();
-  FrameStyle style = StyleOf(static_cast<int>(state.range(0)));
-  style.antialias = 1;
-  Renderer renderer;
-  Image image;
-  for (auto _ : state) {
-    renderer.RenderInto(scene, style, image);
-    benchmark::DoNotOptimize(image.pixels.data());
-  }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-}
+void BM_RenderNoAntialias(benchmark::State& state) { RenderWith(state, AntialiasMethod::Coverage, 1); }
 BENCHMARK(BM_RenderNoAntialias)->Arg(800)->Arg(1600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 /// A crowd: range(0) robots in a room sized for about 10% floor cover, at 1600 x 1600.

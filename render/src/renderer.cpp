@@ -1,15 +1,19 @@
 // SPDX-License-Identifier: MIT
 // OpenGL drawing into an OSMesa context (Mesa's llvmpipe: GL 4.5 compatibility profile, at most
-// 4 multisample samples on Debian 12). Anti-aliasing by supersampling (draw larger, average on the
-// CPU) or by a multisample framebuffer; docs/rendering.md compares them. Geometry is built on the CPU as one triangle list in pixel
-// coordinates and drawn with client vertex arrays: one draw call and one glReadPixels per frame.
+// 4 multisample samples on Debian 12). Anti-aliasing by edge coverage (a one-pixel alpha ramp
+// across every edge, drawn at the frame's size), by supersampling (draw larger, average on the
+// CPU) or by a multisample framebuffer; docs/rendering.md compares them. Geometry is built on the CPU as one triangle
+// list in pixel coordinates and drawn with client vertex arrays: one draw call and one glReadPixels per frame.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -137,64 +141,234 @@ class ThreadContext {
   int m_samples = 0;
 };
 
+/// How a style's anti-aliasing is carried out in this context.
+struct Sampling {
+  int samples = 1;       // multisample samples per drawn pixel
+  int factor = 1;        // supersampling factor per side
+  bool feather = false;  // edges ramp over one drawn pixel
+};
+
+Sampling SamplingFor(const ThreadContext& context, const FrameStyle& style) {
+  Sampling sampling;
+  if (style.antialias <= 1) return sampling;
+  switch (style.antialias_method) {
+    case AntialiasMethod::Coverage:
+      // 4 (the default) draws at the frame's own size; 9 and 16 add 3 x 3 or 4 x 4 supersampling.
+      sampling.feather = true;
+      if (style.antialias >= 9) sampling.factor = context.Factor(style.antialias, style.width, style.height);
+      break;
+    case AntialiasMethod::Supersample:
+      sampling.factor = context.Factor(style.antialias, style.width, style.height);
+      break;
+    case AntialiasMethod::Multisample:
+      sampling.samples = context.Samples(style.antialias);
+      break;
+  }
+  return sampling;
+}
+
 ThreadContext& CurrentContext() {
+  // llvmpipe's rasteriser threads allocate their bins for each frame and free them after it, and
+  // glibc then hands the memory back to the kernel: every frame paid fresh page faults again (a
+  // 1,000-robot crowd frame took 95 instead of 22 ms, depending on how the heap happened to lie).
+  // Keeping up to 256 MiB of freed memory per arena for reuse makes the cost steady.
+  static std::once_flag keepFreedMemory;
+  std::call_once(keepFreedMemory, [] { mallopt(M_TRIM_THRESHOLD, 256 << 20); });
   thread_local ThreadContext context;
   context.MakeCurrent();
   return context;
 }
 
-/// Collects coloured triangles in pixel coordinates.
+/// One point of a cross-section profile: `offset` pixels outward from a contour, where coverage is `alpha` (0 .. 1).
+struct ProfilePoint {
+  double offset;
+  double alpha;
+};
+
+/// Collects coloured triangles in pixel coordinates. With `feather` on, every edge gets a ramp of
+/// coverage one pixel wide centred on it (alpha 1 inside, 0 outside: the coverage of a pixel-wide
+/// box filter across a straight edge), so a frame drawn at its own size is anti-aliased without
+/// drawing 4 times the pixels; with it off, shapes have hard edges (for supersampling or none).
 class Mesh {
  public:
-  void Triangle(Point a, Point b, Point c, Rgba color) {
-    Add(a, color);
-    Add(b, color);
-    Add(c, color);
+  /// Feathers edges over `pixel` units (one drawn pixel, in the mesh's coordinates); 0 = hard edges.
+  void SetFeather(double pixel) {
+    m_feather = pixel > 0.0;
+    m_pixel = pixel;
   }
-  void Quad(Point a, Point b, Point c, Point d, Rgba color) {
-    Triangle(a, b, c, color);
-    Triangle(a, c, d, color);
+
+  /// Filled convex polygon (corners in order, either winding).
+  void Polygon(std::initializer_list<Point> corners, Rgba color) {
+    m_contour.assign(corners.begin(), corners.end());
+    Miters(true);
+    if (!m_feather) {
+      Fan(0.0, color);
+      return;
+    }
+    // Inset by half a pixel where the shape is wide enough; a tiny shape keeps its middle solid.
+    const double inset = std::min(0.5 * m_pixel, 0.8 * Inradius());
+    Fan(-inset, color);
+    const ProfilePoint ramp[] = {{-inset, 1.0}, {0.5 * m_pixel, 0.0}};
+    Strips(ramp, true, color);
   }
   /// Axis-aligned rectangle from (x0, y0) to (x1, y1).
   void Rect(double x0, double y0, double x1, double y1, Rgba color) {
-    Quad({x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, color);
+    Polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, color);
+  }
+  /// Rectangular frame `width` pixels wide just outside the rectangle (x0, y0) .. (x1, y1).
+  void Frame(double x0, double y0, double x1, double y1, double width, Rgba color) {
+    const double h = width / 2.0;
+    m_contour = {{x0 - h, y0 - h}, {x1 + h, y0 - h}, {x1 + h, y1 + h}, {x0 - h, y1 + h}};
+    Miters(true);
+    Band(width, true, color);
   }
   /// Ring between radii `inner` and `outer` around (cx, cy) (pixels); inner 0 gives a disc.
   void Annulus(double cx, double cy, double inner, double outer, Rgba color) {
     if (outer <= 0.0 || outer <= inner) return;
-    // About one segment per 2 pixels of circumference keeps curves smooth at any size.
-    const int segments = std::clamp(static_cast<int>(std::ceil(std::numbers::pi * outer)), 12, 1024);
+    // Enough segments that a chord strays at most 0.1 pixels from the circle (pi / acos(1 - 0.1 / r)
+    // is about pi * sqrt(5 r)): below what coverage can show, and for large circles far fewer thin
+    // triangles for llvmpipe to set up than one segment per 2 pixels of circumference.
+    const int segments = std::clamp(static_cast<int>(std::ceil(std::numbers::pi * std::sqrt(5.0 * outer))), 12, 1024);
+    const double middle = inner <= 0.0 ? outer : (inner + outer) / 2.0;
+    m_contour.resize(static_cast<std::size_t>(segments));
     for (int i = 0; i < segments; ++i) {
-      const double a0 = 2.0 * std::numbers::pi * i / segments;
-      const double a1 = 2.0 * std::numbers::pi * (i + 1) / segments;
-      const Point o0{cx + outer * std::cos(a0), cy + outer * std::sin(a0)};
-      const Point o1{cx + outer * std::cos(a1), cy + outer * std::sin(a1)};
-      if (inner <= 0.0) {
-        Triangle({cx, cy}, o0, o1, color);
-      } else {
-        const Point i0{cx + inner * std::cos(a0), cy + inner * std::sin(a0)};
-        const Point i1{cx + inner * std::cos(a1), cy + inner * std::sin(a1)};
-        Quad(i0, o0, o1, i1, color);
-      }
+      const double a = 2.0 * std::numbers::pi * i / segments;
+      m_contour[static_cast<std::size_t>(i)] = {cx + middle * std::cos(a), cy + middle * std::sin(a)};
     }
+    Miters(true);
+    if (inner > 0.0) {
+      Band(outer - inner, true, color);
+      return;
+    }
+    if (!m_feather) {
+      Fan(0.0, color);
+      return;
+    }
+    const double inset = std::min(0.5 * m_pixel, 0.8 * outer);
+    Fan(-inset, color);
+    const ProfilePoint ramp[] = {{-inset, 1.0}, {0.5 * m_pixel, 0.0}};
+    Strips(ramp, true, color);
   }
-  /// Segment from a to b, `width` pixels wide.
+  /// Segment from a to b, `width` pixels wide (its ends are square and not feathered, so chained
+  /// segments join without seams).
   void Segment(Point a, Point b, double width, Rgba color) {
     const double dx = b.x - a.x;
     const double dy = b.y - a.y;
     const double length = std::hypot(dx, dy);
     if (length <= 1e-9) return;
-    const double nx = -dy / length * width / 2.0;
-    const double ny = dx / length * width / 2.0;
-    Quad({a.x + nx, a.y + ny}, {b.x + nx, b.y + ny}, {b.x - nx, b.y - ny}, {a.x - nx, a.y - ny}, color);
+    m_contour = {a, b};
+    const Point normal{-dy / length, dx / length};
+    m_miters = {normal, normal};
+    Band(width, false, color);
   }
   const std::vector<Vertex>& Vertices() const { return m_vertices; }
   void Clear() { m_vertices.clear(); }
 
  private:
-  void Add(Point p, Rgba c) {
-    m_vertices.push_back({static_cast<float>(p.x), static_cast<float>(p.y), {c.r, c.g, c.b, c.a}});
+  void Add(Point p, Rgba c, double alpha) {
+    m_vertices.push_back({static_cast<float>(p.x),
+                          static_cast<float>(p.y),
+                          {c.r, c.g, c.b, static_cast<std::uint8_t>(std::lround(c.a * alpha))}});
   }
+  Point At(std::size_t i, double offset) const {
+    return {m_contour[i].x + offset * m_miters[i].x, m_contour[i].y + offset * m_miters[i].y};
+  }
+
+  /// For each contour corner, the offset that moves both adjacent edges one pixel outward.
+  void Miters(bool closed) {
+    const std::size_t n = m_contour.size();
+    double area = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point& p = m_contour[i];
+      const Point& q = m_contour[(i + 1) % n];
+      area += p.x * q.y - q.x * p.y;
+    }
+    const double outward = area >= 0.0 ? 1.0 : -1.0;
+    m_normals.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point& p = m_contour[i];
+      const Point& q = m_contour[(i + 1) % n];
+      const double length = std::max(std::hypot(q.x - p.x, q.y - p.y), 1e-12);
+      m_normals[i] = {outward * (q.y - p.y) / length, -outward * (q.x - p.x) / length};
+    }
+    m_miters.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point& before = m_normals[closed ? (i + n - 1) % n : i];
+      const Point& after = m_normals[i];
+      // (n1 + n2) / (1 + n1.n2) lies one unit from both edge lines; sharp corners are capped at 4.
+      const double denominator = std::max(1.0 + before.x * after.x + before.y * after.y, 0.125);
+      m_miters[i] = {(before.x + after.x) / denominator, (before.y + after.y) / denominator};
+    }
+  }
+  /// Distance from the centroid to the nearest edge line: a tiny shape must not be inset past it.
+  double Inradius() const {
+    Point centre{0.0, 0.0};
+    for (const Point& p : m_contour) centre = {centre.x + p.x, centre.y + p.y};
+    const double n = static_cast<double>(m_contour.size());
+    centre = {centre.x / n, centre.y / n};
+    double nearest = 1e30;
+    for (std::size_t i = 0; i < m_contour.size(); ++i) {
+      const double distance =
+          (m_contour[i].x - centre.x) * m_normals[i].x + (m_contour[i].y - centre.y) * m_normals[i].y;
+      nearest = std::min(nearest, std::abs(distance));
+    }
+    return nearest;
+  }
+  /// Triangle fan over the contour moved `offset` pixels outward (a convex fill).
+  void Fan(double offset, Rgba color) {
+    for (std::size_t i = 1; i + 1 < m_contour.size(); ++i) {
+      Add(At(0, offset), color, 1.0);
+      Add(At(i, offset), color, 1.0);
+      Add(At(i + 1, offset), color, 1.0);
+    }
+  }
+  /// A band `width` pixels wide centred on the contour.
+  void Band(double width, bool closed, Rgba color) {
+    const double h = width / 2.0;
+    const double p = 0.5 * m_pixel;
+    if (!m_feather) {
+      const ProfilePoint hard[] = {{-h, 1.0}, {h, 1.0}};
+      Strips(hard, closed, color);
+    } else if (width >= m_pixel) {
+      const ProfilePoint soft[] = {{-h - p, 0.0}, {-h + p, 1.0}, {h - p, 1.0}, {h + p, 0.0}};
+      Strips(soft, closed, color);
+    } else {
+      // Thinner than a pixel: the box filter's trapezoid peaks at the width's share of a pixel.
+      const double share = width / m_pixel;
+      const ProfilePoint thin[] = {{-h - p, 0.0}, {h - p, share}, {p - h, share}, {h + p, 0.0}};
+      Strips(thin, closed, color);
+    }
+  }
+  /// Quads between consecutive profile offsets along every contour edge, alpha from the profile.
+  template <std::size_t N>
+  void Strips(const ProfilePoint (&profile)[N], bool closed, Rgba color) {
+    const std::size_t n = m_contour.size();
+    const std::size_t edges = closed ? n : n - 1;
+    for (std::size_t k = 0; k + 1 < N; ++k) {
+      const ProfilePoint& from = profile[k];
+      const ProfilePoint& to = profile[k + 1];
+      if (to.offset - from.offset <= 1e-9) continue;
+      for (std::size_t i = 0; i < edges; ++i) {
+        const std::size_t j = (i + 1) % n;
+        const Point a = At(i, from.offset);
+        const Point b = At(j, from.offset);
+        const Point c = At(j, to.offset);
+        const Point d = At(i, to.offset);
+        Add(a, color, from.alpha);
+        Add(b, color, from.alpha);
+        Add(c, color, to.alpha);
+        Add(a, color, from.alpha);
+        Add(c, color, to.alpha);
+        Add(d, color, to.alpha);
+      }
+    }
+  }
+
+  bool m_feather = false;
+  double m_pixel = 0.0;
+  std::vector<Point> m_contour;
+  std::vector<Point> m_normals;
+  std::vector<Point> m_miters;
   std::vector<Vertex> m_vertices;
 };
 
@@ -266,10 +440,8 @@ void BuildMesh(const Scene& scene, const FrameStyle& style, const detail::Layout
   const double x1 = x0 + layout.side;
   const double y1 = y0 + layout.side;
   const double w = layout.wall;
-  mesh.Rect(x0 - w, y0 - w, x1 + w, y0, palette.wall);
-  mesh.Rect(x0 - w, y1, x1 + w, y1 + w, palette.wall);
-  mesh.Rect(x0 - w, y0, x0, y1, palette.wall);
-  mesh.Rect(x1, y0, x1 + w, y1, palette.wall);
+  // One frame rather than four rectangles, so feathered edges leave no seam at the corners.
+  mesh.Frame(x0, y0, x1, y1, w, palette.wall);
 
   const double radius = scene.robot_diameter / 2.0 * s;
 
@@ -288,7 +460,7 @@ void BuildMesh(const Scene& scene, const FrameStyle& style, const detail::Layout
   for (const SceneBeacon& beacon : scene.beacons) {
     const Point c = layout.ToPixel(beacon.x, beacon.y);
     const double h = std::max(4.0, radius * 0.8);
-    mesh.Quad({c.x, c.y - h}, {c.x + h, c.y}, {c.x, c.y + h}, {c.x - h, c.y}, palette.beacon);
+    mesh.Polygon({{c.x, c.y - h}, {c.x + h, c.y}, {c.x, c.y + h}, {c.x - h, c.y}}, palette.beacon);
   }
 
   // Robots: a faint outline of the body and a filled arrow inside it along the heading.
@@ -304,8 +476,11 @@ void BuildMesh(const Scene& scene, const FrameStyle& style, const detail::Layout
     const double lx = -fy;
     const double ly = fx;
     auto at = [&](double forward, double left) { return Point{c.x + fx * forward + lx * left, c.y + fy * forward + ly * left}; };
-    mesh.Triangle(at(0.92, 0.0), at(0.10, 0.62), at(0.10, -0.62), color);
-    mesh.Quad(at(0.12, 0.2), at(-0.8, 0.2), at(-0.8, -0.2), at(0.12, -0.2), color);
+    mesh.Polygon({at(0.92, 0.0), at(0.10, 0.62), at(0.10, -0.62)}, color);
+    // The shaft runs well into the head (to 0.4, where the head is 0.39 wide) so that its feathered
+    // front edge lies under the head's solid middle; ending it at the head's base would leave two
+    // half-covered ramps on one line, a visible seam across the arrow.
+    mesh.Polygon({at(0.4, 0.2), at(-0.8, 0.2), at(-0.8, -0.2), at(0.4, -0.2)}, color);
   }
 }
 
@@ -326,9 +501,9 @@ Image Renderer::Render(const Scene& scene, const FrameStyle& style) {
 void Renderer::RenderInto(const Scene& scene, const FrameStyle& style, Image& out) {
   Validate(style);
   ThreadContext& context = CurrentContext();
-  const bool multisample = style.antialias_method == AntialiasMethod::Multisample;
-  const int samples = multisample ? context.Samples(style.antialias) : 1;
-  const int factor = multisample ? 1 : context.Factor(style.antialias, style.width, style.height);
+  const Sampling sampling = SamplingFor(context, style);
+  const int samples = sampling.samples;
+  const int factor = sampling.factor;
   const int drawWidth = style.width * factor;
   const int drawHeight = style.height * factor;
   context.Prepare(drawWidth, drawHeight, samples);
@@ -336,6 +511,8 @@ void Renderer::RenderInto(const Scene& scene, const FrameStyle& style, Image& ou
   const detail::Layout layout = detail::MakeLayout(scene, style);
   thread_local Mesh mesh;
   mesh.Clear();
+  // The mesh is in output pixels, so one drawn pixel is 1 / factor of them.
+  mesh.SetFeather(sampling.feather ? 1.0 / factor : 0.0);
   BuildMesh(scene, style, layout, mesh);
 
   // Geometry stays in output pixels; a larger viewport is all supersampling needs.
@@ -393,10 +570,8 @@ std::string Renderer::GlInfo() {
 }
 
 int Renderer::EffectiveSamples(const FrameStyle& style) {
-  ThreadContext& context = CurrentContext();
-  if (style.antialias_method == AntialiasMethod::Multisample) return context.Samples(style.antialias);
-  const int factor = context.Factor(style.antialias, style.width, style.height);
-  return factor * factor;
+  const Sampling sampling = SamplingFor(CurrentContext(), style);
+  return sampling.samples * sampling.factor * sampling.factor;
 }
 
 }  // namespace bristle::render

@@ -2,8 +2,11 @@
 // Pixel checks on small hand-made scenes: colours at known places, never whole-image comparisons.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <set>
 #include <thread>
+#include <utility>
 
 #include "render_test_support.h"
 
@@ -164,13 +167,61 @@ TEST_P(render_Antialias, SoftensEdgesAndKeepsColours) {
     return distinct.size();
   };
   const std::size_t aliased = shades(1);
-  if (renderer.EffectiveSamples(probe) > 1) {
+  // Coverage is geometry and always available; the sampled methods depend on what GL offers.
+  if (GetParam() == AntialiasMethod::Coverage || renderer.EffectiveSamples(probe) > 1) {
     EXPECT_GT(shades(4), aliased + 2) << renderer.GlInfo();
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, render_Antialias,
-                         ::testing::Values(AntialiasMethod::Supersample, AntialiasMethod::Multisample));
+                         ::testing::Values(AntialiasMethod::Coverage, AntialiasMethod::Supersample,
+                                           AntialiasMethod::Multisample));
+
+TEST(render_Antialias, CoverageIsTheDefaultAndDrawsOneSamplePerPixel) {
+  Renderer renderer;
+  FrameStyle style = SmallStyle();
+  EXPECT_EQ(style.antialias_method, AntialiasMethod::Coverage);
+  EXPECT_EQ(renderer.EffectiveSamples(style), 1);
+  style.antialias = 16;
+  EXPECT_EQ(renderer.EffectiveSamples(style), 16);
+}
+
+/// Largest and mean channel difference between two images of one size (0 .. 255).
+std::pair<int, double> Difference(const Image& a, const Image& b) {
+  int largest = 0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const int d = std::abs(a.pixels[i] - b.pixels[i]);
+    largest = std::max(largest, d);
+    sum += d;
+  }
+  return {largest, sum / static_cast<double>(a.pixels.size())};
+}
+
+// Edge coverage must put each edge where 4 x 4 supersampling puts it, with the same partial
+// shades: a ramp shifted by half a pixel, or no ramp, leaves half the contrast or more at edges.
+TEST(render_Antialias, CoverageMatchesFineSupersamplingAtEveryPixel) {
+  Renderer renderer;
+  Scene scene = OneRobot(0.7);
+  scene.robot_diameter = 0.9;
+  scene.robots.push_back({2.3, 7.1, -2.0, Status::Searching});
+  scene.trails.push_back({{1.0, 1.0}, {2.5, 1.7}, {4.0, 1.2}});
+  scene.beacons.push_back({"P", 6.0, 4.0, 2.5, 0.3});
+  FrameStyle reference = SmallStyle(160);
+  reference.antialias_method = AntialiasMethod::Supersample;
+  reference.antialias = 16;
+  FrameStyle coverage = SmallStyle(160);
+  FrameStyle aliased = SmallStyle(160);
+  aliased.antialias = 1;
+  const Image fine = renderer.Render(scene, reference);
+  const auto [coverageLargest, coverageMean] = Difference(renderer.Render(scene, coverage), fine);
+  const auto [aliasedLargest, aliasedMean] = Difference(renderer.Render(scene, aliased), fine);
+  // Away from corners the ramp is the box filter's coverage; at a square corner a ramp gives 1/2
+  // where the exact coverage is 1/4, so the bound is 3/8 of the contrast (a shifted ramp exceeds it).
+  EXPECT_LE(coverageLargest, 96) << renderer.GlInfo();
+  EXPECT_LT(coverageMean, 0.5 * aliasedMean) << "coverage " << coverageMean << ", none " << aliasedMean;
+  EXPECT_GT(aliasedLargest, 128);
+}
 
 TEST(render_Renderer, WorksWithoutADisplay) {
   ::unsetenv("DISPLAY");

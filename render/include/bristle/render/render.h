@@ -69,6 +69,7 @@ struct Palette {
 
 /// How edges are anti-aliased (docs/rendering.md has the measurements behind the default).
 enum class AntialiasMethod : std::uint8_t {
+  Coverage,  ///< edges ramp from opaque to clear over one pixel at the frame's size (9, 16: also 3x3, 4x4 supersampled)
   Supersample,  ///< draw at sqrt(samples) times the size on each side, then average blocks on the CPU
   Multisample,  ///< GL multisample framebuffer, resolved by glBlitFramebuffer (llvmpipe offers at most 4)
 };
@@ -79,8 +80,8 @@ struct FrameStyle {
   int height = 800;                ///< image height (pixels, 16 .. 8192)
   Palette palette;                 ///< colours; palette.background is the background
   int trail_length = 0;            ///< rounds of past positions drawn behind each robot (0 = no trails)
-  int antialias = 4;               ///< anti-aliasing samples per pixel (1 = off, 4 = 2x2, 9 = 3x3, 16 = 4x4; clamped to what GL offers)
-  AntialiasMethod antialias_method = AntialiasMethod::Supersample;  ///< how the samples are taken
+  int antialias = 4;  ///< anti-aliasing (1 = off, 4 = default, 9 = 3x3, 16 = 4x4 samples; clamped to GL's limits)
+  AntialiasMethod antialias_method = AntialiasMethod::Coverage;  ///< how edges are anti-aliased
   bool show_round = true;          ///< draw "round N" in the top-left corner
   int png_compression = 1;         ///< zlib level for PNG files (0 none .. 9 smallest; 1 is fast and good for flat frames)
   double wall_thickness = 0.0;     ///< wall line width (room units; 0 = 0.6% of the image side, at least 2 pixels)
@@ -188,7 +189,7 @@ class Renderer {
   void RenderInto(const Scene& scene, const FrameStyle& style, Image& out);
   /// GL_VERSION and GL_RENDERER of this thread's context, such as "4.5 (Compatibility Profile) Mesa 22.3.6, llvmpipe".
   std::string GlInfo();
-  /// Anti-aliasing samples per pixel actually used for `style` on this thread's context.
+  /// Samples drawn per output pixel for `style` on this thread's context (Coverage at 4 draws 1 and feathers edges).
   int EffectiveSamples(const FrameStyle& style);
 };
 

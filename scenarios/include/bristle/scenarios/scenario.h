@@ -85,7 +85,8 @@ struct RenderSettings {
   /// Palette entries given (render.palette.NAME = colour text), NAME one of PaletteNames(); every
   /// other colour keeps the renderer's default (the paper's). Never holds "background" (see above).
   std::map<std::string, std::string, std::less<>> palette;
-  int antialias = 4;                ///< anti-aliasing samples per pixel: 1 (off), 4 (2 x 2), 9 (3 x 3) or 16 (4 x 4)
+  int antialias =
+      4;  ///< anti-aliasing: 1 (off), 4 (edge coverage, one sample), 9 (3 x 3) or 16 (4 x 4) samples per pixel
 };
 
 /// What a run writes (output.*); the command line can turn each on.
