@@ -201,7 +201,7 @@ class Mesh {
   void Polygon(std::initializer_list<Point> corners, Rgba color) {
     m_contour.assign(corners.begin(), corners.end());
     Miters(true);
-    if (!m_feather) {
+    if (!Feathers(color)) {
       Fan(0.0, color);
       return;
     }
@@ -240,7 +240,7 @@ class Mesh {
       Band(outer - inner, true, color);
       return;
     }
-    if (!m_feather) {
+    if (!Feathers(color)) {
       Fan(0.0, color);
       return;
     }
@@ -326,7 +326,7 @@ class Mesh {
   void Band(double width, bool closed, Rgba color) {
     const double h = width / 2.0;
     const double p = 0.5 * m_pixel;
-    if (!m_feather) {
+    if (!Feathers(color)) {
       const ProfilePoint hard[] = {{-h, 1.0}, {h, 1.0}};
       Strips(hard, closed, color);
     } else if (width >= m_pixel) {
@@ -363,6 +363,11 @@ class Mesh {
       }
     }
   }
+
+  /// Whether edges of `color` get a ramp. A colour at most 48/255 opaque (the target band) steps
+  // by under a fifth of the contrast at its edge, where stair-steps do not show; its ramps were
+  // a sixth of the paper frame's drawing time (llvmpipe pays per thin triangle and tile).
+  bool Feathers(Rgba color) const { return m_feather && color.a > 48; }
 
   bool m_feather = false;
   double m_pixel = 0.0;
