@@ -146,17 +146,30 @@ void CircleController::DropLinks() {
   m_linkAge = 0;
 }
 
-const double* CircleController::Heard::Listed(Uid uid) const {
-  for (std::size_t i = 0; i < listed; ++i) {
-    if (nearest[i].first == uid) return &nearest[i].second;
+const double* CircleController::HeardList::Listed(const Heard& entry, Uid uid) const {
+  for (std::size_t i = entry.first; i < entry.first + entry.listed; ++i) {
+    if (m_pool[i].first == uid) return &m_pool[i].second;
   }
   return nullptr;
 }
 
+void CircleController::HeardList::List(Uid uid, double distance) {
+  Heard& entry = m_items.back();
+  for (std::size_t i = entry.first; i < entry.first + entry.listed; ++i) {
+    if (m_pool[i].first == uid) {
+      m_pool[i].second = distance;  // a repeated entry: the later one counts
+      return;
+    }
+  }
+  if (entry.listed < Heard::kMaxListed) {
+    m_pool.emplace_back(uid, distance);
+    ++entry.listed;
+  }
+}
+
 void CircleController::HeardList::Finish() {
-  // Inboxes arrive in sender order already, so the sort is skipped when it would change nothing
-  // (it moved ~300-byte entries through a temporary buffer every round); the stable sort keeps
-  // a duplicate's arrival order.
+  if (m_ordered) return;  // no sender out of order or repeated: already sorted and unique
+  // The stable sort keeps a duplicate's arrival order.
   const auto by_sender = [](const Heard& a, const Heard& b) { return a.sender < b.sender; };
   if (!std::is_sorted(m_items.begin(), m_items.end(), by_sender)) std::stable_sort(m_items.begin(), m_items.end(), by_sender);
   auto last = std::unique(m_items.rbegin(), m_items.rend(), [](const Heard& a, const Heard& b) { return a.sender == b.sender; });
@@ -188,7 +201,7 @@ void CircleController::Discover(const Perception& perception, const HeardList& h
   Uid second = 0;
   for (std::size_t i = 1; i < readings.size(); ++i) {
     const Uid candidate = readings[i].second;
-    const double* entry = list->Listed(candidate);
+    const double* entry = heard.Listed(*list, candidate);
     const double fromNearest = entry == nullptr ? std::numeric_limits<double>::infinity() : *entry;
     if (fromNearest > readings[i].first) {
       second = candidate;
@@ -224,24 +237,32 @@ bool CircleController::LinksContradicted(const Perception& perception, const Hea
   for (const auto& [owner, listed] : {std::make_pair(nearer, farther), std::make_pair(farther, nearer)}) {
     const Heard* message = heard.Find(owner);
     if (message == nullptr) continue;
-    const double* entry = message->Listed(listed);
+    const double* entry = heard.Listed(*message, listed);
     if (entry != nullptr && *entry < toFarther) return true;
   }
   return false;
 }
 
 Decision CircleController::Decide(const Perception& perception) {
-  HeardList& heard = m_heard;
+  // Scratch rebuilt from the inbox every round, so one list per thread serves every robot: one
+  // per robot (999 entries at n = 1,000) spread the writes over memory, nearly all cache misses.
+  static thread_local HeardList scratch;
+  HeardList& heard = scratch;
   heard.Clear();
-  for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
-    const Message& message = perception.InboxAt(i);
-    PayloadReader reader(message, WireKind::Circle);
-    const auto flags = reader.Get<std::uint8_t>();
-    if (!flags || message.sender == m_self) continue;
-    Heard& entry = heard.Add();
-    entry.sender = message.sender;
-    entry.flags = *flags;
-    if ((*flags & kPartTwo) != 0) {
+  const InboxView inbox = perception.Inbox();
+  for (std::size_t i = 0; i < inbox.size(); ++i) {
+    const Message& message = inbox[i];
+    // [kind, flags] read in place (n messages per robot per round; a shorter or foreign payload
+    // is skipped, as PayloadReader would find it invalid); a part-2 list through the reader.
+    if (message.size < 2 || message.payload[0] != static_cast<std::uint8_t>(WireKind::Circle) ||
+        message.sender == m_self) {
+      continue;
+    }
+    const std::uint8_t flags = message.payload[1];
+    Heard& entry = heard.Add(message.sender, flags);
+    if ((flags & kPartTwo) != 0) {
+      PayloadReader reader(message, WireKind::Circle);
+      reader.Get<std::uint8_t>();  // the flags, read above
       const auto a = reader.Get<std::uint16_t>();
       const auto b = reader.Get<std::uint16_t>();
       if (!a || !b) {
@@ -254,14 +275,7 @@ Decision CircleController::Decide(const Perception& perception) {
         const auto uid = reader.Get<std::uint16_t>();
         const auto quanta = reader.Get<std::uint16_t>();
         if (!uid || !quanta) break;
-        const double distance = DequantizeDistance(*quanta);
-        std::size_t slot = 0;
-        while (slot < entry.listed && entry.nearest[slot].first != *uid) ++slot;
-        if (slot < entry.listed) {
-          entry.nearest[slot].second = distance;  // a repeated entry: the later one counts
-        } else if (entry.listed < Heard::kMaxListed) {
-          entry.nearest[entry.listed++] = {*uid, distance};
-        }
+        heard.List(*uid, DequantizeDistance(*quanta));
       }
     }
   }
@@ -408,9 +422,9 @@ std::vector<std::pair<std::string, std::int64_t>> CircleController::Counters() c
 }
 
 std::optional<std::size_t> CircleController::StateBytes() const {
-  // The inbox digest (heard lists) is rebuilt every round, so only the beacon name is kept off the object.
-  // sizeof the member types: the scratch containers' own headers are what is left out.
-  return sizeof(*this) - sizeof(HeardList) - sizeof(decltype(m_readings)) + m_config.beacon.size();
+  // The inbox digest (heard lists) is per-thread scratch, off the object; only the beacon name is
+  // kept off the object. sizeof the member type: the scratch container's own header is left out.
+  return sizeof(*this) - sizeof(decltype(m_readings)) + m_config.beacon.size();
 }
 
 std::vector<ParamSpec> CircleParams() {

@@ -145,8 +145,9 @@ Decision ComRendezvousController::Decide(const Perception& perception) {
   }
   std::vector<Uid>& stoppedOthers = m_stoppedOthers;
   stoppedOthers.clear();
-  for (std::size_t i = 0; i < perception.InboxSize(); ++i) {
-    const Message& message = perception.InboxAt(i);
+  const InboxView inbox = perception.Inbox();
+  for (std::size_t i = 0; i < inbox.size(); ++i) {
+    const Message& message = inbox[i];
     // [kind, flags, D_i f32] read in place (n messages per robot per round): a shorter or
     // foreign payload is skipped, as PayloadReader would find it invalid.
     if (message.size < kCentroidPayloadBytes || message.payload[0] != static_cast<std::uint8_t>(WireKind::Centroid) ||

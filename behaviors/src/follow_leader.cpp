@@ -95,12 +95,14 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     hop = 1;
     parent = m_config.leader;
   }
-  const std::size_t inbox = perception.InboxSize();
+  // The view indexes the inbox without a virtual call per message: at n = 1,000 with every robot
+  // hearing every other, this loop runs a million times a round.
+  const InboxView inbox = perception.Inbox();
   bool heardLeader = false;
-  for (std::size_t i = 0; i < inbox && !heardLeader; ++i) heardLeader = perception.InboxAt(i).sender == m_config.leader;
+  for (std::size_t i = 0; i < inbox.size() && !heardLeader; ++i) heardLeader = inbox[i].sender == m_config.leader;
   std::optional<Command> relayed;
-  for (std::size_t i = 0; i < inbox; ++i) {
-    const Message& message = perception.InboxAt(i);
+  for (std::size_t i = 0; i < inbox.size(); ++i) {
+    const Message& message = inbox[i];
     // Messages the loop below would skip whatever they hold: this robot's own, and every
     // follower's once this robot is directly close (hop 1). Skipping them unread changes nothing.
     const bool fromLeader = message.sender == m_config.leader;

@@ -43,8 +43,9 @@ Decision RendezvousLeaderController::Decide(const Perception& perception) {
   const double blockedBound = m_config.blocked_touch_factor * m_config.stop_radius;
   bool touching = false;  // within touch_gap of a robot that broadcasts "stopped"
   if (!stopNow && m_config.touch_stop && toLeader && *toLeader < std::max(touchBound, blockedBound)) {
-    for (std::size_t i = 0; i < perception.InboxSize() && !touching; ++i) {
-      const Message& message = perception.InboxAt(i);
+    const InboxView inbox = perception.Inbox();
+    for (std::size_t i = 0; i < inbox.size() && !touching; ++i) {
+      const Message& message = inbox[i];
       PayloadReader reader(message, WireKind::Rendezvous);
       const std::optional<std::uint8_t> flags = reader.Get<std::uint8_t>();
       if (!flags || (*flags & 1U) == 0) continue;

@@ -138,6 +138,16 @@ struct World::Impl final : b2ContactListener {
       const std::int32_t own = m_impl.message_of[m_index];
       return m_impl.messages[own >= 0 && i >= static_cast<std::size_t>(own) ? i + 1 : i];
     }
+    InboxView Inbox() const override {
+      const std::size_t count = InboxSize();
+      if (count == 0) return {};
+      if (m_impl.inbox_lists)
+        return InboxView::Indexed(m_impl.messages.data(), m_impl.inbox_items.data() + m_impl.inbox_start[m_index],
+                                  count);
+      const std::int32_t own = m_impl.message_of[m_index];
+      return own >= 0 ? InboxView::Contiguous(m_impl.messages.data(), count, static_cast<std::size_t>(own))
+                      : InboxView::Contiguous(m_impl.messages.data(), count);
+    }
 
    private:
     // Every path returns its own optional: one built in a stack slot and merged (a byte store

@@ -139,6 +139,40 @@ TEST(Circle, FindsNeighboursFromListsThenLearnsFrontFromTheRipple) {
   EXPECT_DOUBLE_EQ(robot.Decide(p).command.speed, 0.0);
 }
 
+TEST(Circle, ALaterMessageFromTheSameSenderReplacesTheEarlierOne) {
+  // The engine delivers one message per sender in sender order; a hand-made inbox may not.
+  const int n = 5;
+  const std::uint8_t started = kInBand | kPartTwo;
+  const Message real = PartTwo(2, started, 0, 0, {{3, 1.0}, {1, 1.0}, {4, 2.0}});
+  // This copy puts 4 next to 2, on 2's side of robot 3: 4 cannot be the second neighbour.
+  const Message bogus = PartTwo(2, started, 0, 0, {{4, 0.5}, {3, 1.0}, {1, 1.0}});
+  const std::vector<Message> others{PartTwo(1, started, 0, 0, {{2, 1.0}, {5, 1.1}}),
+                                    PartTwo(4, started, 0, 0, {{3, 1.2}, {5, 1.1}, {2, 2.0}}),
+                                    PartTwo(5, started, 0, 0, {{4, 1.1}, {1, 1.1}})};
+  auto linksAfter = [&](std::vector<Message> inbox) {
+    CircleController robot(3, n, Config("robust", n));
+    StaticPerception p;
+    p.self = 3;
+    p.robot_count = n;
+    p.beacons = {{"P", 3.0}};
+    p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+    // A first round with longer lists fills the reused entries, which the second must not see.
+    p.inbox = {PartTwo(1, kInBand, 0, 0, {{2, 0.1}, {3, 0.1}, {4, 0.1}, {5, 0.1}}),
+               PartTwo(2, kInBand, 0, 0, {{1, 0.1}, {3, 0.1}, {4, 0.1}, {5, 0.1}})};
+    robot.Decide(p);
+    p.inbox = std::move(inbox);
+    robot.Decide(p);
+    return robot.Links();
+  };
+  std::vector<Message> ordered{others[0], real, others[1], others[2]};
+  std::vector<Message> onlyBogus{others[0], bogus, others[1], others[2]};
+  std::vector<Message> duplicated{others[2], bogus, others[0], real, others[1]};  // out of order, 2 twice
+  const auto expected = linksAfter(ordered);
+  EXPECT_EQ(expected, (std::pair<Uid, Uid>{2, 4}));
+  EXPECT_NE(linksAfter(onlyBogus), expected) << "the bogus list must matter, or this test shows nothing";
+  EXPECT_EQ(linksAfter(duplicated), expected);
+}
+
 TEST(Circle, SanityCheckRedoesLinksThatAreNotMutual) {
   const int n = 5;
   CircleController robot(3, n, Config("robust", n));

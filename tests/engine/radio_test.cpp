@@ -3,6 +3,8 @@
 // phase, in sender order, error-free, optionally within a range; bytes are counted.
 #include <gtest/gtest.h>
 
+#include "bristle/api/forwarding_perception.h"
+#include "bristle/api/static_perception.h"
 #include "bristle/engine/world.h"
 #include "test_support.h"
 
@@ -16,6 +18,7 @@ class Chatter final : public Controller {
       : m_heard(heard), m_bytes(bytes) {}
   std::optional<Message> Communicate(const Perception& p) override {
     EXPECT_EQ(p.InboxSize(), 0U) << "no inbox before delivery";
+    EXPECT_TRUE(p.Inbox().empty()) << "no inbox view before delivery";
     if (m_bytes == 0) return std::nullopt;
     Message message;
     message.Append(static_cast<std::uint32_t>(p.Self()));
@@ -25,6 +28,11 @@ class Chatter final : public Controller {
   }
   Decision Decide(const Perception& p) override {
     auto& heard = m_heard[p.Self() - 1];
+    // The view is the same messages in the same order, whichever layout the engine used
+    // (everyone hears everyone with or without an own message to leave out, or a range's lists).
+    const InboxView view = p.Inbox();
+    EXPECT_EQ(view.size(), p.InboxSize());
+    for (std::size_t i = 0; i < view.size() && i < p.InboxSize(); ++i) EXPECT_EQ(&view[i], &p.InboxAt(i)) << i;
     for (std::size_t i = 0; i < p.InboxSize(); ++i) {
       const Message& m = p.InboxAt(i);
       EXPECT_EQ(*m.Read<std::uint32_t>(0), m.sender) << "sender is filled in by the engine";
@@ -59,6 +67,36 @@ TEST(Radio, SameRoundDeliveryInSenderOrderWithoutOwnMessage) {
   EXPECT_EQ(world.LastMessages().size(), 4U);
   EXPECT_EQ(world.Robots()[0].message_bytes, 8);
   EXPECT_EQ(world.Robots()[2].message_bytes, 0);
+}
+
+Message From(Uid sender) {
+  Message message;
+  message.sender = sender;
+  message.Append(static_cast<std::uint32_t>(sender));
+  return message;
+}
+
+// A perception that hears only the first of its inner inbox's messages, overriding InboxAt alone.
+class FirstOnly final : public ForwardingPerception {
+ public:
+  using ForwardingPerception::ForwardingPerception;
+  std::size_t InboxSize() const override { return std::min<std::size_t>(Inner().InboxSize(), 1); }
+  const Message& InboxAt(std::size_t i) const override { return Inner().InboxAt(i); }
+};
+
+TEST(Radio, InboxViewOfHandMadeAndWrappedPerceptions) {
+  StaticPerception senses;
+  senses.inbox = {From(2), From(5), From(7)};
+  const InboxView view = senses.Inbox();
+  ASSERT_EQ(view.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(&view[i], &senses.inbox[i]);
+  // A perception that only overrides InboxSize / InboxAt gets a view through them, so a
+  // wrapper that changes the inbox is seen changed by behaviors that read the view.
+  const FirstOnly wrapped(senses);
+  const InboxView narrowed = wrapped.Inbox();
+  ASSERT_EQ(narrowed.size(), 1U);
+  EXPECT_EQ(narrowed[0].sender, 2U);
+  EXPECT_TRUE(InboxView().empty());
 }
 
 TEST(Radio, RangeLimitsDelivery) {

@@ -80,35 +80,53 @@ class CircleController final : public Controller {
     static constexpr std::size_t kMaxListed = 16;  // a 64-byte payload holds at most 14 entries
     Uid sender = 0;
     std::uint8_t flags = 0;
+    std::uint8_t listed = 0;  // entries of the sender's list, at HeardList's pool[first, first + listed)
     Uid linkA = 0;
     Uid linkB = 0;
-    std::size_t listed = 0;
-    std::array<std::pair<Uid, double>, kMaxListed> nearest{};
-    /// The listed distance (room units) from the sender to `uid`, or null when not listed.
-    const double* Listed(Uid uid) const;
+    std::uint32_t first = 0;
   };
-  // This round's messages by sender (ascending), reused between rounds.
+  // This round's messages by sender (ascending), as one list per thread reused between rounds.
+  // An entry is 20 bytes and the lists of part-2 messages sit in one pool: with each entry
+  // holding its own 16-slot list (280 bytes), writing 999 of them per robot per round at
+  // n = 1,000 was most of the circle's round.
   class HeardList {
    public:
-    void Clear() { m_items.clear(); }
-    Heard& Add() { return m_items.emplace_back(); }
-    void DropLast() { m_items.pop_back(); }
+    void Clear() {
+      m_items.clear();
+      m_pool.clear();
+      m_ordered = true;
+    }
+    /// A new entry for `sender` with `flags` (its list empty).
+    Heard& Add(Uid sender, std::uint8_t flags) {
+      // Inboxes come in ascending sender order, one message each: then Finish has nothing to do.
+      m_ordered = m_ordered && (m_items.empty() || m_items.back().sender < sender);
+      return m_items.emplace_back(Heard{sender, flags, 0, 0, 0, static_cast<std::uint32_t>(m_pool.size())});
+    }
+    /// Adds (uid, distance) to the last entry's list; a repeated uid takes the later distance.
+    void List(Uid uid, double distance);
+    void DropLast() {
+      m_pool.resize(m_items.back().first);
+      m_items.pop_back();
+    }
     /// Sorts by sender, a later message from the same sender replacing an earlier one.
     void Finish();
     /// The message of `uid` this round, or null.
     const Heard* Find(Uid uid) const;
+    /// The distance (room units) `entry`'s sender listed to `uid`, or null when not listed.
+    const double* Listed(const Heard& entry, Uid uid) const;
     std::size_t size() const { return m_items.size(); }
     std::vector<Heard>::const_iterator begin() const { return m_items.begin(); }
     std::vector<Heard>::const_iterator end() const { return m_items.end(); }
 
    private:
     std::vector<Heard> m_items;
+    std::vector<std::pair<Uid, double>> m_pool;
+    bool m_ordered = true;  // senders strictly ascending so far
   };
   void DropLinks();
   void Discover(const Perception& perception, const HeardList& heard);
   // True when this round's readings or the neighbours' lists contradict the current links.
   bool LinksContradicted(const Perception& perception, const HeardList& heard) const;
-  HeardList m_heard;                // scratch, rebuilt each round (not state: StateBytes leaves it out)
   std::vector<std::pair<double, Uid>> m_readings;  // scratch for Discover
   Uid m_self;
   int m_n;

@@ -85,6 +85,55 @@ struct Message {
   }
 };
 
+class Perception;
+
+/// This round's inbox, indexed without a virtual call per message (Perception::Inbox()); valid
+/// for the Decide call it was taken in. Messages are in ascending sender UID, as InboxAt gives them.
+class InboxView {
+ public:
+  /// An empty inbox.
+  InboxView() = default;
+  /// `count` messages of a contiguous array, leaving out index `skip` (count does not include it).
+  static InboxView Contiguous(const Message* messages, std::size_t count, std::size_t skip = kNoSkip) {
+    InboxView view;
+    view.m_messages = messages;
+    view.m_count = count;
+    view.m_skip = skip;
+    return view;
+  }
+  /// messages[items[0]], ..., messages[items[count - 1]].
+  static InboxView Indexed(const Message* messages, const std::uint32_t* items, std::size_t count) {
+    InboxView view;
+    view.m_messages = messages;
+    view.m_items = items;
+    view.m_count = count;
+    return view;
+  }
+  /// Through perception.InboxAt (the default for a Perception without a faster layout).
+  static InboxView Of(const Perception& perception);
+
+  /// Number of messages.
+  std::size_t size() const { return m_count; }
+  /// Whether there are none.
+  bool empty() const { return m_count == 0; }
+  /// The i-th message (i < size(); unchecked, as std::span's operator[]).
+  const Message& operator[](std::size_t i) const {
+    if (m_items != nullptr) return m_messages[m_items[i]];
+    if (m_messages != nullptr) return m_messages[i >= m_skip ? i + 1 : i];
+    return Slow(i);
+  }
+
+ private:
+  static constexpr std::size_t kNoSkip = static_cast<std::size_t>(-1);
+  const Message& Slow(std::size_t i) const;
+
+  const Message* m_messages = nullptr;
+  const std::uint32_t* m_items = nullptr;
+  const Perception* m_source = nullptr;
+  std::size_t m_count = 0;
+  std::size_t m_skip = kNoSkip;
+};
+
 /// A robot's senses for one round. Readings are pure functions of (seed, round,
 /// observer, target): asking twice, or in another order, gives the same numbers.
 class Perception {
@@ -108,7 +157,19 @@ class Perception {
   virtual std::size_t InboxSize() const = 0;
   /// The i-th delivered message (i < InboxSize()).
   virtual const Message& InboxAt(std::size_t i) const = 0;
+  /// The same messages as InboxSize / InboxAt, as a view that indexes them without virtual calls
+  /// (behaviors that read every message of a large swarm's inbox use it; the default goes through InboxAt).
+  virtual InboxView Inbox() const { return InboxView::Of(*this); }
 };
+
+inline InboxView InboxView::Of(const Perception& perception) {
+  InboxView view;
+  view.m_source = &perception;
+  view.m_count = perception.InboxSize();
+  return view;
+}
+
+inline const Message& InboxView::Slow(std::size_t i) const { return m_source->InboxAt(i); }
 
 /// What a controller decides in a round.
 struct Decision {

@@ -38,6 +38,8 @@ class StaticPerception final : public Perception {
   std::size_t InboxSize() const override { return inbox.size(); }
   /// inbox[i].
   const Message& InboxAt(std::size_t i) const override { return inbox.at(i); }
+  /// `inbox` as a view.
+  InboxView Inbox() const override { return InboxView::Contiguous(inbox.data(), inbox.size()); }
 };
 
 }  // namespace bristle
