@@ -6,7 +6,10 @@
         --benchmark_out=engine.json --benchmark_out_format=json
     python3 bench/engine/report.py engine.json
 
-Uses the median of the repetitions (or the single run when there are none). The ratio is
+Uses the median of the repetitions (or the single run when there are none); with
+`--stat min`, the fastest repetition instead (the file must then hold every repetition: run
+without --benchmark_report_aggregates_only). On a shared machine noise only ever adds time, so
+the minimum is the steadier estimate of the undisturbed cost. The ratio is
 Full/<behavior>/<sensing>/<n> over Physics/<behavior>/<sensing>/<n> in CPU time per round,
 both from the same file, i.e. the same binary and run. Slopes are least-squares fits of
 log(CPU time per round) against log(n).
@@ -16,17 +19,24 @@ import math
 import sys
 
 
-def load(path):
+def load(path, stat="median"):
     try:
         with open(path, encoding="utf-8") as handle:
             data = json.load(handle)
     except (OSError, json.JSONDecodeError) as error:
         sys.exit(f"report.py: cannot read {path}: {error}")
     runs = {}
+    fastest = {}
     for bench in data.get("benchmarks", []):
         if bench.get("error_occurred"):
             sys.exit(f"report.py: {bench['name']} failed: {bench.get('error_message', '')}")
         kind = bench.get("aggregate_name", "")
+        if kind == "" and stat == "min":
+            parts = bench.get("run_name", bench["name"]).split("/")
+            if len(parts) == 4:
+                key = (parts[0], parts[1], parts[2], int(parts[3]))
+                fastest[key] = min(fastest.get(key, math.inf), 1.0 / bench["rounds_per_s"])
+            continue
         if kind not in ("", "median"):
             continue
         # run_name: Full/<behavior>/<sensing>/<n> (without the aggregate suffix).
@@ -38,6 +48,11 @@ def load(path):
         cpu_per_round = 1.0 / bench["rounds_per_s"]
         if kind == "median" or (side, behavior, sensing, int(n)) not in runs:
             runs[(side, behavior, sensing, int(n))] = cpu_per_round
+    if stat == "min":
+        if not fastest:
+            sys.exit(f"report.py: {path} has no single repetitions; run bench_engine without "
+                     "--benchmark_report_aggregates_only for --stat min")
+        return fastest
     return runs
 
 
@@ -50,9 +65,14 @@ def slope(points):
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit("usage: report.py BENCH_ENGINE_JSON")
-    runs = load(sys.argv[1])
+    args = sys.argv[1:]
+    stat = "median"
+    if len(args) == 3 and args[1] == "--stat" and args[2] in ("median", "min"):
+        stat = args[2]
+        args = args[:1]
+    if len(args) != 1:
+        sys.exit("usage: report.py BENCH_ENGINE_JSON [--stat median|min]")
+    runs = load(args[0], stat)
     keys = sorted({(b, s, n) for (_, b, s, n) in runs})
     print("| behavior | sensing | n | full (ms/round) | physics (ms/round) | full robot-rounds/s | ratio full / physics |")
     print("|---|---|---|---|---|---|---|")
