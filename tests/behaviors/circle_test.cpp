@@ -92,16 +92,22 @@ Message PartTwo(Uid sender, std::uint8_t flags, Uid a, Uid b, std::vector<std::p
 
 constexpr std::uint8_t kInBand = 1, kPartTwo = 2, kHasLinks = 4, kConsistent = 8, kAware = 16;
 
+// Robot 3 of 5 robots on a circle around P (3.0 away): 2 at 1.0 and 4 at 1.2, 1 and 5 farther.
+StaticPerception RobotThreeOfFive() {
+  StaticPerception p;
+  p.self = 3;
+  p.robot_count = 5;
+  p.beacons = {{"P", 3.0}};
+  p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+  return p;
+}
+
 TEST(Circle, FindsNeighboursFromListsThenLearnsFrontFromTheRipple) {
   // Robots 1..5 on a circle in counterclockwise order 1, 2, 3, 4, 5; robot 3 decides.
   // Robot 3's readings: 2 at 1.0, 4 at 1.2, 1 and 5 farther.
   const int n = 5;
   CircleController robot(3, n, Config("robust", n));
-  StaticPerception p;
-  p.self = 3;
-  p.robot_count = n;
-  p.beacons = {{"P", 3.0}};
-  p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+  StaticPerception p = RobotThreeOfFive();
   const std::uint8_t started = kInBand | kPartTwo;
   // Everyone already in part 2; robot 2's list says 1 is near 2 and 3 is near 2, 4 is far.
   auto inbox = [&](std::uint8_t flags2, Uid a2, Uid b2, std::uint8_t flags4, Uid a4, Uid b4) {
@@ -151,11 +157,7 @@ TEST(Circle, ALaterMessageFromTheSameSenderReplacesTheEarlierOne) {
                                     PartTwo(5, started, 0, 0, {{4, 1.1}, {1, 1.1}})};
   auto linksAfter = [&](std::vector<Message> inbox) {
     CircleController robot(3, n, Config("robust", n));
-    StaticPerception p;
-    p.self = 3;
-    p.robot_count = n;
-    p.beacons = {{"P", 3.0}};
-    p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+    StaticPerception p = RobotThreeOfFive();
     // A first round with longer lists fills the reused entries, which the second must not see.
     p.inbox = {PartTwo(1, kInBand, 0, 0, {{2, 0.1}, {3, 0.1}, {4, 0.1}, {5, 0.1}}),
                PartTwo(2, kInBand, 0, 0, {{1, 0.1}, {3, 0.1}, {4, 0.1}, {5, 0.1}})};
@@ -176,11 +178,7 @@ TEST(Circle, ALaterMessageFromTheSameSenderReplacesTheEarlierOne) {
 TEST(Circle, SanityCheckRedoesLinksThatAreNotMutual) {
   const int n = 5;
   CircleController robot(3, n, Config("robust", n));
-  StaticPerception p;
-  p.self = 3;
-  p.robot_count = n;
-  p.beacons = {{"P", 3.0}};
-  p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+  StaticPerception p = RobotThreeOfFive();
   const std::uint8_t started = kInBand | kPartTwo;
   const std::uint8_t linked = started | kHasLinks;
   p.inbox = {PartTwo(2, started, 0, 0, {{3, 1.0}, {1, 1.0}}), PartTwo(4, started, 0, 0, {{3, 1.2}, {5, 1.1}})};
@@ -206,11 +204,7 @@ std::int64_t RedosAfter(const std::string& variant, int rounds,
                         const std::function<void(StaticPerception&, double& twoFromFour)>& change) {
   const int n = 5;
   CircleController robot(3, n, Config(variant, n));
-  StaticPerception p;
-  p.self = 3;
-  p.robot_count = n;
-  p.beacons = {{"P", 3.0}};
-  p.distances = {{1, 1.9}, {2, 1.0}, {4, 1.2}, {5, 2.1}};
+  StaticPerception p = RobotThreeOfFive();
   double twoFromFour = 2.0;
   const std::uint8_t started = kInBand | kPartTwo;
   const std::uint8_t linked = started | kHasLinks | kConsistent;
