@@ -132,11 +132,9 @@ struct World::Impl final : b2ContactListener {
       return m_impl.messages.size() - (m_impl.message_of[m_index] >= 0 ? 1 : 0);
     }
     const Message& InboxAt(std::size_t i) const override {
-      if (i >= InboxSize()) throw std::out_of_range("Perception::InboxAt: index past InboxSize()");
-      if (m_impl.inbox_lists) return m_impl.messages[m_impl.inbox_items[m_impl.inbox_start[m_index] + i]];
-      // Everyone hears everyone: every message but the robot's own, which sits at message_of[index].
-      const std::int32_t own = m_impl.message_of[m_index];
-      return m_impl.messages[own >= 0 && i >= static_cast<std::size_t>(own) ? i + 1 : i];
+      const InboxView inbox = Inbox();
+      if (i >= inbox.size()) throw std::out_of_range("Perception::InboxAt: index past InboxSize()");
+      return inbox[i];
     }
     InboxView Inbox() const override {
       const std::size_t count = InboxSize();
@@ -144,6 +142,7 @@ struct World::Impl final : b2ContactListener {
       if (m_impl.inbox_lists)
         return InboxView::Indexed(m_impl.messages.data(), m_impl.inbox_items.data() + m_impl.inbox_start[m_index],
                                   count);
+      // Everyone hears everyone: every message but the robot's own, which sits at message_of[index].
       const std::int32_t own = m_impl.message_of[m_index];
       return own >= 0 ? InboxView::Contiguous(m_impl.messages.data(), count, static_cast<std::size_t>(own))
                       : InboxView::Contiguous(m_impl.messages.data(), count);

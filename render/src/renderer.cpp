@@ -192,34 +192,19 @@ struct ProfilePoint {
 class Mesh {
  public:
   /// Feathers edges over `pixel` units (one drawn pixel, in the mesh's coordinates); 0 = hard edges.
-  void SetFeather(double pixel) {
-    m_feather = pixel > 0.0;
-    m_pixel = pixel;
-  }
+  void SetFeather(double pixel) { m_pixel = pixel; }
 
   /// Filled convex polygon (corners in order, either winding).
   void Polygon(std::initializer_list<Point> corners, Rgba color) {
     m_contour.assign(corners.begin(), corners.end());
-    Miters(true);
-    if (!Feathers(color)) {
-      Fan(0.0, color);
-      return;
-    }
-    // Inset by half a pixel where the shape is wide enough; a tiny shape keeps its middle solid.
-    const double inset = std::min(0.5 * m_pixel, 0.8 * Inradius());
-    Fan(-inset, color);
-    const ProfilePoint ramp[] = {{-inset, 1.0}, {0.5 * m_pixel, 0.0}};
-    Strips(ramp, true, color);
-  }
-  /// Axis-aligned rectangle from (x0, y0) to (x1, y1).
-  void Rect(double x0, double y0, double x1, double y1, Rgba color) {
-    Polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, color);
+    Miters();
+    Fill(Inradius(), color);
   }
   /// Rectangular frame `width` pixels wide just outside the rectangle (x0, y0) .. (x1, y1).
   void Frame(double x0, double y0, double x1, double y1, double width, Rgba color) {
     const double h = width / 2.0;
     m_contour = {{x0 - h, y0 - h}, {x1 + h, y0 - h}, {x1 + h, y1 + h}, {x0 - h, y1 + h}};
-    Miters(true);
+    Miters();
     Band(width, true, color);
   }
   /// Ring between radii `inner` and `outer` around (cx, cy) (pixels); inner 0 gives a disc.
@@ -235,19 +220,12 @@ class Mesh {
       const double a = 2.0 * std::numbers::pi * i / segments;
       m_contour[static_cast<std::size_t>(i)] = {cx + middle * std::cos(a), cy + middle * std::sin(a)};
     }
-    Miters(true);
+    Miters();
     if (inner > 0.0) {
       Band(outer - inner, true, color);
-      return;
+    } else {
+      Fill(outer, color);
     }
-    if (!Feathers(color)) {
-      Fan(0.0, color);
-      return;
-    }
-    const double inset = std::min(0.5 * m_pixel, 0.8 * outer);
-    Fan(-inset, color);
-    const ProfilePoint ramp[] = {{-inset, 1.0}, {0.5 * m_pixel, 0.0}};
-    Strips(ramp, true, color);
   }
   /// Segment from a to b, `width` pixels wide (its ends are square and not feathered, so chained
   /// segments join without seams).
@@ -274,8 +252,8 @@ class Mesh {
     return {m_contour[i].x + offset * m_miters[i].x, m_contour[i].y + offset * m_miters[i].y};
   }
 
-  /// For each contour corner, the offset that moves both adjacent edges one pixel outward.
-  void Miters(bool closed) {
+  /// For each corner of the closed contour, the offset that moves both adjacent edges one pixel outward.
+  void Miters() {
     const std::size_t n = m_contour.size();
     double area = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -293,7 +271,7 @@ class Mesh {
     }
     m_miters.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const Point& before = m_normals[closed ? (i + n - 1) % n : i];
+      const Point& before = m_normals[(i + n - 1) % n];
       const Point& after = m_normals[i];
       // (n1 + n2) / (1 + n1.n2) lies one unit from both edge lines; sharp corners are capped at 4.
       const double denominator = std::max(1.0 + before.x * after.x + before.y * after.y, 0.125);
@@ -313,6 +291,18 @@ class Mesh {
       nearest = std::min(nearest, std::abs(distance));
     }
     return nearest;
+  }
+  /// The convex contour filled, its edge ramped when feathered: inset by half a pixel where the
+  /// shape is wide enough (`inradius`, pixels), so a tiny shape keeps its middle solid.
+  void Fill(double inradius, Rgba color) {
+    if (!Feathers(color)) {
+      Fan(0.0, color);
+      return;
+    }
+    const double inset = std::min(0.5 * m_pixel, 0.8 * inradius);
+    Fan(-inset, color);
+    const ProfilePoint ramp[] = {{-inset, 1.0}, {0.5 * m_pixel, 0.0}};
+    Strips(ramp, true, color);
   }
   /// Triangle fan over the contour moved `offset` pixels outward (a convex fill).
   void Fan(double offset, Rgba color) {
@@ -367,10 +357,9 @@ class Mesh {
   /// Whether edges of `color` get a ramp. A colour at most 48/255 opaque (the target band) steps
   // by under a fifth of the contrast at its edge, where stair-steps do not show; its ramps were
   // a sixth of the paper frame's drawing time (llvmpipe pays per thin triangle and tile).
-  bool Feathers(Rgba color) const { return m_feather && color.a > 48; }
+  bool Feathers(Rgba color) const { return m_pixel > 0.0 && color.a > 48; }
 
-  bool m_feather = false;
-  double m_pixel = 0.0;
+  double m_pixel = 0.0;  // one drawn pixel in mesh units; 0 = hard edges
   std::vector<Point> m_contour;
   std::vector<Point> m_normals;
   std::vector<Point> m_miters;
