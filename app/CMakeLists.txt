@@ -8,6 +8,7 @@ add_executable(bristle
   src/interrupt.cpp
   src/progress.cpp
   src/run.cpp
+  src/panels.cpp
   src/figures.cpp
   src/sweep_command.cpp
   src/sweep_plot.cpp

@@ -4,14 +4,15 @@
 add_library(bristle_scenarios STATIC src/scenario.cpp src/setup.cpp)
 add_library(bristle::scenarios ALIAS bristle_scenarios)
 target_include_directories(bristle_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# bristle_metrics privately: render.panels may name a behavior's figure events, which its evaluator lists.
 target_link_libraries(bristle_scenarios PUBLIC bristle_engine bristle_behaviors bristle_api
-                      PRIVATE tomlplusplus::tomlplusplus)
+                      PRIVATE bristle_metrics tomlplusplus::tomlplusplus)
 # Shipped scenarios are found next to the sources (BRISTLE_SCENARIOS overrides it at run time).
 target_compile_definitions(bristle_scenarios PRIVATE BRISTLE_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 bristle_warnings(bristle_scenarios)
 
 # bristle_sweep: sweep plans, runs.jsonl, table.csv/sigma50.csv and their statistics (docs/sweeps.md).
-# A library of its own because a run needs the evaluators (bristle_metrics), which the loader does not.
+# A library of its own because it runs whole worlds with their evaluators (bristle_metrics).
 find_package(Threads REQUIRED)
 add_library(bristle_sweep STATIC src/sweep.cpp src/sweep_stats.cpp src/sweep_tables.cpp)
 add_library(bristle::sweep ALIAS bristle_sweep)

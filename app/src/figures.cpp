@@ -30,16 +30,18 @@ struct FigureJob {
 // The paper's figures, in its order; each scenario file sets its own panels and render settings.
 constexpr FigureJob kFigures[] = {
     {"fig1_rendezvous_leader", "Fig. 1: rendezvous with a stationary leader (n = 15, no noise)",
-     "(a) random placement at the start; (b) all robots gathered around the leader (red). Searching robots are black."},
+     "(a) random placement at the start; (b) the end, every robot gathered and stopped around the leader (red). "
+     "Searching robots are black, stopped grey."},
     {"fig2_follow_leader", "Fig. 2: follow the leader (n = 8, no noise)",
      "(a) initial random placement; (b) shortly before the robots first become close; (c) the first time all are "
-     "close; (d) the end of the run. Leader red, far robots black, close robots green."},
+     "close; (d) the second time all are close. Leader red, far robots black, close robots green."},
     {"fig3_circle", "Fig. 3: equidistant circular travel (n = 15, no noise)",
-     "(a) initial random placement; (b) the circle begins to take shape; (c) the swarm formed; (d) the end. Black: "
-     "searching, green: in the band (Eqn. 6); in part 2 blue: aware of its neighbours, red: unaware."},
+     "(a) initial random placement; (b) the circle begins to take shape; (c) a couple of rounds after the robots "
+     "begin determining neighbours; (d) the end. Black: searching, green: in the band (Eqn. 6); in part 2 blue: "
+     "aware of its neighbours, red: unaware."},
     {"fig4_com_rendezvous", "Fig. 4: center-of-mass rendezvous (n = 20, no noise)",
-     "(a) initial random placement; (b) robots heading for the center of mass; (c) the rendezvous reached; (d) the "
-     "end. Current leader red, searching black, close green."},
+     "(a) initial random placement; (b) most robots heading for the center of mass; (c) shortly after the leader "
+     "stops for the first time; (d) the end. Current leader red, searching black, close green."},
 };
 
 struct FigureResult {
@@ -69,6 +71,24 @@ std::string FormatValue(double value) {
   return fmt::format("{:.4g}", value);
 }
 
+// Each panel's event and the round it shows, from summary.json's "panels" (the captions of figure.png).
+std::string PanelList(const nlohmann::json& panels) {
+  std::string html = "<ul>\n";
+  for (const nlohmann::json& panel : panels) {
+    std::string line =
+        fmt::format("({}) {}", panel["label"].get<std::string>(), Escape(panel["caption"].get<std::string>()));
+    const std::string description = panel["description"].get<std::string>();
+    if (!description.empty()) {
+      line +=
+          fmt::format(" &mdash; <code>{}</code>: {}", Escape(panel["event"].get<std::string>()), Escape(description));
+    }
+    // A panel whose event never came says so in bold: it shows the end instead.
+    if (!panel["reached"].get<bool>()) line = fmt::format("<strong>{}</strong>", line);
+    html += fmt::format("<li>{}</li>\n", line);
+  }
+  return html + "</ul>\n";
+}
+
 std::string IndexHtml(const std::vector<FigureResult>& results, double total_seconds, bool have_video) {
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Bristle: the paper's figures</title>\n"
@@ -89,6 +109,7 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
     }
     const RunReport& report = result.report;
     html += "<p>" + Escape(result.job->caption) + "</p>\n";
+    html += PanelList(report.summary["panels"]);
     if (report.figure) html += fmt::format("<p><img src=\"{}/figure.png\" alt=\"{}\"></p>\n", result.folder, Escape(result.job->title));
     if (report.video) {
       const std::string name = report.video->filename().string();

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bristle/behaviors/registry.h"
+#include "bristle/metrics/evaluators.h"
 #include "bristle/scenarios/scenario.h"
 #include "bristle/scenarios/setup.h"
 #include "budget.h"
@@ -161,6 +162,9 @@ int CommandList() {
       std::cout << fmt::format("    {} ({}{}) = {}\n        {}\n", spec.name, ParamTypeName(spec.type), range,
                                ParamDefault(spec.default_value), spec.doc);
     }
+    const std::vector<FigureEvent> events = FigureEventsOf(behavior.name);
+    if (!events.empty()) std::cout << "    figure events (render.panels, besides start, success, end):\n";
+    for (const FigureEvent& event : events) std::cout << fmt::format("      {}: {}\n", event.name, event.doc);
   }
   std::cout << fmt::format("\nShipped scenarios ({}):\n", ShippedScenarioDir().string());
   std::vector<std::filesystem::path> files;

@@ -15,6 +15,7 @@
 #include "bristle/viewer/viewer.h"
 #include "files.h"
 #include "interrupt.h"
+#include "panels.h"
 #include "progress.h"
 
 namespace bristle::app {
@@ -69,84 +70,6 @@ ViewerColors ViewerColorsOf(const render::Palette& palette) {
   colors.trail = rgb(palette.trail);
   return colors;
 }
-
-// Keeps the scenes of the figure panels in the order the scenario lists them; "success"
-// is caught the round the evaluator first reports it, "end" at the finish.
-class PanelRecorder final : public Observer {
- public:
-  PanelRecorder(const Scenario& scenario, const Evaluator& evaluator)
-      : m_panels(scenario.render.panels), m_evaluator(evaluator), m_trails(scenario.render.trail),
-        m_scenes(m_panels.size()) {
-    for (const PanelSpec& panel : m_panels) m_wantSuccess = m_wantSuccess || panel.kind == PanelSpec::Kind::Success;
-  }
-
-  void OnStart(const World& world) override {
-    m_trails.Record(world.Robots());
-    Take(world, false);
-  }
-  void OnRound(const World& world) override {
-    m_trails.Record(world.Robots());
-    bool success_now = false;
-    if (m_wantSuccess && !m_successSeen) {
-      const Outcome outcome = m_evaluator.Result();
-      success_now = outcome.success_round.has_value();
-      m_successSeen = success_now;
-    }
-    Take(world, success_now);
-  }
-  void OnFinish(const World& world) override {
-    for (std::size_t i = 0; i < m_panels.size(); ++i) {
-      const bool end = m_panels[i].kind == PanelSpec::Kind::End || m_panels[i].kind == PanelSpec::Kind::Success ||
-                       m_panels[i].kind == PanelSpec::Kind::Round;
-      // A panel whose round never came (the run ended first) shows the end, and says so in its caption.
-      if (end && !m_scenes[i]) Keep(i, world, m_panels[i].kind == PanelSpec::Kind::End ? "end" : "end, not reached");
-    }
-  }
-
-  render::Image Compose(const Scenario& scenario) const {
-    render::FrameStyle style = StyleOf(scenario);
-    // The caption under each panel names its round; a corner label would repeat it (and can hide a robot).
-    style.show_round = false;
-    render::Renderer renderer;
-    std::vector<render::Image> images;
-    render::FigureOptions options;
-    options.columns = m_panels.size() > 4 ? 4 : 0;
-    options.background = style.palette.background;
-    options.text = style.palette.text;
-    for (std::size_t i = 0; i < m_panels.size(); ++i) {
-      images.push_back(renderer.Render(*m_scenes[i], style));
-      options.captions.push_back(m_captions[i]);
-    }
-    return render::ComposeFigure(images, options);
-  }
-
- private:
-  void Take(const World& world, bool success_now) {
-    for (std::size_t i = 0; i < m_panels.size(); ++i) {
-      if (m_scenes[i]) continue;
-      const PanelSpec& panel = m_panels[i];
-      if ((panel.kind == PanelSpec::Kind::Start && world.Round() == 0) ||
-          (panel.kind == PanelSpec::Kind::Round && world.Round() == panel.round)) {
-        Keep(i, world, "");
-      } else if (panel.kind == PanelSpec::Kind::Success && success_now) {
-        Keep(i, world, "success");
-      }
-    }
-  }
-  void Keep(std::size_t i, const World& world, const std::string& note) {
-    m_scenes[i] = render::SceneFromWorld(world, &m_trails);
-    if (m_captions.size() < m_panels.size()) m_captions.resize(m_panels.size());
-    m_captions[i] = note.empty() ? fmt::format("round {}", world.Round()) : fmt::format("round {} ({})", world.Round(), note);
-  }
-
-  std::vector<PanelSpec> m_panels;
-  const Evaluator& m_evaluator;
-  render::TrailBuffer m_trails;
-  std::vector<std::optional<render::Scene>> m_scenes;
-  std::vector<std::string> m_captions;
-  bool m_wantSuccess = false;
-  bool m_successSeen = false;
-};
 
 nlohmann::json MetricsJson(const MetricList& metrics) {
   nlohmann::json object = nlohmann::json::object();
@@ -215,11 +138,10 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     observers.push_back(frames.get());
   }
 
-  std::unique_ptr<PanelRecorder> panels;
-  if (scenario.output.figure) {
-    panels = std::make_unique<PanelRecorder>(scenario, *evaluator);
-    observers.push_back(panels.get());  // after the evaluator, so "success" is seen the round it happens
-  }
+  // Always, for summary.json's panels; the scenes are kept only for figure.png. After the
+  // evaluator, so an event is seen the round the evaluator detects it.
+  PanelRecorder panels(scenario, *evaluator, scenario.output.figure);
+  observers.push_back(&panels);
 
   std::unique_ptr<ViewerRecorder> viewer;
   if (options.viewer) {
@@ -264,9 +186,12 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     out.flush();
     if (!out) throw RunFailure("cannot write '" + (dir / "contacts.csv").string() + "'");
   }
-  if (panels) {
+  if (scenario.output.figure) {
     try {
-      render::WritePng(dir / "figure.png", panels->Compose(scenario));
+      render::FrameStyle figure_style = style;
+      // The caption under each panel names its round; a corner label would repeat it (and can hide a robot).
+      figure_style.show_round = false;
+      render::WritePng(dir / "figure.png", panels.Compose(figure_style));
     } catch (const render::RenderError& error) {
       throw RunFailure(std::string("figure: ") + error.what());
     }
@@ -306,6 +231,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
       {"success", report.outcome.success},
       {"success_round", report.outcome.success_round ? nlohmann::json(*report.outcome.success_round) : nlohmann::json()},
       {"metrics", MetricsJson(report.outcome.metrics)},
+      {"panels", PanelsJson(panels.Results())},
       {"contacts", {{"robot_robot", contacts.RobotRobot()}, {"robot_wall", contacts.RobotWall()}}},
       {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world->BytesSent()) / robot_rounds : 0.0},
       {"wall_seconds", report.wall_seconds},

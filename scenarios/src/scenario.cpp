@@ -16,6 +16,7 @@
 
 #include "bristle/api/controller.h"
 #include "bristle/behaviors/registry.h"
+#include "bristle/metrics/evaluators.h"
 
 namespace bristle {
 namespace {
@@ -298,8 +299,9 @@ std::vector<KeySpec> MakeKeys() {
        "anti-aliasing of frames and figures: 4 ramps every edge over one pixel; 9 and 16 also supersample 3 x 3 or 4 x "
        "4"},
       {"render.panels", KeyType::List, "[\"start\", \"end\"]",
-       "rounds (integers >= 0) and the words \"start\", \"success\", \"end\"; 1 .. 8 panels", "",
-       "figure panels (a), (b), ... in order"},
+       "rounds (integers >= 0) and events: \"start\", \"success\", \"end\" or the behavior's (`bristle list`), "
+       "each optionally shifted, \"first_close-5\" or \"part2+2\" (at most 1000 before); 1 .. 8 panels",
+       "", "figure panels (a), (b), ... in order"},
       {"output.dir", KeyType::Text, "\"\" (= out/<name>/seed-<seed>)", "a folder path", "", "where a run writes"},
       {"output.trace", KeyType::Bool, "false", "true, false", "", "write trace.csv"},
       {"output.contacts", KeyType::Bool, "false", "true, false", "", "write contacts.csv"},
@@ -853,11 +855,19 @@ class Loader {
         render.palette[name] = *value;
       }
     }
-    render.panels = {{PanelSpec::Kind::Start, 0}, {PanelSpec::Kind::End, 0}};
+    render.panels = {{PanelSpec::Kind::Start, 0, "start", 0}, {PanelSpec::Kind::End, 0, "end", 0}};
     const toml::node* node = Node("render.panels");
     if (node == nullptr) return;
     Record(scenario, "render.panels", node);
-    const std::string allowed = "1 .. 8 entries, each a round (integer >= 0) or \"start\", \"success\", \"end\"";
+    const std::vector<FigureEvent> events = PanelEventsOf(scenario.behavior);
+    std::vector<std::string> names;
+    std::string listed;
+    for (const FigureEvent& event : events) {
+      names.push_back(event.name);
+      listed += (listed.empty() ? "" : "; ") + event.name + " (" + event.doc + ")";
+    }
+    const std::string allowed = "1 .. 8 entries, each a round (integer >= 0) or an event of " + scenario.behavior +
+                                ", optionally shifted by rounds (\"first_close-5\", \"part2+2\"): " + listed;
     const toml::array* items = node->as_array();
     if (items == nullptr || items->empty() || items->size() > 8) {
       throw ErrorAt("render.panels", node, "must be an array of 1 to 8 panels", allowed);
@@ -865,22 +875,61 @@ class Loader {
     render.panels.clear();
     for (const toml::node& item : *items) {
       if (const auto round = item.value_exact<std::int64_t>(); round && *round >= 0) {
-        render.panels.push_back({PanelSpec::Kind::Round, *round});
-      } else if (const auto word = item.value_exact<std::string>()) {
-        if (*word == "start") {
-          render.panels.push_back({PanelSpec::Kind::Start, 0});
-        } else if (*word == "success") {
-          render.panels.push_back({PanelSpec::Kind::Success, 0});
-        } else if (*word == "end") {
-          render.panels.push_back({PanelSpec::Kind::End, 0});
-        } else {
-          throw ErrorAt("render.panels", &item, "unknown panel '" + *word + "'", allowed,
-                        NearestKey(*word, std::vector<std::string>{"start", "success", "end"}));
-        }
-      } else {
-        throw ErrorAt("render.panels", &item, "a panel must be a round >= 0 or a word, found " + NodeTypeWord(item), allowed);
+        render.panels.push_back({PanelSpec::Kind::Round, *round, "", 0});
+        continue;
       }
+      const auto word = item.value_exact<std::string>();
+      if (!word) {
+        throw ErrorAt("render.panels", &item, "a panel must be a round >= 0 or an event, found " + NodeTypeWord(item),
+                      allowed);
+      }
+      PanelSpec panel = ParsePanelWord(item, *word, allowed);
+      if (std::find(names.begin(), names.end(), panel.event) == names.end()) {
+        throw ErrorAt("render.panels", &item, "unknown event '" + panel.event + "' for behavior " + scenario.behavior,
+                      allowed, NearestKey(panel.event, names));
+      }
+      panel.kind = panel.event == "start"     ? PanelSpec::Kind::Start
+                   : panel.event == "end"     ? PanelSpec::Kind::End
+                   : panel.event == "success" ? PanelSpec::Kind::Success
+                                              : PanelSpec::Kind::Event;
+      if (panel.kind == PanelSpec::Kind::Start && panel.offset < 0) {
+        throw ErrorAt("render.panels", &item, "'" + *word + "' is before the start of the run", allowed);
+      }
+      if (panel.kind == PanelSpec::Kind::End && panel.offset > 0) {
+        throw ErrorAt("render.panels", &item, "'" + *word + "' is after the end of the run", allowed);
+      }
+      render.panels.push_back(std::move(panel));
     }
+  }
+
+  // "name", "name+N" or "name-N" (spaces allowed around the sign): the event's name and offset.
+  PanelSpec ParsePanelWord(const toml::node& item, const std::string& word, const std::string& allowed) {
+    PanelSpec panel;
+    const std::size_t sign = word.find_first_of("+-");
+    auto trim = [](std::string text) {
+      const auto first = text.find_first_not_of(' ');
+      const auto last = text.find_last_not_of(' ');
+      return first == std::string::npos ? std::string() : text.substr(first, last - first + 1);
+    };
+    panel.event = trim(word.substr(0, sign));
+    const bool name_ok = !panel.event.empty() && std::all_of(panel.event.begin(), panel.event.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+    if (!name_ok) throw ErrorAt("render.panels", &item, "'" + word + "' is not a panel", allowed);
+    if (sign == std::string::npos) return panel;
+    const std::string digits = trim(word.substr(sign + 1));
+    std::int64_t rounds = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), rounds);
+    const std::int64_t limit = word[sign] == '-' ? kMaxPanelLead : kMaxRounds;
+    if (digits.empty() || error != std::errc() || end != digits.data() + digits.size() || rounds < 1 ||
+        rounds > limit) {
+      throw ErrorAt("render.panels", &item,
+                    "'" + word + "': the shift must be a whole number of rounds, 1 .. " + std::to_string(limit) +
+                        (word[sign] == '-' ? " before the event" : " after it"),
+                    allowed);
+    }
+    panel.offset = word[sign] == '-' ? -rounds : rounds;
+    return panel;
   }
 
   void ReadOutput(Scenario& scenario) {
@@ -981,11 +1030,10 @@ toml::table ResolvedTable(const Scenario& s) {
   }
   toml::array panels;
   for (const PanelSpec& panel : s.render.panels) {
-    switch (panel.kind) {
-      case PanelSpec::Kind::Round: panels.push_back(panel.round); break;
-      case PanelSpec::Kind::Start: panels.push_back("start"); break;
-      case PanelSpec::Kind::Success: panels.push_back("success"); break;
-      case PanelSpec::Kind::End: panels.push_back("end"); break;
+    if (panel.kind == PanelSpec::Kind::Round) {
+      panels.push_back(panel.round);
+    } else {
+      panels.push_back(PanelText(panel));
     }
   }
   toml::table palette;
@@ -1169,6 +1217,23 @@ ScenarioError Scenario::ErrorAt(std::string_view key, std::string problem, std::
   if (const auto it = sources.find(key); it != sources.end()) ref = it->second;
   return ScenarioError(ref.where, ref.file, ref.line, ref.column, std::string(key), std::move(problem), std::move(allowed),
                        "");
+}
+
+std::vector<FigureEvent> PanelEventsOf(std::string_view behavior) {
+  // Every run has a start, an end and a success report; the behavior's evaluator adds its own events.
+  std::vector<FigureEvent> events = {
+      {"start", "the initial placement (round 0)"},
+      {"end", "the last round run"},
+      {"success", "the round the success criterion was first reported"},
+  };
+  for (FigureEvent& event : FigureEventsOf(behavior)) events.push_back(std::move(event));
+  return events;
+}
+
+std::string PanelText(const PanelSpec& panel) {
+  if (panel.kind == PanelSpec::Kind::Round) return std::to_string(panel.round);
+  if (panel.offset == 0) return panel.event;
+  return panel.event + (panel.offset > 0 ? "+" : "-") + std::to_string(std::abs(panel.offset));
 }
 
 Override ParseSetOption(std::string_view text) {

@@ -168,5 +168,57 @@ TEST(Integration, RendezvousLeaderMedianFilterKeepsSigmaZeroAndHoldsAtSigmaPoint
   EXPECT_GE(PairedLead(filtered, raw), 5);
 }
 
+// The figure events a behavior offers are its evaluator's (one list, asked through FigureEventsOf),
+// unique, described, and unknown until the run reaches them.
+TEST(Integration, FigureEventsAreTheEvaluatorsOwn) {
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"rendezvous_leader", {"all_stopped"}},
+      {"follow_leader", {"first_close", "second_close"}},
+      {"circle", {"half_on_circle", "part2", "first_aware", "all_aware"}},
+      {"com_rendezvous", {"heading_in", "leader_stop", "all_stopped"}},
+      {"scripted", {}},
+  };
+  for (const auto& [behavior, names] : expected) {
+    SCOPED_TRACE(behavior);
+    const BehaviorInfo* info = FindBehavior(behavior);
+    ASSERT_NE(info, nullptr);
+    const Params params = ResolveParams(info->params, {});
+    const auto evaluator = MakeEvaluator(behavior, params, WorldDef{});
+    const std::vector<FigureEvent> offered = FigureEventsOf(behavior);
+    std::vector<std::string> got;
+    for (const FigureEvent& event : offered) {
+      got.push_back(event.name);
+      EXPECT_FALSE(event.doc.empty()) << event.name;
+      EXPECT_FALSE(evaluator->EventRound(event.name).has_value()) << event.name;
+    }
+    EXPECT_EQ(got, names);
+    ASSERT_EQ(evaluator->Events().size(), offered.size());
+    for (std::size_t i = 0; i < offered.size(); ++i) EXPECT_EQ(evaluator->Events()[i].name, offered[i].name);
+    EXPECT_FALSE(evaluator->EventRound("no_such_event").has_value());
+  }
+}
+
+// A run reports its events at rounds in order: com_rendezvous at sigma = 0 reaches all three, the leader
+// stops before everyone has, and the run's success needs every robot stopped.
+TEST(Integration, ComRendezvousReachesItsEventsInOrder) {
+  const BehaviorInfo* info = FindBehavior("com_rendezvous");
+  ASSERT_NE(info, nullptr);
+  const Params params = ResolveParams(info->params, {});
+  WorldDef def;
+  def.seed = 1;
+  World world(def, RandomPlacement(def, 20, 1),
+              [&](const ControllerContext& context) { return info->make(context, params); });
+  const auto evaluator = MakeEvaluator("com_rendezvous", params, def);
+  Observer* observers[] = {evaluator.get()};
+  RunRounds(world, 1500, observers);
+  const auto heading = evaluator->EventRound("heading_in");
+  const auto leader = evaluator->EventRound("leader_stop");
+  const auto all = evaluator->EventRound("all_stopped");
+  ASSERT_TRUE(heading && leader && all);
+  EXPECT_GT(*heading, 0);
+  EXPECT_LE(*leader, *all);
+  EXPECT_TRUE(evaluator->Result().success);
+}
+
 }  // namespace
 }  // namespace bristle::testing

@@ -69,6 +69,13 @@ class BaseEvaluator : public Evaluator {
     }
   }
   bool WantsStop() const override { return m_success && m_stopOnSuccess; }
+  std::vector<FigureEvent> Events() const override { return m_events; }
+  std::optional<std::int64_t> EventRound(std::string_view name) const override {
+    for (std::size_t i = 0; i < m_events.size(); ++i) {
+      if (m_events[i].name == name) return m_eventRounds[i];
+    }
+    return std::nullopt;
+  }
   Outcome Result() const override {
     Outcome outcome;
     outcome.success = m_success;
@@ -92,6 +99,18 @@ class BaseEvaluator : public Evaluator {
   // The algorithm's own metrics, in a stable order.
   virtual MetricList Metrics() const { return {}; }
   std::int64_t Rounds() const { return m_rounds; }
+  // The figure events this evaluator detects (its class's FigureEvents()).
+  void Offer(std::vector<FigureEvent> events) {
+    m_events = std::move(events);
+    m_eventRounds.assign(m_events.size(), std::nullopt);
+  }
+  // Records that event `name` (one of those offered) happened at `round`; later calls keep the first round.
+  void Reached(std::string_view name, std::int64_t round) {
+    for (std::size_t i = 0; i < m_events.size(); ++i) {
+      if (m_events[i].name == name && !m_eventRounds[i]) m_eventRounds[i] = round;
+    }
+  }
+  bool HasHappened(std::string_view name) const { return EventRound(name).has_value(); }
 
   bool m_hasCriterion = true;
   bool m_stopOnSuccess = true;
@@ -107,6 +126,8 @@ class BaseEvaluator : public Evaluator {
   std::int64_t m_streakStart = 0;
   bool m_success = false;
   std::optional<std::int64_t> m_successRound;
+  std::vector<FigureEvent> m_events;
+  std::vector<std::optional<std::int64_t>> m_eventRounds;
 };
 
 // Behaviors without a criterion: contacts and bytes only, never success.
@@ -125,7 +146,11 @@ class GenericEvaluator final : public BaseEvaluator {
 // crowd's edge, where touch-stopped robots and noisy stops land.
 class RendezvousEvaluator final : public BaseEvaluator {
  public:
+  static std::vector<FigureEvent> FigureEvents() {
+    return {{"all_stopped", "every follower has stopped (status stopped, speed 0), for the first time"}};
+  }
   RendezvousEvaluator(const Params& params, const WorldDef& def) : m_def(def) {
+    Offer(FigureEvents());
     m_leader = static_cast<Uid>(IntOr(params, "leader_uid", 1));
     m_stopRadius = RealOr(params, "stop_radius", 0.0);
     m_packing = RealOr(params, "packing_fraction", 0.5);
@@ -146,11 +171,15 @@ class RendezvousEvaluator final : public BaseEvaluator {
       }
       return;
     }
+    bool allStopped = true;
     for (const RobotState& robot : robots) {
       const Eigen::Vector2d now(robot.x, robot.y);
       m_path[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
       m_last[robot.uid - 1] = now;
+      if (robot.uid != m_leader)
+        allStopped = allStopped && robot.status == Status::Stopped && robot.command.speed == 0.0;
     }
+    if (allStopped) Reached("all_stopped", world.Round());
     m_world = &world;
   }
   bool Criterion(const World& world) override {
@@ -215,10 +244,21 @@ class RendezvousEvaluator final : public BaseEvaluator {
 // averages at least kFollowCloseFraction, i.e. the group travels with the leader.
 constexpr double kFollowMeanDistance = 1.2;
 constexpr double kFollowCloseFraction = 0.5;
+// "second_close" needs the group split (some follower not close) for this many rounds running
+// after first_close: a follower that flickers out of Close for a round does not make a second time.
+constexpr std::int64_t kFollowRegroupRounds = 10;
 
 class FollowEvaluator final : public BaseEvaluator {
  public:
+  static std::vector<FigureEvent> FigureEvents() {
+    return {
+        {"first_close", "every follower is close (status close), for the first time"},
+        {"second_close", "every follower is close again, after the group was split for at least " +
+                             std::to_string(kFollowRegroupRounds) + " rounds running"},
+    };
+  }
   FollowEvaluator(const Params& params, std::int64_t maxRounds) : m_maxRounds(maxRounds) {
+    Offer(FigureEvents());
     m_leader = static_cast<Uid>(IntOr(params, "leader_uid", 1));
     m_stopOnSuccess = false;
     m_hasCriterion = false;  // judged over the second half, in OnFinish
@@ -265,6 +305,16 @@ class FollowEvaluator final : public BaseEvaluator {
       m_wasClose[robot.uid - 1] = isClose;
     }
     if (followers == 0.0) return;
+    if (close == followers) {
+      if (!HasHappened("first_close")) {
+        Reached("first_close", world.Round());
+      } else if (m_splitRounds >= kFollowRegroupRounds) {
+        Reached("second_close", world.Round());
+      }
+      m_splitRounds = 0;
+    } else if (HasHappened("first_close")) {
+      ++m_splitRounds;
+    }
     m_close.push_back(close / followers);
     m_meanDistance.push_back(sum / followers);
     m_maxDistance.push_back(largest);
@@ -313,6 +363,7 @@ class FollowEvaluator final : public BaseEvaluator {
   std::vector<std::int64_t> m_joinRound;
   std::vector<bool> m_wasClose;
   std::int64_t m_dropOuts = 0;
+  std::int64_t m_splitRounds = 0;  // rounds running, since first_close, with some follower not close
 };
 
 // ---- C: equidistant circular travel ---------------------------------------------
@@ -324,7 +375,16 @@ constexpr std::int64_t kCircleHoldRounds = 50;
 
 class CircleEvaluator final : public BaseEvaluator {
  public:
+  static std::vector<FigureEvent> FigureEvents() {
+    return {
+        {"half_on_circle", "at least half the robots are in the band (status on_circle): the circle takes shape"},
+        {"part2", "a robot has begun part 2, determining its neighbours (status aware or unaware)"},
+        {"first_aware", "a robot knows its neighbours (status aware), for the first time"},
+        {"all_aware", "every robot knows its neighbours (status aware)"},
+    };
+  }
   CircleEvaluator(const Params& params, const WorldDef& def) {
+    Offer(FigureEvents());
     const std::string beacon = TextOr(params, "beacon", "P");
     for (const BeaconDef& b : def.beacons) {
       if (b.name == beacon) m_centre = Eigen::Vector2d(b.x, b.y);
@@ -343,7 +403,13 @@ class CircleEvaluator final : public BaseEvaluator {
     double squared = 0.0;
     double inBand = 0.0;
     std::complex<double> order = 0.0;
+    std::size_t onCircle = 0;
+    std::size_t inPart2 = 0;
+    std::size_t aware = 0;
     for (const RobotState& robot : robots) {
+      onCircle += robot.status == Status::OnCircle ? 1 : 0;
+      aware += robot.status == Status::Aware ? 1 : 0;
+      inPart2 += robot.status == Status::Aware || robot.status == Status::Unaware ? 1 : 0;
       const Eigen::Vector2d offset = Eigen::Vector2d(robot.x, robot.y) - m_centre;
       const double error = offset.norm() - m_radius;
       squared += error * error;
@@ -366,6 +432,10 @@ class CircleEvaluator final : public BaseEvaluator {
     m_inBand = inBand / n;
     m_gapCv = std::sqrt(variance) / mean;
     m_order = std::abs(order) / n;
+    if (!robots.empty() && 2 * onCircle >= robots.size()) Reached("half_on_circle", world.Round());
+    if (inPart2 > 0) Reached("part2", world.Round());
+    if (aware > 0) Reached("first_aware", world.Round());
+    if (!robots.empty() && aware == robots.size()) Reached("all_aware", world.Round());
     m_world = &world;
   }
   bool Criterion(const World& world) override {
@@ -397,10 +467,24 @@ class CircleEvaluator final : public BaseEvaluator {
 // kComClusterFraction of the robots.
 constexpr double kClusterGap = 0.05;
 constexpr double kComClusterFraction = 0.9;
+// "heading_in": more than half the robots head within this angle of the bearing to the centre of mass.
+constexpr double kHeadingInDeg = 30.0;
+// "leader_stop": the leader moved less than this in the round (room units).
+constexpr double kStillDistance = 1e-9;
 
 class ComEvaluator final : public BaseEvaluator {
  public:
-  explicit ComEvaluator(const WorldDef& def) : m_diameter(def.robot.diameter) {}
+  static std::vector<FigureEvent> FigureEvents() {
+    return {
+        {"heading_in", "more than half the robots head within " + std::to_string(static_cast<int>(kHeadingInDeg)) +
+                           " degrees of the bearing to the swarm's centre of mass"},
+        {"leader_stop",
+         "the elected leader (status leader) stands still (speed 0, not moved in the round), for the "
+         "first time"},
+        {"all_stopped", "every robot stands stopped (speed 0, status close or leader), for the first time"},
+    };
+  }
+  explicit ComEvaluator(const WorldDef& def) : m_diameter(def.robot.diameter) { Offer(FigureEvents()); }
 
  protected:
   void Observe(const World& world) override {
@@ -414,10 +498,15 @@ class ComEvaluator final : public BaseEvaluator {
     Uid leader = 0;
     for (const RobotState& robot : robots) {
       const Eigen::Vector2d now(robot.x, robot.y);
-      if (m_stoppedOnce[robot.uid - 1]) m_afterStop[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
+      const double moved = (now - m_last[robot.uid - 1]).norm();
+      if (m_stoppedOnce[robot.uid - 1]) m_afterStop[robot.uid - 1] += moved;
       m_last[robot.uid - 1] = now;
       if (IsStopped(robot)) m_stoppedOnce[robot.uid - 1] = true;
       if (robot.status == Status::Leader && leader == 0) leader = robot.uid;
+      // Stands still: commanded to stop and not moved this round (its body coasts a little after the command).
+      if (robot.status == Status::Leader && robot.command.speed == 0.0 && moved < kStillDistance) {
+        Reached("leader_stop", world.Round());
+      }
     }
     if (leader != 0 && m_leader != 0 && leader != m_leader) ++m_leaderChanges;
     if (leader != 0) m_leader = leader;
@@ -428,6 +517,13 @@ class ComEvaluator final : public BaseEvaluator {
     double spread = 0.0;
     for (const auto& p : m_last) spread += (p - centroid).squaredNorm();
     m_gyration = std::sqrt(spread / static_cast<double>(m_last.size()));
+    std::size_t headingIn = 0;
+    for (const RobotState& robot : robots) {
+      const Eigen::Vector2d toCentre = centroid - Eigen::Vector2d(robot.x, robot.y);
+      const double off = std::remainder(std::atan2(toCentre.y(), toCentre.x()) - robot.heading, 2.0 * std::numbers::pi);
+      if (std::abs(off) < kHeadingInDeg * std::numbers::pi / 180.0) ++headingIn;
+    }
+    if (2 * headingIn > robots.size()) Reached("heading_in", world.Round());
     std::vector<std::size_t> parent(m_last.size());
     std::iota(parent.begin(), parent.end(), std::size_t{0});
     auto find = [&parent](std::size_t i) {
@@ -447,6 +543,7 @@ class ComEvaluator final : public BaseEvaluator {
     for (const RobotState& robot : robots) all = all && IsStopped(robot);
     m_allStopped = all;
     if (all && !m_allStoppedRound) m_allStoppedRound = world.Round();
+    if (all) Reached("all_stopped", world.Round());
     m_world = &world;
   }
   bool Criterion(const World& world) override {
@@ -485,14 +582,54 @@ class ComEvaluator final : public BaseEvaluator {
   const World* m_world = nullptr;
 };
 
+// Each behavior with a criterion: how to make its evaluator and the figure events that evaluator
+// detects. MakeEvaluator and FigureEventsOf both read this one table.
+struct EvaluatorKind {
+  std::string_view behavior;
+  std::unique_ptr<Evaluator> (*make)(const Params& params, const WorldDef& def);
+  std::vector<FigureEvent> (*events)();
+};
+
+const EvaluatorKind kEvaluatorKinds[] = {
+    {"rendezvous_leader",
+     [](const Params& params, const WorldDef& def) -> std::unique_ptr<Evaluator> {
+       return std::make_unique<RendezvousEvaluator>(params, def);
+     },
+     &RendezvousEvaluator::FigureEvents},
+    {"follow_leader",
+     [](const Params& params, const WorldDef&) -> std::unique_ptr<Evaluator> {
+       return std::make_unique<FollowEvaluator>(params, 0);
+     },
+     &FollowEvaluator::FigureEvents},
+    {"circle",
+     [](const Params& params, const WorldDef& def) -> std::unique_ptr<Evaluator> {
+       return std::make_unique<CircleEvaluator>(params, def);
+     },
+     &CircleEvaluator::FigureEvents},
+    {"com_rendezvous",
+     [](const Params&, const WorldDef& def) -> std::unique_ptr<Evaluator> {
+       return std::make_unique<ComEvaluator>(def);
+     },
+     &ComEvaluator::FigureEvents},
+};
+
+const EvaluatorKind* FindKind(std::string_view behavior) {
+  for (const EvaluatorKind& kind : kEvaluatorKinds) {
+    if (kind.behavior == behavior) return &kind;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::unique_ptr<Evaluator> MakeEvaluator(std::string_view behavior, const Params& params, const WorldDef& def) {
-  if (behavior == "rendezvous_leader") return std::make_unique<RendezvousEvaluator>(params, def);
-  if (behavior == "follow_leader") return std::make_unique<FollowEvaluator>(params, 0);
-  if (behavior == "circle") return std::make_unique<CircleEvaluator>(params, def);
-  if (behavior == "com_rendezvous") return std::make_unique<ComEvaluator>(def);
-  return std::make_unique<GenericEvaluator>();
+  const EvaluatorKind* kind = FindKind(behavior);
+  return kind != nullptr ? kind->make(params, def) : std::make_unique<GenericEvaluator>();
+}
+
+std::vector<FigureEvent> FigureEventsOf(std::string_view behavior) {
+  const EvaluatorKind* kind = FindKind(behavior);
+  return kind != nullptr ? kind->events() : std::vector<FigureEvent>{};
 }
 
 }  // namespace bristle

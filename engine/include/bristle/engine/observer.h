@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,11 +39,24 @@ struct Outcome {
   MetricList metrics;                       ///< the algorithm's metrics
 };
 
+/// A moment of a run that an evaluator detects from its own observations (a figure panel can name it).
+struct FigureEvent {
+  std::string name;  ///< identifier written in render.panels, such as "first_close"
+  std::string doc;   ///< one line: what holds at the event's round
+};
+
 /// An observer that judges a run.
 class Evaluator : public Observer {
  public:
   /// Success and metrics so far (final after OnFinish).
   virtual Outcome Result() const = 0;
+  /// The figure events this evaluator detects, in a stable order (none by default).
+  virtual std::vector<FigureEvent> Events() const { return {}; }
+  /// The round event `name` happened; nullopt while it has not, or for a name not in Events().
+  virtual std::optional<std::int64_t> EventRound(std::string_view name) const {
+    (void)name;
+    return std::nullopt;
+  }
 };
 
 /// Steps `world` until it has completed `max_rounds` rounds or any observer WantsStop.

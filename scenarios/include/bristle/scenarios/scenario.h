@@ -16,6 +16,7 @@
 
 #include "bristle/api/params.h"
 #include "bristle/engine/defs.h"
+#include "bristle/engine/observer.h"
 
 namespace bristle {
 
@@ -60,18 +61,31 @@ struct Override {
 /// Splits "key.path=value" as given to --set; throws ScenarioError when there is no '=' or no key.
 Override ParseSetOption(std::string_view text);
 
-/// A figure panel: a fixed round or an event of the run.
+/// A figure panel: a fixed round, or an event of the run shifted by a number of rounds.
 struct PanelSpec {
   /// What the panel shows.
   enum class Kind : std::uint8_t {
     Round,    ///< the state after round `round`
     Start,    ///< the initial placement (round 0)
-    Success,  ///< the first round the success criterion held (the end when it never did)
+    Success,  ///< the round the evaluator first reported success
     End,      ///< the last round run
+    Event,    ///< the round the behavior's evaluator detected event `event` (FigureEventsOf)
   };
-  Kind kind = Kind::Round;   ///< what to show
-  std::int64_t round = 0;    ///< the round (Kind::Round only)
+  Kind kind = Kind::Round;  ///< what to show
+  std::int64_t round = 0;   ///< the round (Kind::Round only)
+  std::string event;        ///< the event's name: "start", "success", "end" or the behavior's (all kinds but Round)
+  std::int64_t offset = 0;  ///< rounds after (> 0) or before (< 0) the event (rounds; not Kind::Round)
 };
+
+/// The panel as written in render.panels: a round number, or "event", "event+N", "event-N".
+std::string PanelText(const PanelSpec& panel);
+
+/// The events a panel of a `behavior` scenario may name: "start", "end", "success", then those its
+/// evaluator detects (FigureEventsOf in bristle/metrics/evaluators.h), each with its one-line doc.
+std::vector<FigureEvent> PanelEventsOf(std::string_view behavior);
+
+/// Most rounds a panel may show before its event ("first_close-N"): the run keeps that many recent scenes.
+inline constexpr std::int64_t kMaxPanelLead = 1000;
 
 /// Frame, figure and video settings (render.*).
 struct RenderSettings {

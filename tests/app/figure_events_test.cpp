@@ -1,0 +1,259 @@
+// SPDX-License-Identifier: MIT
+// Figure panels timed by events (render.panels, docs/scenarios.md): the shipped fig1-fig4 reach
+// every event they name, and trace.csv read at each panel's round shows the event holding there
+// (and at no earlier round), so the captions are true. An event never reached is captioned so.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct Row {
+  int uid = 0;
+  double x = 0.0;
+  double y = 0.0;
+  double heading = 0.0;
+  std::string status;
+};
+
+// trace.csv as rows per round, in UID order.
+using Trace = std::map<std::int64_t, std::vector<Row>>;
+
+Trace ReadTrace(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  Trace trace;
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string round, uid, x, y, heading, status;
+    std::getline(fields, round, ',');
+    std::getline(fields, uid, ',');
+    std::getline(fields, x, ',');
+    std::getline(fields, y, ',');
+    std::getline(fields, heading, ',');
+    std::getline(fields, status, ',');
+    trace[std::stoll(round)].push_back({std::stoi(uid), std::stod(x), std::stod(y), std::stod(heading), status});
+  }
+  return trace;
+}
+
+int Count(const std::vector<Row>& rows, const std::function<bool(const Row&)>& test) {
+  int count = 0;
+  for (const Row& row : rows) count += test(row) ? 1 : 0;
+  return count;
+}
+
+bool AllFollowers(const std::vector<Row>& rows, const std::string& status) {
+  for (const Row& row : rows) {
+    if (row.uid != 1 && row.status != status) return false;
+  }
+  return true;
+}
+
+// More than half the robots head within 30 degrees of the bearing to the centre of mass.
+bool HeadingIn(const std::vector<Row>& rows) {
+  double cx = 0.0;
+  double cy = 0.0;
+  for (const Row& row : rows) {
+    cx += row.x / static_cast<double>(rows.size());
+    cy += row.y / static_cast<double>(rows.size());
+  }
+  const int in = Count(rows, [&](const Row& row) {
+    const double off = std::remainder(std::atan2(cy - row.y, cx - row.x) - row.heading, 2.0 * std::numbers::pi);
+    return std::abs(off) < 30.0 * std::numbers::pi / 180.0;
+  });
+  return 2 * in > static_cast<int>(rows.size());
+}
+
+const Row* LeaderOf(const std::vector<Row>& rows) {
+  for (const Row& row : rows) {
+    if (row.status == "leader") return &row;
+  }
+  return nullptr;
+}
+
+// The first round at which `holds` is true, read from the trace alone (from round `from`).
+std::optional<std::int64_t> FirstRound(const Trace& trace, const std::function<bool(std::int64_t)>& holds,
+                                       std::int64_t from = 0) {
+  for (const auto& [round, rows] : trace) {
+    if (round >= from && holds(round)) return round;
+  }
+  return std::nullopt;
+}
+
+// Each event's definition recomputed from trace.csv: the first round it holds (docs/scenarios.md).
+std::optional<std::int64_t> EventFromTrace(const std::string& event, const Trace& trace, std::int64_t rounds) {
+  const int n = static_cast<int>(trace.at(0).size());
+  if (event == "start") return 0;
+  if (event == "end") return rounds;
+  if (event == "all_stopped" || event == "first_close") {
+    const std::string status = event == "all_stopped" ? "stopped" : "close";
+    return FirstRound(trace, [&](std::int64_t r) { return r > 0 && AllFollowers(trace.at(r), status); });
+  }
+  if (event == "second_close") {
+    const auto first = EventFromTrace("first_close", trace, rounds);
+    if (!first) return std::nullopt;
+    std::int64_t split = 0;
+    for (auto it = trace.upper_bound(*first); it != trace.end(); ++it) {
+      if (!AllFollowers(it->second, "close")) {
+        ++split;
+      } else if (split >= 10) {
+        return it->first;
+      } else {
+        split = 0;
+      }
+    }
+    return std::nullopt;
+  }
+  if (event == "half_on_circle") {
+    return FirstRound(trace, [&](std::int64_t r) {
+      return 2 * Count(trace.at(r), [](const Row& row) { return row.status == "on_circle"; }) >= n;
+    });
+  }
+  if (event == "part2") {
+    return FirstRound(trace, [&](std::int64_t r) {
+      return Count(trace.at(r), [](const Row& row) { return row.status == "aware" || row.status == "unaware"; }) > 0;
+    });
+  }
+  if (event == "first_aware" || event == "all_aware") {
+    const int want = event == "first_aware" ? 1 : n;
+    return FirstRound(trace, [&](std::int64_t r) {
+      return Count(trace.at(r), [](const Row& row) { return row.status == "aware"; }) >= want;
+    });
+  }
+  if (event == "heading_in") return FirstRound(trace, [&](std::int64_t r) { return r > 0 && HeadingIn(trace.at(r)); });
+  if (event == "leader_stop") {
+    // Standing still: the leader's position did not change in the round (a robot commanded to speed 0
+    // is not moved by its own drive; in these runs nobody shoves it in that round).
+    return FirstRound(trace, [&](std::int64_t r) {
+      const Row* leader = r > 0 ? LeaderOf(trace.at(r)) : nullptr;
+      if (leader == nullptr) return false;
+      const Row& before = trace.at(r - 1)[static_cast<std::size_t>(leader->uid - 1)];
+      return std::hypot(leader->x - before.x, leader->y - before.y) < 1e-9;
+    });
+  }
+  ADD_FAILURE() << "the test does not know event " << event;
+  return std::nullopt;
+}
+
+class FigureEventsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    m_dir =
+        fs::temp_directory_path() / ("bristle-panels-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    fs::remove_all(m_dir);
+    fs::create_directories(m_dir);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(m_dir);
+  }
+  int Bristle(const std::string& args, std::string* err = nullptr) {
+    const std::string command = "cd '" + m_dir.string() + "' && '" BRISTLE_BINARY "' " + args + " >/dev/null 2>'" +
+                                (m_dir / "err").string() + "'";
+    const int status = std::system(command.c_str());
+    if (err != nullptr) *err = ReadFile(m_dir / "err");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  fs::path m_dir;
+};
+
+TEST_F(FigureEventsTest, ShippedFiguresReachEveryEventAndTheTraceShowsItThere) {
+  // fig3 panel (c) must show the paper's blue (aware) and red (unaware) robots together.
+  for (const std::string name :
+       {"fig1_rendezvous_leader", "fig2_follow_leader", "fig3_circle", "fig4_com_rendezvous"}) {
+    SCOPED_TRACE(name);
+    std::string err;
+    ASSERT_EQ(Bristle("run " + name + " --trace --figure --quiet --out " + name, &err), 0) << err;
+    const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / name / "summary.json"));
+    const Trace trace = ReadTrace(m_dir / name / "trace.csv");
+    const std::int64_t rounds = summary["rounds"].get<std::int64_t>();
+    ASSERT_EQ(summary["panels"].size(), summary["resolved"]["render"]["panels"].size());
+    int events = 0;
+    for (const nlohmann::json& panel : summary["panels"]) {
+      SCOPED_TRACE(panel.dump());
+      ASSERT_TRUE(panel["reached"].get<bool>());
+      ASSERT_FALSE(panel["event"].is_null()) << "the shipped figures time every panel by an event";
+      const std::string event = panel["event"].get<std::string>();
+      const std::int64_t at = panel["event_round"].get<std::int64_t>();
+      const std::int64_t shown = panel["round"].get<std::int64_t>();
+      EXPECT_EQ(shown, at + panel["offset"].get<std::int64_t>());
+      EXPECT_EQ(EventFromTrace(event, trace, rounds), at) << "the event does not first hold at its round in trace.csv";
+      EXPECT_NE(panel["caption"].get<std::string>().find(event), std::string::npos);
+      EXPECT_NE(panel["caption"].get<std::string>().find("round " + std::to_string(shown)), std::string::npos);
+      if (name == "fig3_circle" && panel["label"] == "c") {
+        const auto& rows = trace.at(shown);
+        EXPECT_GT(Count(rows, [](const Row& row) { return row.status == "aware"; }), 0);
+        EXPECT_GT(Count(rows, [](const Row& row) { return row.status == "unaware"; }), 0);
+      }
+      events += event != "start" && event != "end" ? 1 : 0;
+    }
+    EXPECT_GT(events, 0) << "at least one panel names a behavior's own event";
+    EXPECT_TRUE(fs::exists(m_dir / name / "figure.png"));
+  }
+}
+
+TEST_F(FigureEventsTest, AnEventNeverReachedIsCaptionedSoAndShowsTheEnd) {
+  std::ofstream(m_dir / "short.toml") << "behavior.name = \"follow_leader\"\nrobots = 8\nrounds = 30\n"
+                                         "[render]\nwidth = 64\nheight = 64\n"
+                                         "panels = [\"start\", \"first_close-5\", 20, 40, \"end - 3\"]\n";
+  std::string err;
+  ASSERT_EQ(Bristle("run short.toml --figure --quiet --out o", &err), 0) << err;
+  const nlohmann::json panels = nlohmann::json::parse(ReadFile(m_dir / "o" / "summary.json"))["panels"];
+  ASSERT_EQ(panels.size(), 5u);
+  const nlohmann::json start = nlohmann::json::parse(
+      R"json({"label": "a", "event": "start", "offset": 0, "event_round": 0, "round": 0, "reached": true,)json"
+      R"json( "caption": "start: round 0", "description": "the initial placement (round 0)"})json");
+  EXPECT_EQ(panels[0], start);
+  EXPECT_FALSE(panels[1]["reached"].get<bool>());
+  EXPECT_TRUE(panels[1]["round"].is_null());
+  EXPECT_TRUE(panels[1]["event_round"].is_null());
+  EXPECT_EQ(panels[1]["caption"], "first_close - 5: not reached (run ended at round 30; end shown)");
+  EXPECT_EQ(panels[2]["caption"], "round 20");
+  EXPECT_TRUE(panels[2]["event"].is_null());
+  EXPECT_FALSE(panels[3]["reached"].get<bool>());
+  EXPECT_EQ(panels[3]["caption"], "round 40: not reached (run ended at round 30; end shown)");
+  EXPECT_EQ(panels[4]["round"], 27);
+  EXPECT_EQ(panels[4]["caption"], "end (30) - 3: round 27");
+  EXPECT_TRUE(fs::exists(m_dir / "o" / "figure.png"));
+}
+
+TEST_F(FigureEventsTest, ValidateRejectsAnUnknownEventNamingFileLineKeyAndTheBehaviorsEvents) {
+  std::ofstream(m_dir / "bad.toml")
+      << "behavior.name = \"follow_leader\"\n[render]\npanels = [\"start\", \"frist_close\"]\n";
+  std::string err;
+  EXPECT_EQ(Bristle("validate bad.toml", &err), 2);
+  for (const char* word :
+       {"bad.toml:3", "render.panels", "frist_close", "first_close", "second_close", "start", "end"}) {
+    EXPECT_NE(err.find(word), std::string::npos) << word << " in: " << err;
+  }
+  // The circle's events are not follow_leader's.
+  std::ofstream(m_dir / "other.toml") << "behavior.name = \"follow_leader\"\n[render]\npanels = [\"part2+2\"]\n";
+  EXPECT_EQ(Bristle("validate other.toml", &err), 2);
+  EXPECT_NE(err.find("unknown event 'part2'"), std::string::npos) << err;
+}
+
+}  // namespace
