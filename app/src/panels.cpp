@@ -49,46 +49,23 @@ PanelRecorder::PanelRecorder(const Scenario& scenario, const Evaluator& evaluato
 
 void PanelRecorder::OnStart(const World& world) {
   if (m_keepScenes) m_trails.Record(world.Robots());
-  Capture(world);
+  Capture(world, true);
 }
 
 void PanelRecorder::OnRound(const World& world) {
   if (m_keepScenes) m_trails.Record(world.Robots());
   // Success is asked for only when a panel names it: Result() computes every metric.
   if (m_wantSuccess && !m_successRound && m_evaluator.Result().success) m_successRound = world.Round();
-  Capture(world);
+  Capture(world, true);
 }
 
 void PanelRecorder::OnFinish(const World& world) {
   m_endRound = world.Round();
-  // The last round's scene is already in m_recent; "end" and "end-N" panels are taken from it.
-  std::optional<render::Scene> now;
-  for (std::size_t i = 0; i < m_panels.size(); ++i) {
-    if (m_shown[i]) continue;
-    const auto event = EventRound(i);
-    if (!event) continue;
-    const std::int64_t target = *event + m_panels[i].offset;
-    if (target < 0 || target > world.Round()) continue;
-    if (!m_keepScenes) {
-      m_shown[i] = target;
-      continue;
-    }
-    if (target == world.Round()) {
-      if (!now) now = render::SceneFromWorld(world, &m_trails);
-      m_scenes[i] = now;
-      m_shown[i] = target;
-      continue;
-    }
-    const auto kept = std::find_if(m_recent.begin(), m_recent.end(),
-                                   [target](const render::Scene& scene) { return scene.round == target; });
-    if (kept != m_recent.end()) {
-      m_scenes[i] = *kept;
-      m_shown[i] = target;
-    }
-  }
+  // The last round's scene is already in m_recent; "end" and "end-N" panels are taken now.
+  Capture(world, false);
   // A panel not reached shows the end, and its caption says so.
   const bool missing = std::any_of(m_shown.begin(), m_shown.end(), [](const auto& shown) { return !shown; });
-  if (m_keepScenes && missing) m_final = now ? *now : render::SceneFromWorld(world, &m_trails);
+  if (m_keepScenes && missing) m_final = render::SceneFromWorld(world, &m_trails);
   m_recent.clear();
 }
 
@@ -109,14 +86,14 @@ std::optional<std::int64_t> PanelRecorder::EventRound(std::size_t i) const {
   return std::nullopt;
 }
 
-void PanelRecorder::Capture(const World& world) {
+void PanelRecorder::Capture(const World& world, bool record) {
   const std::int64_t round = world.Round();
   std::optional<render::Scene> now;
   auto current = [&]() -> const render::Scene& {
     if (!now) now = render::SceneFromWorld(world, &m_trails);
     return *now;
   };
-  if (m_keepScenes && m_lead > 0) {
+  if (record && m_keepScenes && m_lead > 0) {
     m_recent.push_back(current());
     while (static_cast<std::int64_t>(m_recent.size()) > m_lead + 1) m_recent.pop_front();
   }

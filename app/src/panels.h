@@ -45,7 +45,9 @@ class PanelRecorder final : public Observer {
 
  private:
   std::optional<std::int64_t> EventRound(std::size_t i) const;
-  void Capture(const World& world);
+  // Takes the scene of every panel whose round has come (from m_recent for "event-N"); `record`
+  // first adds this round's scene to m_recent.
+  void Capture(const World& world, bool record);
 
   std::vector<PanelSpec> m_panels;
   std::vector<FigureEvent> m_events;
