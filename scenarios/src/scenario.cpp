@@ -906,7 +906,7 @@ class Loader {
   PanelSpec ParsePanelWord(const toml::node& item, const std::string& word, const std::string& allowed) {
     PanelSpec panel;
     const std::size_t sign = word.find_first_of("+-");
-    auto trim = [](std::string text) {
+    auto trim = [](const std::string& text) {
       const auto first = text.find_first_not_of(' ');
       const auto last = text.find_last_not_of(' ');
       return first == std::string::npos ? std::string() : text.substr(first, last - first + 1);
