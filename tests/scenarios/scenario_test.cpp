@@ -158,6 +158,59 @@ TEST(ScenarioTest, PanelsTakeRoundsAndEvents) {
   EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[render]\npanels = [\"sucess\"]\n").Suggestion(), "success");
 }
 
+TEST(ScenarioTest, PanelsNameTheBehaviorsEventsWithShifts) {
+  const Scenario s = ParseScenario(
+      "behavior.name = \"follow_leader\"\n[render]\npanels = [\"start\", \"first_close-10\", \"first_close + 3\", "
+      "\"second_close\", 40, \"end - 2\"]\n",
+      "t.toml");
+  ASSERT_EQ(s.render.panels.size(), 6u);
+  EXPECT_EQ(s.render.panels[1].kind, PanelSpec::Kind::Event);
+  EXPECT_EQ(s.render.panels[1].event, "first_close");
+  EXPECT_EQ(s.render.panels[1].offset, -10);
+  EXPECT_EQ(s.render.panels[2].offset, 3);
+  EXPECT_EQ(s.render.panels[3].event, "second_close");
+  EXPECT_EQ(s.render.panels[4].kind, PanelSpec::Kind::Round);
+  EXPECT_EQ(s.render.panels[5].kind, PanelSpec::Kind::End);
+  EXPECT_EQ(s.render.panels[5].offset, -2);
+  std::vector<std::string> texts;
+  for (const PanelSpec& panel : s.render.panels) texts.push_back(PanelText(panel));
+  EXPECT_EQ(texts,
+            (std::vector<std::string>{"start", "first_close-10", "first_close+3", "second_close", "40", "end-2"}));
+  // The resolved scenario writes them back in the same syntax.
+  const Scenario again = ParseScenario(ResolvedToml(s), "again.toml");
+  ASSERT_EQ(again.render.panels.size(), 6u);
+  EXPECT_EQ(again.render.panels[1].offset, -10);
+  EXPECT_EQ(again.render.panels[2].event, "first_close");
+}
+
+TEST(ScenarioTest, PanelEventsAreTheBehaviorsOwnAndBadShiftsAreErrors) {
+  const ScenarioError unknown = ErrorOf("behavior.name = \"follow_leader\"\n[render]\npanels = [\"frist_close\"]\n");
+  EXPECT_EQ(unknown.Key(), "render.panels");
+  EXPECT_EQ(unknown.Line(), 3);
+  EXPECT_EQ(unknown.Suggestion(), "first_close");
+  for (const char* name : {"start", "end", "success", "first_close", "second_close"}) {
+    EXPECT_NE(unknown.Allowed().find(name), std::string::npos) << name;
+  }
+  EXPECT_EQ(unknown.Allowed().find("half_on_circle"), std::string::npos)
+      << "the circle's events are not follow_leader's";
+  for (const char* bad : {"\"part2\"", "\"start-1\"", "\"end+1\"", "\"first_close-1001\"", "\"first_close+0\"",
+                          "\"first close\"", "\"first_close-\"", "\"first_close-2x\"", "-3", "1.5"}) {
+    const ScenarioError error =
+        ErrorOf(std::string("behavior.name = \"follow_leader\"\n[render]\npanels = [\"start\", ") + bad + "]\n");
+    EXPECT_EQ(error.Key(), "render.panels") << bad;
+    EXPECT_EQ(error.Line(), 3) << bad;
+  }
+  for (const char* behavior : {"circle", "com_rendezvous", "rendezvous_leader"}) {
+    std::vector<std::string> names;
+    for (const FigureEvent& event : PanelEventsOf(behavior)) names.push_back(event.name);
+    EXPECT_GT(names.size(), 3u) << behavior;
+    EXPECT_EQ(names[0], "start");
+  }
+  const Scenario circle = ParseScenario(
+      "behavior.name = \"circle\"\n[render]\npanels = [\"part2+2\", \"all_aware\", \"first_aware\"]\n", "c.toml");
+  EXPECT_EQ(circle.render.panels[0].event, "part2");
+}
+
 TEST(ScenarioTest, ResolvedTomlLoadsBackToTheSameScenario) {
   const Scenario first = ParseScenario(
       "behavior.name = \"scripted\"\nrobots = 5\nseed = 3\n[sensing]\nsigma = 0.05\n"
