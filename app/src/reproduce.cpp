@@ -44,7 +44,9 @@ struct Ablation {
   std::string param;
   std::string off;
   std::string what;
-  std::string noise = {};  // sigma where the change matters, when not the behavior's ablation sigma
+  std::string noise = {};   // sigma where the change matters, when not the behavior's ablation sigma
+  std::string robots = {};  // n where the change matters, when not the paper's n: the job runs `on` and `off` there
+  std::string on = {};      // the robust default, for a job at its own n
 };
 
 struct BehaviorSetup {
@@ -78,7 +80,11 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         // The blocked stop only acts at sigma 0, where nothing breaks a robot's loop at the crowd's edge.
         {"blocked_touch_factor", "0", "no stop after two blocked runs at the crowd's edge", "0"}}},
       {"B", "follow_leader", "fig2_follow_leader", "8", b_noise, "0.02",
-       {{"min_depth", "0", "deep-minimum test off"}, {"restart_on_no_progress", "false", "restart only on a rising derivative"}}},
+       {{"min_depth", "0", "deep-minimum test off"},
+        {"restart_on_no_progress", "false", "restart only on a rising derivative"},
+        // The join test acts in a crowd (docs/behaviors.md, "B in a crowd"): at n = 8 few robots join through a chain.
+        {"join_angle_deg", "0", "chain joins at any heading (the paper's rule)", "0", "24", "60"},
+        {"join_min_closing", "0", "chain joins from blocked or sideways straight runs", "0", "24", "0.03"}}},
       // C at 0.01: at 0.05 robust C already fails (docs/behaviors.md), which would hide every change's effect.
       {"C", "circle", "fig3_circle", "15", c_noise, quick ? "0" : "0.01",
        {{"wide_band", "0", "the paper's narrow band"},
@@ -266,9 +272,11 @@ int CommandReproduce(const ReproduceArgs& args) {
                     {"behavior.params.variant=robust,literal"}});
     for (const Ablation& ablation : setup.ablations) {
       if (!HasParam(setup.behavior, ablation.param)) continue;
+      const bool own_n = !ablation.robots.empty();
       jobs.push_back({setup.letter + "-no-" + ablation.param, setup.scenario,
-                      {ablation.noise.empty() ? setup.ablation_noise : ablation.noise}, {setup.robots},
-                      ablation_seeds, {"behavior.params." + ablation.param + "=" + ablation.off}});
+                      {ablation.noise.empty() ? setup.ablation_noise : ablation.noise},
+                      {own_n ? ablation.robots : setup.robots}, ablation_seeds,
+                      {"behavior.params." + ablation.param + "=" + (own_n ? ablation.on + "," : "") + ablation.off}});
     }
     // The paper's future work: distance filters, when the behavior offers them.
     if (const ParamSpec* filter = FindParam(setup.behavior, "filter"); filter != nullptr && filter->choices.size() > 1) {
@@ -521,11 +529,18 @@ int CommandReproduce(const ReproduceArgs& args) {
         continue;
       }
       const std::string& sigma = ablation.noise.empty() ? setup.ablation_noise : ablation.noise;
-      const Count a = Query(done.at(id), std::stod(sigma), std::nullopt, {}, "");
-      const Count base = ablation.noise.empty() ? r : count_of(setup.letter, std::stod(sigma), robust);
+      const bool own_n = !ablation.robots.empty();
+      const std::string key = "behavior.params." + ablation.param;
+      const Count a = own_n ? Query(done.at(id), std::stod(sigma), std::nullopt, {{key, ablation.off}}, "")
+                            : Query(done.at(id), std::stod(sigma), std::nullopt, {}, "");
+      const Count base = own_n ? Query(done.at(id), std::stod(sigma), std::nullopt, {{key, ablation.on}}, "")
+                         : ablation.noise.empty() ? r
+                                                  : count_of(setup.letter, std::stod(sigma), robust);
+      const std::string where = own_n ? fmt::format("; n = {}, robust there: {}", ablation.robots, RateText(base))
+                                : ablation.noise.empty() ? ""
+                                                         : fmt::format("; robust here: {}", RateText(base));
       md << fmt::format("| {} | {} | `{} = {}` ({}){} | {} | {} |\n", setup.letter, sigma, ablation.param, ablation.off,
-                        ablation.what, ablation.noise.empty() ? "" : fmt::format("; robust here: {}", RateText(base)),
-                        RateText(a), PairedText(base, a));
+                        ablation.what, where, RateText(a), PairedText(base, a));
     }
   }
 

@@ -145,6 +145,20 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     m_haveMotion = true;
   }
   if (hop > 0 && !m_haveMotion) hop = 0;  // close but never heard the leader's motion: cannot copy it
+  // Robust join test (docs/behaviors.md, "B in a crowd"): a robot copies the leader with the heading
+  // it had when it joined, and a heading off the leader's by phi drifts it round a circle 2r sin(phi/2)
+  // from the leader. In a crowd the chain rule lets a robot join at any heading (its turning loop
+  // brushes the group), so a far robot may join through a chain only from a straight run that
+  // approaches the leader from behind. Heading at the leader from angle gamma off its back, a robot
+  // closes at speed - leader speed x cos(gamma): at least join_min_closing (a real approach, not a
+  // robot blocked or moving across the line of sight) and at most that rate at join_angle (not head-on).
+  if (hop > 1 && !wasClose && m_config.join_angle > 0.0) {
+    const double maxClosing = m_config.seeker.speed - m_leaderMotion.speed * std::cos(m_config.join_angle);
+    const std::optional<double> ds = m_seeker.LastDerivative();
+    const bool fromBehind = m_seeker.CurrentPhase() == DerivativeSeeker::Phase::Straight && ds && *ds >= -maxClosing &&
+                            *ds <= -m_config.join_min_closing;
+    if (!fromBehind) hop = 0;
+  }
   m_hop = hop;
   m_parent = parent;
   if (hop > 0) {
@@ -195,7 +209,17 @@ std::vector<ParamSpec> FollowLeaderParams() {
       {"link_distance", ParamType::Real, 0.4, 0.0, 100.0, {},
        "close through a close robot: measured distance below this (room units); 0.4 = within 0.15 of contact"},
       {"max_hops", ParamType::Int, std::int64_t{0}, 0, 255, {},
-       "longest accepted chain of close links; 0 = n-1, the longest chain without a loop, so a lost loop dies out"},
+       "longest accepted chain of close links: 0 = transitive (the paper's rule; n-1, the longest chain without a "
+       "loop, so a lost loop dies out); 1 = direct only (close only while d_iL < close_distance, the baseline the "
+       "paper's collision claim compares against); k = at most k links"},
+      {"join_angle_deg", ParamType::Real, 60.0, 0.0, 180.0, {},
+       "robust: a far robot joins through a chain only from a straight run closing on d_iL at most max_step - the "
+       "broadcast leader speed x cos(this), i.e. chasing from within this angle of the leader's back (its copied "
+       "heading then stays near the leader's); 0 = no join test. 60: 20/20 at n = 24 against 8/20, seeds 1-20 "
+       "(docs/behaviors.md)"},
+      {"join_min_closing", ParamType::Real, 0.03, 0.0, 1.0, {},
+       "robust: ... and closing at least this fast (room units/round): a robot blocked in the crowd or moving across "
+       "the line of sight closes near 0 at any heading; 0.03 = 0.6 x a chase from straight behind (0.1 - 0.05)"},
       {"correction_rounds", ParamType::Int, std::int64_t{1}, 0, 36, {},
        "rounds of opposite turn after the minimum: the test fires one round late, so one round undoes the overshoot"},
       {"min_depth", ParamType::Real, 0.025, 0.0, 1.0, {},
@@ -214,6 +238,8 @@ FollowLeaderConfig MakeFollowLeaderConfig(const ControllerContext& context, cons
   const std::int64_t hops = params.Int("max_hops");
   config.max_hops = hops > 0 ? static_cast<int>(hops) : std::max(1, context.robot_count - 1);
   config.max_bytes = context.max_message_bytes;
+  config.join_angle = DegreesToRadians(RobustAmount(params, "join_angle_deg"));
+  config.join_min_closing = params.Real("join_min_closing");
   config.seeker.speed = context.limits.max_step;
   config.seeker.turn = context.limits.max_turn;
   config.seeker.min_depth = RobustAmount(params, "min_depth");

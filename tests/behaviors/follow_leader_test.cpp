@@ -52,9 +52,15 @@ struct Swarm {
   }
 };
 
-Swarm MakeSwarm(int n) {
+using Given = std::map<std::string, ParamValue, std::less<>>;
+
+// The chain-mechanics tests below place robots at fixed distances, where no robot makes a straight
+// approach; they switch the robust join test off to see the paper's transitive rule alone.
+const Given kAnyJoin = {{"join_angle_deg", 0.0}};
+
+Swarm MakeSwarm(int n, const Given& given = {}) {
   Swarm swarm;
-  const FollowLeaderConfig config = Config(n);
+  const FollowLeaderConfig config = Config(n, given);
   for (Uid uid = 1; uid <= static_cast<Uid>(n); ++uid) {
     swarm.robots[uid] = std::make_unique<FollowLeaderController>(uid, config);
     for (Uid other = 1; other <= static_cast<Uid>(n); ++other) {
@@ -75,7 +81,7 @@ TEST(FollowLeader, LeaderDrivesItsCourseAndBroadcastsItsMotion) {
 
 TEST(FollowLeader, CloseIsTransitiveAndCloseRobotsCopyTheLeader) {
   // 1 leader; 2 next to it; 3 next to 2 only; 4 far from everyone.
-  Swarm swarm = MakeSwarm(4);
+  Swarm swarm = MakeSwarm(4, kAnyJoin);
   swarm.Set(1, 2, 0.4);
   swarm.Set(2, 3, 0.3);
   swarm.Set(1, 3, 0.7);
@@ -94,7 +100,7 @@ TEST(FollowLeader, CloseIsTransitiveAndCloseRobotsCopyTheLeader) {
 }
 
 TEST(FollowLeader, LossPropagatesDownTheChain) {
-  Swarm swarm = MakeSwarm(4);
+  Swarm swarm = MakeSwarm(4, kAnyJoin);
   swarm.Set(1, 2, 0.4);
   swarm.Set(2, 3, 0.3);
   swarm.Set(3, 4, 0.3);
@@ -128,7 +134,7 @@ TEST(FollowLeader, TwoRobotsCannotKeepEachOtherClose) {
 }
 
 TEST(FollowLeader, ALongerLoopDiesOutWithinTheHopLimit) {
-  Swarm swarm = MakeSwarm(5);
+  Swarm swarm = MakeSwarm(5, kAnyJoin);
   // 2, 3, 4, 5 in a ring of links; only 2 sees the leader.
   swarm.Set(1, 2, 0.4);
   swarm.Set(2, 3, 0.3);
@@ -140,6 +146,105 @@ TEST(FollowLeader, ALongerLoopDiesOutWithinTheHopLimit) {
   swarm.Set(1, 2, 3.0);
   for (int i = 0; i < 12; ++i) swarm.Step();
   for (Uid uid = 2; uid <= 5; ++uid) EXPECT_FALSE(swarm.robots[uid]->Close()) << uid;
+}
+
+// ---- robust join test: a chain join only from a straight chase from behind ------------------
+// 1 is the leader; 2 sits directly close (0.4); 3 searches on d_13 far from everyone, then comes
+// within link distance of 2 while d_13 is still 2.5 or more, so it could only join through 2.
+// The leader broadcasts speed 0.05, so a chase from straight behind closes at 0.1 - 0.05 = 0.05
+// and the default 60 degrees allow closing rates from join_min_closing 0.03 to 0.1 - 0.05 cos 60 = 0.075.
+struct JoinScene {
+  Swarm swarm;
+  double toLeader = 3.0;
+  explicit JoinScene(const Given& given = {}) : swarm(MakeSwarm(3, given)) {
+    swarm.Set(1, 2, 0.4);
+    swarm.Set(1, 3, toLeader);
+  }
+  // One round with robot 3 at `d13` from the leader.
+  std::map<Uid, Decision> At(double d13) {
+    toLeader = d13;
+    swarm.Set(1, 3, d13);
+    return swarm.Step();
+  }
+  // Drives 3's search to its straight phase: falling d_13 with a minimum of its rate, then a
+  // straight run closing at `closing` per round. Ends with 3 straight, history of that rate.
+  void StraightRunClosingAt(double closing) {
+    At(3.0);
+    At(2.96);  // ds -0.04
+    At(2.90);  // ds -0.06
+    At(2.85);  // ds -0.05: rose while negative, previous deeper than min_depth -> minimum
+    ASSERT_EQ(swarm.robots[3]->Seeker().CurrentPhase(), DerivativeSeeker::Phase::Straight);
+    At(2.85 - closing);
+    ASSERT_EQ(swarm.robots[3]->Seeker().CurrentPhase(), DerivativeSeeker::Phase::Straight);
+  }
+  // 3 comes within link distance of 2 in the next round, still closing at `closing`.
+  Decision TouchTheChain(double closing) {
+    swarm.Set(2, 3, 0.3);
+    return At(toLeader - closing).at(3);
+  }
+};
+
+TEST(FollowLeader, AStraightChaseFromBehindJoinsThroughTheChain) {
+  JoinScene scene;
+  scene.StraightRunClosingAt(0.05);
+  const Decision decision = scene.TouchTheChain(0.05);
+  EXPECT_EQ(decision.status, Status::Close);
+  EXPECT_EQ(scene.swarm.robots[3]->Hop(), 2);
+  EXPECT_NEAR(decision.command.speed, 0.05, 1e-6);  // copies the leader from now on
+}
+
+TEST(FollowLeader, AHeadOnApproachDoesNotJoinThroughTheChain) {
+  // Closing at 0.14: heading at a leader that comes towards it (gamma about 145 degrees off its back).
+  JoinScene scene;
+  scene.StraightRunClosingAt(0.14);
+  EXPECT_EQ(scene.TouchTheChain(0.14).status, Status::Searching);
+  EXPECT_FALSE(scene.swarm.robots[3]->Close());
+  // Without the join test the same robot joins with that heading.
+  JoinScene paper(kAnyJoin);
+  paper.StraightRunClosingAt(0.14);
+  EXPECT_EQ(paper.TouchTheChain(0.14).status, Status::Close);
+}
+
+TEST(FollowLeader, ARobotThatBarelyClosesDoesNotJoinThroughTheChain) {
+  // Closing at 0.01: blocked in the crowd, or moving across the line of sight, at any heading.
+  JoinScene scene;
+  scene.StraightRunClosingAt(0.01);
+  EXPECT_EQ(scene.TouchTheChain(0.01).status, Status::Searching);
+  JoinScene open(Given{{"join_min_closing", 0.0}});
+  open.StraightRunClosingAt(0.01);
+  EXPECT_EQ(open.TouchTheChain(0.01).status, Status::Close);
+}
+
+TEST(FollowLeader, ATurningRobotDoesNotJoinThroughTheChain) {
+  // Still in its first turn (no minimum yet), so its heading says nothing about the leader.
+  JoinScene scene;
+  scene.At(3.0);
+  scene.At(2.95);
+  ASSERT_EQ(scene.swarm.robots[3]->Seeker().CurrentPhase(), DerivativeSeeker::Phase::Turning);
+  EXPECT_EQ(scene.TouchTheChain(0.05).status, Status::Searching);
+  JoinScene paper(kAnyJoin);
+  paper.At(3.0);
+  paper.At(2.95);
+  EXPECT_EQ(paper.TouchTheChain(0.05).status, Status::Close);
+}
+
+TEST(FollowLeader, TheJoinTestGatesNeitherDirectJoinsNorRobotsAlreadyClose) {
+  JoinScene scene;
+  scene.At(3.0);
+  // Directly close (d_13 < close_distance) while turning: the paper's rule, no test.
+  EXPECT_EQ(scene.At(0.5).at(3).status, Status::Close);
+  EXPECT_EQ(scene.swarm.robots[3]->Hop(), 1);
+  // Then held through 2 at a standstill relative to the leader: it stays close.
+  scene.swarm.Set(2, 3, 0.3);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(scene.At(0.9).at(3).status, Status::Close);
+  EXPECT_EQ(scene.swarm.robots[3]->Hop(), 2);
+}
+
+TEST(FollowLeader, TheLiteralVariantHasNoJoinTest) {
+  JoinScene scene(Given{{"variant", std::string("literal")}});
+  scene.At(3.0);
+  scene.At(2.95);
+  EXPECT_EQ(scene.TouchTheChain(0.05).status, Status::Close);
 }
 
 TEST(FollowLeader, CoursesAreDeadReckonedInTheStartFrame) {

@@ -113,6 +113,23 @@ TEST(Integration, FollowLeaderRobustMeetsItsCriterionOnBothCourses) {
   EXPECT_GE(waypoint, 4);
 }
 
+TEST(Integration, FollowLeaderJoinTestHoldsACrowdOf24) {
+  // fig2's scene with 24 robots (leader scattered like everyone else), seeds where the paper's
+  // chain joins failed: followers that joined through a chain at any heading drifted off and
+  // the mean follower distance stayed above 1.2 (docs/behaviors.md, "B in a crowd").
+  int with = 0;
+  int without = 0;
+  for (const std::uint64_t seed : {2U, 3U, 4U}) {
+    RunSpec on{"follow_leader", 24, seed, 0.0, {}, 1500, false, false, {}};
+    RunSpec off{"follow_leader", 24, seed, 0.0, {{"join_angle_deg", 0.0}}, 1500, false, false, {}};
+    with += RunBehavior(on).success ? 1 : 0;
+    without += RunBehavior(off).success ? 1 : 0;
+  }
+  std::printf("follow_leader n = 24, seeds 2-4: join test %d/3, without %d/3\n", with, without);
+  EXPECT_GE(with, 2);
+  EXPECT_LE(without, 1);
+}
+
 TEST(Integration, CircleRobustSucceedsAtSigmaZero) {
   // The target: 19/20. Measured 20/20 with the geometry check on the links, 17/20
   // (seeds 1, 10, 19 fail) with it switched off alone (docs/behaviors.md).

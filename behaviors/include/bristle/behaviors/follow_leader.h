@@ -61,6 +61,8 @@ struct FollowLeaderConfig {
   double close_distance = 0.6;  ///< directly close: d_iL below this (room units)
   double link_distance = 0.4;   ///< close through robot j: d_ij below this and j close (room units)
   int max_hops = 7;             ///< longest chain of "close" links accepted (n - 1 by default)
+  double join_angle = 0.0;      ///< chain joins only chasing within this angle of the leader's back (radians; 0 = any)
+  double join_min_closing = 0.0;  ///< ... closing on d_iL at least this fast (room units / round)
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
   SeekerConfig seeker;          ///< the rendezvous search for far followers
   CourseConfig course;          ///< the leader's course
@@ -86,6 +88,8 @@ class FollowLeaderController final : public Controller {
   bool Close() const { return m_hop > 0; }
   /// Links from this robot to the leader (1 = directly close; 0 = far, or the leader itself).
   int Hop() const { return m_hop; }
+  /// The far followers' rendezvous search (its phase and last derivative).
+  const DerivativeSeeker& Seeker() const { return m_seeker; }
   /// The robot this one relies on for closeness (the leader when directly close; 0 when far).
   Uid Parent() const { return m_parent; }
 
