@@ -12,6 +12,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(BRISTLE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BRISTLE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(BRISTLE_BUILD_APP "Build the bristle command line (needs toml++, CLI11, nlohmann-json, OSMesa)" ON)
+option(BRISTLE_BUILD_PYTHON "Build the Python module bristle (needs pybind11-dev, python3-dev, python3-numpy)" ON)
 option(BRISTLE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
 include(GNUInstallDirs)
@@ -45,6 +46,14 @@ if(BRISTLE_BUILD_APP)
       add_subdirectory(${_dir})
     endif()
   endforeach()
+  # `import bristle` (docs/python.md): built into build/<preset>/python/bristle/ for Debian's /usr/bin/python3
+  # (a python3 found first on PATH, such as pyenv's, may lack numpy; -DPython3_EXECUTABLE=... picks another).
+  if(BRISTLE_BUILD_PYTHON)
+    if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+      set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the bristle module is built for")
+    endif()
+    add_subdirectory(python)
+  endif()
 endif()
 
 if(BRISTLE_BUILD_TESTS)

@@ -43,8 +43,9 @@ render::Palette PaletteOf(const Scenario& scenario) {
   return palette;
 }
 
-// How frames and figure panels look: size, trails, anti-aliasing and colours from render.*.
-render::FrameStyle StyleOf(const Scenario& scenario) {
+}  // namespace
+
+render::FrameStyle FrameStyleOf(const Scenario& scenario) {
   render::FrameStyle style;
   style.width = scenario.render.width;
   style.height = scenario.render.height;
@@ -53,6 +54,8 @@ render::FrameStyle StyleOf(const Scenario& scenario) {
   style.palette = PaletteOf(scenario);
   return style;
 }
+
+namespace {
 
 // The viewer draws with the PNG frames' palette (its ring and band keep their opacity; the
 // other colours are drawn opaque, as the defaults are).
@@ -87,9 +90,9 @@ std::filesystem::path DefaultOutDir(const Scenario& scenario) {
 namespace {
 RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
   // Everything that can reject the input happens before the output folder is touched.
-  std::unique_ptr<World> world = BuildWorld(scenario);
+  std::unique_ptr<World> world = options.controllers ? BuildWorld(scenario, options.controllers) : BuildWorld(scenario);
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
-  const render::FrameStyle style = StyleOf(scenario);
+  const render::FrameStyle style = FrameStyleOf(scenario);
   const std::filesystem::path& dir = options.out_dir;
   std::optional<std::filesystem::path> video_target;
   if (!scenario.output.video.empty()) {
@@ -101,6 +104,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
 
   PendingOutputs pending;
   std::vector<Observer*> observers{evaluator.get()};
+  observers.insert(observers.end(), options.observers.begin(), options.observers.end());
 
   std::ofstream trace_file;
   std::unique_ptr<TraceWriter> trace;
@@ -239,6 +243,8 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
       {"resolved", nlohmann::json::parse(ResolvedJson(scenario))},
       {"version", kVersion},
   };
+  // A run whose controllers were not the behavior's own says so (the behavior still judged it).
+  if (options.controllers) report.summary["controller"] = options.controller_name;
   // Last, so that a summary.json on disk means every other output of the run is complete.
   WriteFileAtomic(dir / "summary.json", report.summary.dump(2) + "\n");
   return report;

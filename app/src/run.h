@@ -7,8 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bristle/engine/observer.h"
+#include "bristle/engine/world.h"
+#include "bristle/render/render.h"
 #include "bristle/scenarios/scenario.h"
 
 namespace bristle::app {
@@ -25,6 +28,13 @@ struct RunOptions {
   bool quiet = false;             ///< no notes on standard error (such as a missing ffmpeg)
   bool viewer = false;            ///< write viewer.html, the self-contained browser replay (docs/viewer.md)
   bool viewer_detail = false;     ///< the viewer also records every reading asked for and every message (larger)
+  /// Builds every robot's controller instead of the scenario's behavior (the Python module's controllers);
+  /// the behavior still gives the parameters and the evaluator. Empty = the behavior's own controllers.
+  ControllerFactory controllers;
+  /// What built the controllers when `controllers` is set, written as "controller" into summary.json.
+  std::string controller_name;
+  /// Further observers, called after the evaluator every round (such as an in-memory trace); not owned.
+  std::vector<Observer*> observers;
 };
 
 /// What a run produced.
@@ -38,6 +48,10 @@ struct RunReport {
   std::optional<std::filesystem::path> viewer;  ///< viewer.html when written
   double wall_seconds = 0.0;                ///< simulation and rendering time (seconds)
 };
+
+/// How the scenario's frames look: size, trails, anti-aliasing and colours from render.* (throws
+/// ScenarioError at the render key of a colour the renderer does not read).
+render::FrameStyle FrameStyleOf(const Scenario& scenario);
 
 /// out/<name>/seed-<seed> under the working folder.
 std::filesystem::path DefaultOutDir(const Scenario& scenario);

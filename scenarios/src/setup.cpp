@@ -14,25 +14,36 @@ std::vector<Pose> InitialPoses(const Scenario& scenario) {
   }
 }
 
-ControllerFactory MakeControllerFactory(const Scenario& scenario) {
-  const BehaviorInfo* info = FindBehavior(scenario.behavior);
-  if (info == nullptr) throw scenario.ErrorAt("behavior.name", "unknown behavior '" + scenario.behavior + "'");
-  const Params params = scenario.params;
+namespace {
+
+// `make` told what the scenario tells every robot: n, its limits and the radio cap.
+ControllerFactory InScenarioContext(const Scenario& scenario, ControllerFactory make) {
   const RobotLimits limits{scenario.world.robot.diameter, scenario.world.robot.max_step, scenario.world.robot.max_turn};
   const int robots = scenario.robots;
   const std::size_t max_bytes = scenario.world.radio.max_bytes;
-  return [info, params, limits, robots, max_bytes](const ControllerContext& given) {
+  return [make = std::move(make), limits, robots, max_bytes](const ControllerContext& given) {
     ControllerContext context = given;
     context.robot_count = robots;
     context.limits = limits;
     context.max_message_bytes = max_bytes;
-    return info->make(context, params);
+    return make(context);
   };
 }
 
-std::unique_ptr<World> BuildWorld(const Scenario& scenario) {
+}  // namespace
+
+ControllerFactory MakeControllerFactory(const Scenario& scenario) {
+  const BehaviorInfo* info = FindBehavior(scenario.behavior);
+  if (info == nullptr) throw scenario.ErrorAt("behavior.name", "unknown behavior '" + scenario.behavior + "'");
+  const Params params = scenario.params;
+  return InScenarioContext(scenario, [info, params](const ControllerContext& context) { return info->make(context, params); });
+}
+
+std::unique_ptr<World> BuildWorld(const Scenario& scenario) { return BuildWorld(scenario, ControllerFactory{}); }
+
+std::unique_ptr<World> BuildWorld(const Scenario& scenario, const ControllerFactory& controllers) {
   const std::vector<Pose> poses = InitialPoses(scenario);
-  const ControllerFactory factory = MakeControllerFactory(scenario);
+  const ControllerFactory factory = controllers ? InScenarioContext(scenario, controllers) : MakeControllerFactory(scenario);
   try {
     return std::make_unique<World>(scenario.world, poses, factory);
   } catch (const DefinitionError& error) {

@@ -22,4 +22,8 @@ ControllerFactory MakeControllerFactory(const Scenario& scenario);
 /// for a placement or parameter the engine rejects.
 std::unique_ptr<World> BuildWorld(const Scenario& scenario);
 
+/// The same world with every robot's controller built by `controllers` instead of the scenario's behavior;
+/// its context carries the scenario's swarm size, robot limits and radio cap, as the behavior's factory gets them.
+std::unique_ptr<World> BuildWorld(const Scenario& scenario, const ControllerFactory& controllers);
+
 }  // namespace bristle

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#include "recorder.h"
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+#include "bristle/engine/trace.h"
+
+namespace bristle::python {
+
+void RunRecorder::OnStart(const World& world) {
+  m_base = render::SceneFromWorld(world);
+  m_base.robots.clear();
+  m_robots = world.Robots().size();
+  Record(world);
+}
+
+void RunRecorder::OnRound(const World& world) { Record(world); }
+
+void RunRecorder::OnFinish(const World& world) {
+  // The writer's own text, so Result.contacts has exactly the file's columns, whatever they become.
+  std::ostringstream out;
+  WriteContactsCsv(world.Contacts(), out);
+  m_contactsCsv = std::move(out).str();
+}
+
+void RunRecorder::Record(const World& world) {
+  m_lastRound = world.Round();
+  if (!m_trace) return;
+  for (const RobotState& robot : world.Robots()) {
+    m_rows->push_back({world.Round(), robot.uid, robot.x, robot.y, robot.heading, static_cast<std::uint8_t>(robot.status)});
+  }
+}
+
+render::Image RunRecorder::Frame(std::int64_t round, const render::FrameStyle& style) const {
+  if (!m_trace) throw std::out_of_range("no trace was recorded (run with trace=True to draw frames)");
+  if (round < 0 || round > m_lastRound) {
+    throw std::out_of_range("round " + std::to_string(round) + " was not recorded; allowed: 0 .. " + std::to_string(m_lastRound));
+  }
+  // Rows are whole rounds from round 0 on, so round r starts at row r * n.
+  const auto at = [&](std::int64_t r, std::size_t i) -> const TraceRow& {
+    return (*m_rows)[static_cast<std::size_t>(r) * m_robots + i];
+  };
+  render::Scene scene = m_base;
+  scene.round = round;
+  scene.robots.reserve(m_robots);
+  for (std::size_t i = 0; i < m_robots; ++i) {
+    const TraceRow& row = at(round, i);
+    scene.robots.push_back({row.x, row.y, row.heading, static_cast<Status>(row.status)});
+  }
+  if (style.trail_length > 0) {
+    // As the frame writer's TrailBuffer holds them: the last trail_length positions up to this round, oldest first.
+    const std::int64_t first = std::max<std::int64_t>(0, round - style.trail_length + 1);
+    scene.trails.assign(m_robots, {});
+    for (std::size_t i = 0; i < m_robots; ++i) {
+      for (std::int64_t r = first; r <= round; ++r) scene.trails[i].push_back({at(r, i).x, at(r, i).y});
+    }
+  }
+  render::Renderer renderer;
+  return renderer.Render(scene, style);
+}
+
+}  // namespace bristle::python
