@@ -22,7 +22,12 @@ set_target_properties(bristle_python PROPERTIES
   OUTPUT_NAME _bristle
   LIBRARY_OUTPUT_DIRECTORY ${BRISTLE_PYTHON_DIR}/bristle
   CXX_VISIBILITY_PRESET hidden)
-target_link_libraries(bristle_python PRIVATE bristle_cli Python3::NumPy)
+# The command's run and sweep code (app/src: run.h, sweep_command.h, ...) and the libraries it is made of.
+target_include_directories(bristle_python PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
+target_compile_definitions(bristle_python PRIVATE BRISTLE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(bristle_python PRIVATE
+  bristle_cli bristle_scenarios bristle_sweep bristle_render bristle_behaviors bristle_engine
+  nlohmann_json::nlohmann_json fmt::fmt Python3::NumPy)
 bristle_warnings(bristle_python)
 
 # The pure-Python part is copied next to the extension at build time (edit python/bristle/, not the copy).

@@ -18,6 +18,7 @@ import json
 import math
 import numbers
 import os
+import re
 import shutil
 import tempfile
 import weakref
@@ -73,20 +74,25 @@ def _toml_value(value):
     raise TypeError(f"{value!r}: a scenario value is a bool, number, str or a list of them")
 
 
+_BARE_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*")
+
+
 def _cli_text(value):
-    """How the value would be typed on the command line (for messages, as the CLI names the option)."""
-    return value if isinstance(value, str) else _toml_value(value)
+    """The value as one would type it after --set: a plain word bare (the loader reads it as text), else TOML."""
+    if isinstance(value, str) and _BARE_WORD.fullmatch(value) and value not in ("true", "false", "inf", "nan"):
+        return value
+    return _toml_value(value)
 
 
 def _overrides(seed=None, noise=None, robots=None, rounds=None, set=None):
     """The keyword arguments as the command line's overrides: (key, TOML value, option as the CLI spells it)."""
     given = []
     for key, value in (set or {}).items():
-        given.append((key, _toml_value(value), f"--set {key}={_cli_text(value)}"))
+        given.append((key, _cli_text(value), f"--set {key}={_cli_text(value)}"))
     for value, key, option in ((seed, "seed", "--seed"), (noise, "sensing.sigma", "--noise"),
                                (robots, "robots", "--robots"), (rounds, "rounds", "--rounds")):
         if value is not None:
-            given.append((key, _toml_value(value), f"{option} {_cli_text(value)}"))
+            given.append((key, _cli_text(value), f"{option} {_cli_text(value)}"))
     return given
 
 
@@ -296,7 +302,7 @@ def _list_text(values):
         return ""
     if isinstance(values, (str, numbers.Number)):
         values = [values]
-    return ",".join(_toml_value(v) for v in values)
+    return ",".join(_cli_text(v) for v in values)
 
 
 def _cell(text):

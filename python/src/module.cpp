@@ -7,9 +7,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <fmt/format.h>
 #include <atomic>
 #include <chrono>
-#include <fmt/format.h>
 #include <memory>
 #include <optional>
 #include <string>
@@ -159,11 +159,12 @@ RunResult Run(const Scenario& scenario, const std::string& out_dir, const py::ob
   return result;
 }
 
-// `bristle sweep` from Python (returns why plots are missing, "" when none are): the command's own option parsing, RunSweep on `jobs` threads without the
-// GIL, the command's progress bar; Ctrl-C keeps the finished runs (and their tables) and raises.
+// `bristle sweep` from Python (returns why plots are missing, "" when none are): the command's own option parsing,
+// RunSweep on `jobs` threads without the GIL, the command's progress bar; Ctrl-C keeps the finished runs (and their
+// tables) and raises.
 std::string Sweep(const std::string& scenario_file, const std::vector<OverrideTuple>& fixed, const std::string& noise,
-           const std::string& robots, const std::string& seeds, const std::vector<std::string>& sets, int jobs,
-           const std::string& out, bool progress, bool plots) {
+                  const std::string& robots, const std::string& seeds, const std::vector<std::string>& sets, int jobs,
+                  const std::string& out, bool progress, bool plots) {
   app::SweepArgs args;
   args.scenario = scenario_file;
   args.noise = noise;
@@ -197,9 +198,10 @@ std::string Sweep(const std::string& scenario_file, const std::vector<OverrideTu
     app::EndRunsProgressBar(progress);
   }
   if (result.stopped) {
-    poll.Note(fmt::format("bristle: interrupted; {} of {} runs kept in {}, the tables cover them; run the same sweep "
-                          "with the same out= to resume",
-                          result.skipped + result.ran, result.total, (std::filesystem::path(out) / "runs.jsonl").string()));
+    poll.Note(
+        fmt::format("bristle: interrupted; {} of {} runs kept in {}, the tables cover them; run the same sweep "
+                    "with the same out= to resume",
+                    result.skipped + result.ran, result.total, (std::filesystem::path(out) / "runs.jsonl").string()));
     poll.Rethrow();
   }
   if (!plots) return "";
@@ -260,7 +262,9 @@ PYBIND11_MODULE(_bristle, m) {
       error.attr("suggestion") = std::move(suggestion);
       PyErr_SetObject(scenario_error.ptr(), error.ptr());
     };
-    const auto text_or_none = [](const std::string& text) { return text.empty() ? py::none() : py::object(py::str(text)); };
+    const auto text_or_none = [](const std::string& text) {
+      return text.empty() ? py::none() : py::object(py::str(text));
+    };
     const auto number_or_none = [](int value) { return value > 0 ? py::object(py::int_(value)) : py::none(); };
     try {
       if (pointer) std::rethrow_exception(pointer);
@@ -269,7 +273,8 @@ PYBIND11_MODULE(_bristle, m) {
             text_or_none(error.Key()), py::str(error.Problem()), text_or_none(error.Allowed()),
             text_or_none(error.Suggestion()));
     } catch (const app::UsageError& error) {
-      raise(error.what(), py::none(), py::none(), py::none(), py::none(), py::str(error.what()), py::none(), py::none());
+      raise(error.what(), py::none(), py::none(), py::none(), py::none(), py::str(error.what()), py::none(),
+            py::none());
     } catch (const app::RunFailure& error) {
       PyErr_SetString(PyExc_RuntimeError, error.what());
     }
@@ -303,18 +308,21 @@ PYBIND11_MODULE(_bristle, m) {
       .def_readonly("robot_count", &PyLimits::robot_count, "n, the swarm size")
       .def_readonly("max_message_bytes", &PyLimits::max_message_bytes, "radio payload cap (bytes)")
       .def("__repr__", [](const PyLimits& l) {
-        return fmt::format("bristle.Limits(diameter={}, max_step={}, max_turn={}, robot_count={}, max_message_bytes={})",
-                           l.diameter, l.max_step, l.max_turn, l.robot_count, l.max_message_bytes);
+        return fmt::format(
+            "bristle.Limits(diameter={}, max_step={}, max_turn={}, robot_count={}, max_message_bytes={})", l.diameter,
+            l.max_step, l.max_turn, l.robot_count, l.max_message_bytes);
       });
 
   py::class_<PerceptionHandle>(m, "Perception",
                                "A robot's senses during one communicate() or decide() call: its UID, the round, n, "
                                "noisy distances and this round's messages. No positions, no world.")
-      .def_property_readonly("uid", [](const PerceptionHandle& p) { return p.Get().Self(); }, "this robot's UID")
-      .def_property_readonly("round", [](const PerceptionHandle& p) { return p.Get().Round(); },
-                             "the current round (1 for the first decision)")
-      .def_property_readonly("robot_count", [](const PerceptionHandle& p) { return p.Get().RobotCount(); },
-                             "n, the swarm size")
+      .def_property_readonly(
+          "uid", [](const PerceptionHandle& p) { return p.Get().Self(); }, "this robot's UID")
+      .def_property_readonly(
+          "round", [](const PerceptionHandle& p) { return p.Get().Round(); },
+          "the current round (1 for the first decision)")
+      .def_property_readonly(
+          "robot_count", [](const PerceptionHandle& p) { return p.Get().RobotCount(); }, "n, the swarm size")
       .def(
           "neighbors",
           [](const PerceptionHandle& p) {
@@ -384,6 +392,6 @@ PYBIND11_MODULE(_bristle, m) {
       .def("frame", &RunResult::Frame, py::arg("round"), py::arg("width"));
   m.def("_run", &Run, py::arg("scenario"), py::arg("out_dir"), py::arg("controller"), py::arg("controller_name"),
         py::arg("trace"), py::arg("progress"));
-  m.def("_sweep", &Sweep, py::arg("scenario_file"), py::arg("fixed"), py::arg("noise"), py::arg("robots"), py::arg("seeds"),
-        py::arg("sets"), py::arg("jobs"), py::arg("out"), py::arg("progress"), py::arg("plots"));
+  m.def("_sweep", &Sweep, py::arg("scenario_file"), py::arg("fixed"), py::arg("noise"), py::arg("robots"),
+        py::arg("seeds"), py::arg("sets"), py::arg("jobs"), py::arg("out"), py::arg("progress"), py::arg("plots"));
 }

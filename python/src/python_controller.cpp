@@ -3,8 +3,8 @@
 
 #include <pybind11/stl.h>
 
-#include <cstring>
 #include <fmt/format.h>
+#include <cstring>
 #include <string_view>
 
 namespace py = pybind11;
@@ -25,9 +25,10 @@ py::object CallWithPerception(const py::object& method, const Perception& percep
     return method(handle);
   } catch (py::error_already_set& error) {
     if (py::hasattr(error.value(), "add_note")) {
-      error.value().attr("add_note")(fmt::format("bristle: raised by robot {}'s {}() in round {}; the run was stopped "
-                                                 "and kept no output",
-                                                 perception.Self(), phase, perception.Round()));
+      error.value().attr("add_note")(
+          fmt::format("bristle: raised by robot {}'s {}() in round {}; the run was stopped "
+                      "and kept no output",
+                      perception.Self(), phase, perception.Round()));
     }
     throw;
   }
@@ -61,19 +62,21 @@ class PythonController final : public Controller {
     if (result.is_none()) return std::nullopt;
     std::string_view bytes;
     if (py::isinstance<py::bytes>(result)) {
-      bytes = std::string_view(PyBytes_AS_STRING(result.ptr()), static_cast<std::size_t>(PyBytes_GET_SIZE(result.ptr())));
+      bytes =
+          std::string_view(PyBytes_AS_STRING(result.ptr()), static_cast<std::size_t>(PyBytes_GET_SIZE(result.ptr())));
     } else if (py::isinstance<py::bytearray>(result)) {
       bytes = std::string_view(PyByteArray_AS_STRING(result.ptr()),
                                static_cast<std::size_t>(PyByteArray_GET_SIZE(result.ptr())));
     } else {
-      throw py::type_error(fmt::format("robot {}'s communicate() returned {} in round {}; allowed: bytes (at most {}) or None",
-                                       m_uid, py::str(py::type::handle_of(result)).cast<std::string>(), perception.Round(),
-                                       m_maxBytes));
+      throw py::type_error(
+          fmt::format("robot {}'s communicate() returned {} in round {}; allowed: bytes (at most {}) or None", m_uid,
+                      py::str(py::type::handle_of(result)).cast<std::string>(), perception.Round(), m_maxBytes));
     }
     if (bytes.size() > m_maxBytes) {
-      throw py::value_error(fmt::format("robot {}'s communicate() returned {} bytes in round {}; allowed: at most {} "
-                                        "(radio.max_bytes)",
-                                        m_uid, bytes.size(), perception.Round(), m_maxBytes));
+      throw py::value_error(
+          fmt::format("robot {}'s communicate() returned {} bytes in round {}; allowed: at most {} "
+                      "(radio.max_bytes)",
+                      m_uid, bytes.size(), perception.Round(), m_maxBytes));
     }
     Message message;
     message.size = static_cast<std::uint8_t>(bytes.size());
@@ -85,9 +88,10 @@ class PythonController final : public Controller {
     py::gil_scoped_acquire gil;
     const py::object result = CallWithPerception(m_decide, perception, "decide");
     if (!py::isinstance<PyDecision>(result)) {
-      throw py::type_error(fmt::format("robot {}'s decide() returned {} in round {}; allowed: bristle.Decision(speed, turn, "
-                                       "status)",
-                                       m_uid, py::str(py::type::handle_of(result)).cast<std::string>(), perception.Round()));
+      throw py::type_error(
+          fmt::format("robot {}'s decide() returned {} in round {}; allowed: bristle.Decision(speed, turn, "
+                      "status)",
+                      m_uid, py::str(py::type::handle_of(result)).cast<std::string>(), perception.Round()));
     }
     const auto& decision = result.cast<const PyDecision&>();
     return Decision{Command{decision.speed, decision.turn}, decision.status};
@@ -121,9 +125,10 @@ class PythonController final : public Controller {
 
 const Perception& PerceptionHandle::Get() const {
   if (m_perception == nullptr) {
-    throw std::runtime_error(fmt::format("this perception was given to a {}() call that has returned: a robot senses only "
-                                         "during its own communicate() and decide() calls",
-                                         m_phase));
+    throw std::runtime_error(
+        fmt::format("this perception was given to a {}() call that has returned: a robot senses only "
+                    "during its own communicate() and decide() calls",
+                    m_phase));
   }
   return *m_perception;
 }
@@ -136,13 +141,14 @@ Status StatusFromPython(const py::handle& value) {
     const auto code = value.cast<long long>();
     if (code >= 0 && code < kStatusCount) return static_cast<Status>(code);
   } else {
-    throw py::type_error(fmt::format("status {} is neither a word nor a code; allowed: one of bristle.STATUS_NAMES or its index",
-                                     py::repr(value).cast<std::string>()));
+    throw py::type_error(
+        fmt::format("status {} is neither a word nor a code; allowed: one of bristle.STATUS_NAMES or its index",
+                    py::repr(value).cast<std::string>()));
   }
   std::string names;
   for (int s = 0; s < kStatusCount; ++s) names += (s > 0 ? ", " : "") + std::string(StatusName(static_cast<Status>(s)));
-  throw py::value_error(fmt::format("status {} is not a status; allowed: {} (or 0 .. {})", py::repr(value).cast<std::string>(),
-                                    names, kStatusCount - 1));
+  throw py::value_error(fmt::format("status {} is not a status; allowed: {} (or 0 .. {})",
+                                    py::repr(value).cast<std::string>(), names, kStatusCount - 1));
 }
 
 py::dict ParamsToDict(const Params& params) {
@@ -161,8 +167,8 @@ ControllerFactory PythonControllerFactory(py::object make, Params params) {
   });
   return [shared_make, params = std::move(params)](const ControllerContext& context) -> std::unique_ptr<Controller> {
     py::gil_scoped_acquire gil;
-    const PyLimits limits{context.limits.diameter, context.limits.max_step, context.limits.max_turn, context.robot_count,
-                          context.max_message_bytes};
+    const PyLimits limits{context.limits.diameter, context.limits.max_step, context.limits.max_turn,
+                          context.robot_count, context.max_message_bytes};
     py::object instance = (*shared_make)(context.uid, limits, ParamsToDict(params));
     return std::make_unique<PythonController>(std::move(instance), context);
   };

@@ -44,10 +44,10 @@ struct PyDecision {
 
 /// The robot's limits as Python sees them (bristle.Limits).
 struct PyLimits {
-  double diameter = 0.0;            ///< body diameter (room units)
-  double max_step = 0.0;            ///< largest forward distance per round (room units)
-  double max_turn = 0.0;            ///< largest heading change per round (radians)
-  int robot_count = 0;              ///< n, the swarm size
+  double diameter = 0.0;              ///< body diameter (room units)
+  double max_step = 0.0;              ///< largest forward distance per round (room units)
+  double max_turn = 0.0;              ///< largest heading change per round (radians)
+  int robot_count = 0;                ///< n, the swarm size
   std::size_t max_message_bytes = 0;  ///< radio payload cap (bytes)
 };
 

@@ -13,7 +13,8 @@
 
 namespace bristle::python {
 
-/// One trace row: the fields of trace.csv (status as its code, an index into STATUS_NAMES).
+/// One trace row: the fields of trace.csv with the values it holds (x, y and heading to the file's nine
+/// significant digits, so a parsed trace.csv compares equal), status as its code (an index into STATUS_NAMES).
 struct TraceRow {
   std::int64_t round;   ///< round (0 = initial placement)
   std::uint32_t uid;    ///< robot UID
@@ -52,7 +53,8 @@ class RunRecorder final : public Observer {
   std::int64_t m_lastRound = -1;
   std::shared_ptr<std::vector<TraceRow>> m_rows = std::make_shared<std::vector<TraceRow>>();
   std::shared_ptr<const std::vector<TraceRow>> m_shared = m_rows;
-  render::Scene m_base;  // room, robot size and beacons; robots and trails are filled per frame
+  std::vector<render::SceneRobot> m_poses;  // the exact poses behind the rows, for frames
+  render::Scene m_base;                     // room, robot size and beacons; robots and trails are filled per frame
   std::string m_contactsCsv;
 };
 

@@ -36,14 +36,16 @@ ControllerFactory MakeControllerFactory(const Scenario& scenario) {
   const BehaviorInfo* info = FindBehavior(scenario.behavior);
   if (info == nullptr) throw scenario.ErrorAt("behavior.name", "unknown behavior '" + scenario.behavior + "'");
   const Params params = scenario.params;
-  return InScenarioContext(scenario, [info, params](const ControllerContext& context) { return info->make(context, params); });
+  return InScenarioContext(scenario,
+                           [info, params](const ControllerContext& context) { return info->make(context, params); });
 }
 
 std::unique_ptr<World> BuildWorld(const Scenario& scenario) { return BuildWorld(scenario, ControllerFactory{}); }
 
 std::unique_ptr<World> BuildWorld(const Scenario& scenario, const ControllerFactory& controllers) {
   const std::vector<Pose> poses = InitialPoses(scenario);
-  const ControllerFactory factory = controllers ? InScenarioContext(scenario, controllers) : MakeControllerFactory(scenario);
+  const ControllerFactory factory =
+      controllers ? InScenarioContext(scenario, controllers) : MakeControllerFactory(scenario);
   try {
     return std::make_unique<World>(scenario.world, poses, factory);
   } catch (const DefinitionError& error) {

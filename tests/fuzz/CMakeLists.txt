@@ -12,6 +12,9 @@ get_target_property(_app_sources bristle SOURCES)
 get_target_property(_app_dir bristle SOURCE_DIR)
 get_target_property(_app_libs bristle LINK_LIBRARIES)
 get_target_property(_app_defs bristle COMPILE_DEFINITIONS)
+if(NOT _app_defs)
+  set(_app_defs "")  # the definitions live on bristle_cli, which the target links
+endif()
 list(TRANSFORM _app_sources PREPEND ${_app_dir}/)
 
 function(bristle_fuzz_target name kind)
