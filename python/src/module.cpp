@@ -249,7 +249,8 @@ PYBIND11_MODULE(_bristle, m) {
   scenario_error.attr("__doc__") =
       "Bad input (a scenario, an override, a sweep list): the command line's message, naming file, line, key "
       "and what is allowed. A ValueError.";
-  py::register_exception_translator([](std::exception_ptr pointer) {
+  // pybind11 takes translators as void(*)(std::exception_ptr): the pointer comes by value.
+  py::register_exception_translator([](std::exception_ptr pointer) {  // NOLINT(performance-unnecessary-value-param)
     const auto raise = [](const std::string& message, py::object file, py::object line, py::object column,
                           py::object key, py::object problem, py::object allowed, py::object suggestion) {
       py::object error = py::reinterpret_borrow<py::object>(scenario_error)(message);
