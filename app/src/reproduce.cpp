@@ -67,7 +67,7 @@ std::vector<BehaviorSetup> Setups(bool quick) {
   const std::vector<std::string> b_noise = quick ? std::vector<std::string>{"0", "0.05"}
                                                  : std::vector<std::string>{"0", "0.01", "0.02", "0.05", "0.1"};
   const std::vector<std::string> c_noise = quick ? std::vector<std::string>{"0", "0.05"}
-                                                 : std::vector<std::string>{"0", "0.01", "0.05", "0.1", "0.2"};
+                                                 : std::vector<std::string>{"0", "0.01", "0.03", "0.05", "0.1", "0.2"};
   const std::vector<std::string> d_noise = quick ? std::vector<std::string>{"0", "0.2"}
                                                  : std::vector<std::string>{"0", "0.1", "0.2", "0.25", "0.3"};
   return {
@@ -91,7 +91,12 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"edge_debounce_rounds", "1", "zone changes on one reading"},
         {"outer_approach_rate", "0", "no straight approach from far outside"},
         {"sanity_check", "false", "neighbour links trusted as found"},
-        {"geometry_check_rounds", "0", "links kept while the readings contradict them"}}},
+        {"geometry_check_rounds", "0", "links kept while the readings contradict them"},
+        // The noise-aware changes act where the fixed rules fail: at sigma 0.05 (docs/behaviors.md).
+        {"noise_estimate_rounds", "0", "no noise estimate: one-round approach test, no edge hysteresis", "0.05"},
+        {"approach_noise_margin", "0", "one-round approach test whatever the noise", "0.05"},
+        {"edge_noise_margin", "0", "no hysteresis at the band edges", "0.05"},
+        {"hold_entry_turn", "false", "entry turns swallowed by spacing stops", "0.05"}}},
       {"D", "com_rendezvous", "fig4_com_rendezvous", "20", d_noise, "0.1",
        {{"stop_scale", "0", "constant stop threshold"},
         {"min_depth_per_robot", "0", "deep-minimum test off"},
@@ -245,6 +250,103 @@ std::string PairedText(const Count& first, const Count& second) {
 
 const char* Verdict(bool holds, bool partly = false) { return holds ? "**holds**" : partly ? "**partly holds**" : "**does not hold**"; }
 
+// ---- C: neighbour determination against noise and robots per circle --------------------------------
+// The paper (III.C Results): "if both noise and number of robots per size of circle became high, it became
+// near impossible to determine the neighbors". Same circle (r = 3), n crossed with sigma.
+
+Job CircleNeighbourJob(bool quick) {
+  return {"C-n-noise",
+          "fig3_circle",
+          quick ? std::vector<std::string>{"0", "0.05"} : std::vector<std::string>{"0", "0.01", "0.03", "0.05"},
+          quick ? std::vector<std::string>{"10", "30"} : std::vector<std::string>{"10", "15", "20", "30"},
+          quick ? std::uint64_t{2} : std::uint64_t{20},
+          {}};
+}
+
+struct CircleNeighbourCell {
+  Count success;
+  double redos = NAN;
+  double gap_cv = NAN;
+  double in_band = NAN;
+};
+
+CircleNeighbourCell CircleNeighbourOf(const Finished& done, double noise, int robots) {
+  return {Query(done, noise, robots, {}, ""), Query(done, noise, robots, {}, "neighbour_redos").Metric(),
+          Query(done, noise, robots, {}, "gap_cv").Metric(),
+          Query(done, noise, robots, {}, "fraction_in_band").Metric()};
+}
+
+// The claim's measured text and verdict: it holds when success falls with n at the highest sigma and with
+// sigma at the largest n, the largest-n, highest-sigma cell is the worst, and the most neighbour redos at the
+// largest n exceed the most at the smallest (neighbour determination, part 2, is what gets harder with n).
+std::pair<std::string, const char*> CircleNeighbourClaim(const Finished& done) {
+  const std::vector<std::string>& ns = done.job.robots;
+  const std::vector<std::string>& sigmas = done.job.noise;
+  const double top = std::stod(sigmas.back());
+  const int small = std::stoi(ns.front());
+  const int large = std::stoi(ns.back());
+  bool falls_with_n = true;
+  bool falls_with_sigma = true;
+  double worst = 1.0;
+  double small_redos = 0.0;
+  double large_redos = 0.0;
+  for (const std::string& level : sigmas) {
+    small_redos = std::max(small_redos, CircleNeighbourOf(done, std::stod(level), small).redos);
+    large_redos = std::max(large_redos, CircleNeighbourOf(done, std::stod(level), large).redos);
+  }
+  for (std::size_t i = 0; i < ns.size(); ++i) {
+    for (const std::string& level : sigmas)
+      worst = std::min(worst, CircleNeighbourOf(done, std::stod(level), std::stoi(ns[i])).success.Rate());
+    if (i > 0) {
+      falls_with_n = falls_with_n && CircleNeighbourOf(done, top, std::stoi(ns[i])).success.Rate() <=
+                                         CircleNeighbourOf(done, top, std::stoi(ns[i - 1])).success.Rate();
+    }
+  }
+  for (std::size_t j = 1; j < sigmas.size(); ++j) {
+    falls_with_sigma = falls_with_sigma && CircleNeighbourOf(done, std::stod(sigmas[j]), large).success.Rate() <=
+                                               CircleNeighbourOf(done, std::stod(sigmas[j - 1]), large).success.Rate();
+  }
+  const CircleNeighbourCell easy = CircleNeighbourOf(done, std::stod(sigmas.front()), small);
+  const CircleNeighbourCell hard = CircleNeighbourOf(done, top, large);
+  const CircleNeighbourCell small_top = CircleNeighbourOf(done, top, small);
+  const CircleNeighbourCell large_zero = CircleNeighbourOf(done, std::stod(sigmas.front()), large);
+  const bool strictly = hard.success.Rate() < easy.success.Rate();
+  const bool is_worst = hard.success.Rate() <= worst;
+  const bool redos_grow = large_redos > small_redos;
+  const std::string measured = fmt::format(
+      "n = {}, sigma {}: {} (redos {}, gap CV {}); n = {}, sigma {}: {} (redos {}, gap CV {}); n = {}, sigma {}: {} "
+      "(redos {}, gap CV {}); n = {}, sigma {}: {} (redos {}, gap CV {}, in band {}); most redos a run: n = {} {}, "
+      "n = {} {} (table below)",
+      small, sigmas.front(), RateText(easy.success), Num(easy.redos), Num(easy.gap_cv, 2), small, sigmas.back(),
+      RateText(small_top.success), Num(small_top.redos), Num(small_top.gap_cv, 2), large, sigmas.front(),
+      RateText(large_zero.success), Num(large_zero.redos), Num(large_zero.gap_cv, 2), large, sigmas.back(),
+      RateText(hard.success), Num(hard.redos), Num(hard.gap_cv, 2), Num(hard.in_band, 2), small, Num(small_redos),
+      large, Num(large_redos));
+  return {measured,
+          Verdict(falls_with_n && falls_with_sigma && strictly && is_worst && redos_grow, strictly && is_worst)};
+}
+
+std::string CircleNeighbourTable(const Finished& done) {
+  std::string table =
+      "\n## C: neighbour determination against n and sigma (same circle, r = 3)\n\n"
+      "Each cell: success, then the means of neighbour redos, gap CV and in-band fraction at the end of "
+      "the run.\n\n| n |";
+  for (const std::string& level : done.job.noise) table += fmt::format(" sigma {} |", level);
+  table += "\n|---|";
+  for (std::size_t j = 0; j < done.job.noise.size(); ++j) table += "---|";
+  table += "\n";
+  for (const std::string& n : done.job.robots) {
+    table += "| " + n + " |";
+    for (const std::string& level : done.job.noise) {
+      const CircleNeighbourCell cell = CircleNeighbourOf(done, std::stod(level), std::stoi(n));
+      table += fmt::format(" {}; redos {}, gap CV {}, in band {} |", RateText(cell.success), Num(cell.redos),
+                           Num(cell.gap_cv, 2), Num(cell.in_band, 2));
+    }
+    table += "\n";
+  }
+  return table;
+}
+
 }  // namespace
 
 CLI::App* AddReproduceCommand(CLI::App& app, ReproduceArgs& args) {
@@ -288,10 +390,17 @@ int CommandReproduce(const ReproduceArgs& args) {
     }
   }
   // D gets more resistant as n grows; follow the leader's crowding grows with n.
-  jobs.push_back({"D-n", "fig4_com_rendezvous", quick ? std::vector<std::string>{"0.2", "0.3"}
-                                                      : std::vector<std::string>{"0.1", "0.2", "0.3", "0.4", "0.5"},
-                  quick ? std::vector<std::string>{"10", "40"} : std::vector<std::string>{"10", "20", "40"}, seeds, {}});
-  jobs.push_back({"B-crowding", "fig2_follow_leader", {"0"},
+  jobs.push_back(
+      {"D-n",
+       "fig4_com_rendezvous",
+       quick ? std::vector<std::string>{"0.2", "0.3"} : std::vector<std::string>{"0.1", "0.2", "0.3", "0.4", "0.5"},
+       quick ? std::vector<std::string>{"10", "40"} : std::vector<std::string>{"10", "20", "40"},
+       seeds,
+       {}});
+  jobs.push_back(CircleNeighbourJob(quick));
+  jobs.push_back({"B-crowding",
+                  "fig2_follow_leader",
+                  {"0"},
                   quick ? std::vector<std::string>{"4", "12"} : std::vector<std::string>{"4", "8", "16", "24"},
                   quick ? std::uint64_t{2} : std::uint64_t{5},
                   {}});
@@ -434,6 +543,12 @@ int CommandReproduce(const ReproduceArgs& args) {
           fmt::format("robust at 0.01 {} (in band {}), at 0.05 {} (in band {}), at {} {} (in band {})", RateText(c01),
                       Num(c01.Metric()), RateText(c005), Num(c005.Metric()), Num(top), RateText(chigh), Num(chigh.Metric())),
           Verdict(holds, chigh.Metric() < c0.Metric()));
+    const auto [measured, verdict] = CircleNeighbourClaim(done.at("C-n-noise"));
+    claim(
+        "C: \"if both noise and number of robots per size of circle became high, it became near impossible to "
+        "determine "
+        "the neighbors\" (same circle, n crossed with sigma).",
+        measured, verdict);
   }
   // D: center-of-mass rendezvous.
   {
@@ -607,6 +722,8 @@ int CommandReproduce(const ReproduceArgs& args) {
                         Num(runs > 0 ? rr / runs : NAN));
     }
   }
+
+  md << CircleNeighbourTable(done.at("C-n-noise"));
 
   // ---- hardware budgets ----------------------------------------------------------------------------
   // One probed run per algorithm at the paper's n, sigma 0, seed 1 (bristle budget); the constrained-hardware

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "bristle/behaviors/filter_params.h"
@@ -43,12 +44,41 @@ Command CircleController::BandCommand(std::optional<double> toP) {
   if (!toP) {
     // No reading of P this round: keep the last command and forget the derivative.
     m_lastToP.reset();
+    m_recentCount = 0;
     return m_lastCommand;
   }
+  // The robot's own noise estimate: along any arc the robot drives, d_iP bends slowly (a hard turn
+  // changes its rate by at most speed * sin(max_turn) once), so the second difference of successive
+  // readings is almost all noise, with E|e| = sigma * sqrt(6) * sqrt(2 / pi) for Gaussian readings.
+  if (m_recentCount >= 2) {
+    const double last = m_recent[(m_recentHead + kRecent - 1) % kRecent];
+    const double before = m_recent[(m_recentHead + kRecent - 2) % kRecent];
+    const double second = std::abs(*toP - 2.0 * last + before);
+    ++m_secondSamples;
+    // A plain mean at first, then a running mean over about noise_rounds rounds.
+    const double weight = std::max(1.0 / static_cast<double>(m_secondSamples),
+                                   m_config.noise_rounds > 0 ? 1.0 / m_config.noise_rounds : 0.0);
+    m_meanAbsSecond += weight * (second - m_meanAbsSecond);
+    m_noiseSigma = m_meanAbsSecond / (std::sqrt(6.0) * std::sqrt(2.0 / std::numbers::pi));
+  }
+  const double sigma = m_config.noise_rounds > 0 ? m_noiseSigma : 0.0;
   const double half = 0.5 * m_config.band;
-  const BandZone raw = *toP < m_config.radius - half ? BandZone::Inner
-                       : *toP > m_config.radius + half ? BandZone::Outer
-                                                        : BandZone::Band;
+  // Hysteresis (robust, edge_margin estimated sigmas): leaving the zone in force takes a reading
+  // that far past its edge, so readings scattered around an edge do not flip the zone.
+  const double margin = m_config.edge_margin * sigma;
+  double low = m_config.radius - half;
+  double high = m_config.radius + half;
+  if (m_haveZone) {
+    if (m_zone == BandZone::Band) {
+      low -= margin;
+      high += margin;
+    } else if (m_zone == BandZone::Outer) {
+      high -= margin;
+    } else {
+      low += margin;
+    }
+  }
+  const BandZone raw = *toP < low ? BandZone::Inner : *toP > high ? BandZone::Outer : BandZone::Band;
   const BandZone before = m_zone;
   if (!m_haveZone) {
     m_haveZone = true;
@@ -71,6 +101,23 @@ Command CircleController::BandCommand(std::optional<double> toP) {
   std::optional<double> derivative;
   if (m_lastToP) derivative = *toP - *m_lastToP;
   m_lastToP = toP;
+  // The approach test's drop: over one round, or (robust approach_margin) over as many rounds as
+  // it takes for approach_rate per round to stand approach_margin noise sigmas above the noise
+  // of a difference of two readings (sqrt(2) sigma).
+  std::size_t window = 1;
+  if (m_config.approach_margin > 0.0 && m_config.approach_rate > 0.0) {
+    const double rounds = std::ceil(m_config.approach_margin * std::sqrt(2.0) * sigma / m_config.approach_rate);
+    window = static_cast<std::size_t>(std::clamp(rounds, 1.0, static_cast<double>(kRecent)));
+  }
+  std::optional<double> drop;
+  if (window == 1) {
+    if (derivative) drop = -*derivative;
+  } else if (m_recentCount >= window) {
+    drop = m_recent[(m_recentHead + kRecent - window) % kRecent] - *toP;
+  }
+  m_recent[m_recentHead] = *toP;
+  m_recentHead = (m_recentHead + 1) % kRecent;
+  m_recentCount = std::min(m_recentCount + 1, kRecent);
 
   Command command{m_config.speed, 0.0};
   switch (m_zone) {
@@ -80,15 +127,18 @@ Command CircleController::BandCommand(std::optional<double> toP) {
         command.turn = m_config.max_turn;
       } else if (m_previous == BandZone::Outer) {
         command.turn = -m_config.max_turn;
+      } else if (m_config.hold_entry_turn && m_pendingEntryTurn != 0.0) {
+        command.turn = m_pendingEntryTurn;  // robust: the entry turn a stand swallowed, made now
       } else {
         command.turn = m_config.speed / m_config.radius;  // (6): the circle's own turn radius
       }
+      m_entryTurn = m_previous != BandZone::Band || (m_config.hold_entry_turn && m_pendingEntryTurn != 0.0);
       break;
     case BandZone::Inner:
       command.turn = -m_config.inner_turn;  // (5): slightly right, outwards for counterclockwise travel
       break;
     case BandZone::Outer: {
-      if (m_config.approach_rate > 0.0 && derivative && *derivative <= -m_config.approach_rate) {
+      if (m_config.approach_rate > 0.0 && drop && *drop >= m_config.approach_rate * static_cast<double>(window)) {
         command.turn = 0.0;  // robust: already closing in on P, go straight instead of looping
         break;
       }
@@ -99,6 +149,8 @@ Command CircleController::BandCommand(std::optional<double> toP) {
       break;
     }
   }
+  if (m_zone != BandZone::Band) m_entryTurn = false;
+  m_pendingEntryTurn = 0.0;  // made now, or (Decide) held again when the robot stands this round
   m_lastCommand = command;
   return command;
 }
@@ -134,6 +186,11 @@ std::optional<Message> CircleController::Communicate(const Perception& perceptio
     writer.Put(QuantizeDistance(readings[i].first));
   }
   return writer.Finish();
+}
+
+void CircleController::HoldEntryTurn(const Command& band) {
+  // The robot stands this round, so a memory-rule-1 turn in `band` would be lost with the stop.
+  if (m_config.hold_entry_turn && m_entryTurn) m_pendingEntryTurn = band.turn;
 }
 
 void CircleController::DropLinks() {
@@ -405,13 +462,17 @@ Decision CircleController::Decide(const Perception& perception) {
         }
       }
     }
+    HoldEntryTurn(band);
     return {stop, Status::Unaware};
   }
   if (m_aware) {
     // Spacing: stand for the round when the gap ahead is the smaller one.
     const auto front = perception.Distance(m_linkA);
     const auto back = perception.Distance(m_linkB);
-    if (front && back && *front < *back) return {stop, Status::Aware};
+    if (front && back && *front < *back) {
+      HoldEntryTurn(band);
+      return {stop, Status::Aware};
+    }
     return {band, Status::Aware};
   }
   return {band, Status::Unaware};
@@ -447,6 +508,20 @@ std::vector<ParamSpec> CircleParams() {
       {"outer_approach_rate", ParamType::Real, 0.05, 0.0, 1.0, {},
        "robust: in (7), go straight while d_iP falls by at least this (room units/round; 0 = off), so a robot far "
        "outside does not loop forever on its tight left turn"},
+      {"noise_estimate_rounds", ParamType::Int, std::int64_t{32}, 0, 100000, {},
+       "robust: the robot estimates its own reading noise sigma from the second differences of d_iP (a plain mean, "
+       "then a running mean over about this many rounds; 0 = no estimate, and the two rules below act as noise-free); "
+       "32 reads 0.04-0.06 at sigma 0.05 and under 0.005 at sigma 0"},
+      {"approach_noise_margin", ParamType::Real, 3.0, 0.0, 100.0, {},
+       "robust: the straight approach tests d_iP's drop over the fewest rounds m in which m * outer_approach_rate "
+       "stands this many estimated sigmas above the noise of two readings (0 = one round whatever the noise); the "
+       "one-round test fired one round in four at sigma 0.05 and left robots orbiting outside the band"},
+      {"edge_noise_margin", ParamType::Real, 1.0, 0.0, 100.0, {},
+       "robust: hysteresis at the band edges: leaving the zone in force takes a reading this many estimated sigmas "
+       "past its edge (0 = none); 1 cut false excursions at sigma 0.05 from 68 to 8 a run, 2 kept robots in (7) too long"},
+      {"hold_entry_turn", ParamType::Bool, true, 0, 0, {},
+       "robust: a memory-rule-1 entry turn due in a round the robot stands (spacing or probe) is made in its next "
+       "moving round instead of being lost with the stop (sigma 0.05, seeds 1-20: 18/20 with it, 7/20 without)"},
       {"settle_rounds", ParamType::Int, std::int64_t{20}, 1, 100000, {},
        "part 2 starts after all robots report in band this many rounds running; 20 rounds = a sixth of a lap"},
       {"probe_rounds", ParamType::Int, std::int64_t{5}, 1, 1000, {},
@@ -478,6 +553,10 @@ CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& pa
   config.outer_fraction = params.Real("outer_fraction");
   config.debounce_rounds = IsRobust(params) ? static_cast<int>(params.Int("edge_debounce_rounds")) : 1;
   config.approach_rate = RobustAmount(params, "outer_approach_rate");
+  config.noise_rounds = IsRobust(params) ? static_cast<int>(params.Int("noise_estimate_rounds")) : 0;
+  config.approach_margin = RobustAmount(params, "approach_noise_margin");
+  config.edge_margin = RobustAmount(params, "edge_noise_margin");
+  config.hold_entry_turn = RobustFlag(params, "hold_entry_turn");
   config.settle_rounds = static_cast<int>(params.Int("settle_rounds"));
   config.probe_rounds = static_cast<int>(params.Int("probe_rounds"));
   config.probe_min_change = params.Real("probe_min_change");

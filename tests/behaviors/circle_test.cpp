@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <random>
 
 #include "bristle/api/static_perception.h"
 #include "bristle/behaviors/circle.h"
@@ -54,8 +55,8 @@ TEST(Circle, RobustDebouncesEdgesAndWidensTheBand) {
   const CircleConfig config = Config("robust");
   EXPECT_DOUBLE_EQ(config.band, 1.0);
   CircleController robot(1, 15, config);
-  robot.BandCommand(3.0);
-  robot.BandCommand(3.0);
+  // A while in the band with exact readings: the robot's noise estimate is 0, so no edge margin.
+  for (int i = 0; i < 40; ++i) robot.BandCommand(3.0);
   // One noisy reading outside the band is not a crossing.
   EXPECT_NEAR(robot.BandCommand(3.6).turn, config.speed / 3.0, 1e-12);
   EXPECT_NEAR(robot.BandCommand(3.0).turn, config.speed / 3.0, 1e-12);
@@ -73,6 +74,81 @@ TEST(Circle, RobustGoesStraightWhileClosingInFromFarOutside) {
   CircleController literal(1, 15, Config("literal"));
   literal.BandCommand(6.0);
   EXPECT_GT(literal.BandCommand(5.92).turn, 0.0);  // literal keeps looping left
+}
+
+// Gaussian readings the same on every platform: mt19937 is fully specified, std::normal_distribution
+// is not, so Box-Muller by hand.
+class Gaussian {
+ public:
+  explicit Gaussian(std::uint32_t seed) : m_engine(seed) {}
+  double operator()() {
+    const double u1 = (static_cast<double>(m_engine()) + 1.0) / 4294967297.0;
+    const double u2 = static_cast<double>(m_engine()) / 4294967296.0;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+
+ private:
+  std::mt19937 m_engine;
+};
+
+CircleConfig RobustWith(const std::string& name, ParamValue value) {
+  ControllerContext context;
+  context.robot_count = 15;
+  return MakeCircleConfig(context, ResolveParams(FindBehavior("circle")->params, {{name, std::move(value)}}));
+}
+
+TEST(Circle, RobustEstimatesItsOwnReadingNoise) {
+  // Noisy readings of a fixed distance: the estimate finds sigma from the second differences.
+  for (const double sigma : {0.01, 0.05}) {
+    CircleController robot(1, 15, Config("robust"));
+    Gaussian noise(7);
+    for (int i = 0; i < 2000; ++i) robot.BandCommand(3.0 + sigma * noise());
+    EXPECT_NEAR(robot.NoiseEstimate(), sigma, 0.25 * sigma) << sigma;
+  }
+  // Noise-free readings along an arc (d_iP changing smoothly) give an estimate near 0.
+  CircleController clean(1, 15, Config("robust"));
+  for (int i = 0; i < 300; ++i) clean.BandCommand(3.0 + 0.3 * std::sin(0.03 * i));
+  EXPECT_LT(clean.NoiseEstimate(), 0.001);
+}
+
+// Rounds in which a robot outside the band goes straight, over `rounds` noisy readings (sigma 0.05)
+// of `path`(round).
+int StraightRounds(const CircleConfig& config, const std::function<double(int)>& path, int rounds) {
+  CircleController robot(1, 15, config);
+  Gaussian noise(11);
+  int straight = 0;
+  for (int i = 0; i < rounds; ++i) straight += robot.BandCommand(path(i) + 0.05 * noise()).turn == 0.0 ? 1 : 0;
+  return straight;
+}
+
+TEST(Circle, RobustApproachTestWaitsOutTheNoise) {
+  const auto orbit = [](int) { return 6.0; };                 // moving along a circle around P
+  const auto closing = [](int i) { return 6.6 - 0.08 * i; };  // heading for P at 0.08 a round
+  const CircleConfig robust = Config("robust");
+  const CircleConfig oneRound = RobustWith("approach_noise_margin", 0.0);
+  EXPECT_EQ(oneRound.approach_margin, 0.0);
+  // With the one-round test, d_iP's noise (sqrt(2) sigma = 0.07) passes the 0.05 rate about one round in four.
+  EXPECT_GT(StraightRounds(oneRound, orbit, 400), 60);
+  EXPECT_LT(StraightRounds(robust, orbit, 400), 8);
+  // A robot that really closes in (from 6.6 to 3.8 in 35 rounds) still goes straight most of the way.
+  EXPECT_GT(StraightRounds(robust, closing, 35), 20);
+}
+
+TEST(Circle, RobustEdgeHysteresisScalesWithTheEstimatedNoise) {
+  // Inside the band with sigma about 0.05, then two readings just past the outer edge (3.5): within
+  // one estimated sigma of it, so the zone holds; with edge_noise_margin 0 it flips to (7).
+  auto zoneAfterEdge = [](const CircleConfig& config, double sigma) {
+    CircleController robot(1, 15, config);
+    Gaussian noise(3);
+    for (int i = 0; i < 400; ++i) robot.BandCommand(3.0 + sigma * noise());
+    robot.BandCommand(3.53);
+    robot.BandCommand(3.53);
+    return robot.Zone();
+  };
+  EXPECT_EQ(zoneAfterEdge(Config("robust"), 0.05), BandZone::Band);
+  EXPECT_EQ(zoneAfterEdge(RobustWith("edge_noise_margin", 0.0), 0.05), BandZone::Outer);
+  // Noise-free, the margin is about 0 and the edge is where the paper puts it.
+  EXPECT_EQ(zoneAfterEdge(Config("robust"), 0.0), BandZone::Outer);
 }
 
 // Payload of a part-2 circle message.
@@ -276,6 +352,62 @@ TEST(Circle, ProbingRobotStandsAndTellsFrontFromBack) {
   EXPECT_TRUE(robot.Aware());
   EXPECT_EQ(robot.Links().first, 3u);
   EXPECT_EQ(robot.Links().second, 2u);
+}
+
+// Robot 3 of 5, aware (front 4, back 2) as in the ripple test, leaves the band and comes back; the
+// round it re-enters it stands for spacing (front gap 0.8 < back gap 1.0). Returns its turn in the
+// next round, when it drives again.
+double TurnAfterAStandOnEntry(const CircleConfig& config) {
+  const int n = 5;
+  CircleController robot(3, n, config);
+  // A while in the band with exact readings first: the noise estimate then stays near 0 through the
+  // excursion below (early on it is a plain mean, which one 0.4 jump would inflate).
+  for (int i = 0; i < 40; ++i) robot.BandCommand(3.0);
+  StaticPerception p = RobotThreeOfFive();
+  const std::uint8_t started = kInBand | kPartTwo;
+  const std::uint8_t linked = started | kHasLinks | kConsistent;
+  auto inbox = [&](std::uint8_t flags4) {
+    return std::vector<Message>{
+        PartTwo(1, started, 0, 0, {{2, 1.0}, {5, 1.1}}),
+        PartTwo(2, linked, 1, 3, {{3, 1.0}, {1, 1.0}, {4, 2.0}}),
+        PartTwo(4, flags4, 5, 3, {{3, 1.2}, {5, 1.1}, {2, 2.0}}),
+        PartTwo(5, started, 0, 0, {{4, 1.1}, {1, 1.1}}),
+    };
+  };
+  p.inbox = inbox(started);
+  robot.Decide(p);
+  p.inbox = inbox(linked);
+  robot.Decide(p);
+  robot.Decide(p);
+  p.inbox = inbox(linked | kAware);
+  robot.Decide(p);
+  EXPECT_TRUE(robot.Aware());
+  EXPECT_EQ(robot.Links(), std::make_pair(Uid{4}, Uid{2}));
+  p.beacons = {{"P", 3.6}};  // out past the outer edge for two rounds: (7)
+  robot.Decide(p);
+  robot.Decide(p);
+  EXPECT_EQ(robot.Zone(), BandZone::Outer);
+  p.beacons = {{"P", 3.2}};
+  robot.Decide(p);       // back in the band: one reading, not yet in force
+  p.distances[4] = 0.8;  // the front gap is now the smaller one
+  const Decision entry = robot.Decide(p);
+  EXPECT_EQ(robot.Zone(), BandZone::Band);
+  EXPECT_DOUBLE_EQ(entry.command.speed, 0.0);  // stands in the round memory rule 1 turns
+  p.distances[4] = 1.2;
+  const Decision next = robot.Decide(p);
+  EXPECT_GT(next.command.speed, 0.0);
+  return next.command.turn;
+}
+
+TEST(Circle, RobustMakesTheEntryTurnAStandSwallowed) {
+  const CircleConfig robust = Config("robust", 5);
+  EXPECT_NEAR(TurnAfterAStandOnEntry(robust), -robust.max_turn, 1e-12);  // the hard right, one round late
+  // Without the change the entry turn is lost: the robot drives on with the circle's own turn.
+  ControllerContext context;
+  context.robot_count = 5;
+  const CircleConfig off =
+      MakeCircleConfig(context, ResolveParams(FindBehavior("circle")->params, {{"hold_entry_turn", false}}));
+  EXPECT_NEAR(TurnAfterAStandOnEntry(off), off.speed / off.radius, 1e-12);
 }
 
 TEST(Circle, RefusesARadioCapTooSmallForPartTwo) {

@@ -11,6 +11,10 @@ namespace bristle::testing {
 namespace {
 
 constexpr int kSeeds = 20;
+// The circle's noise guard: seeds the noise-aware rules solved at sigma 0.05 (measured 4/4, and 0/4 before
+// them), and how many must still succeed.
+constexpr std::uint64_t kCircleGuardSeeds[] = {1, 3, 4, 5};
+constexpr int kCircleGuardNeed = 3;
 
 struct Tally {
   int success = 0;
@@ -149,6 +153,27 @@ TEST(Integration, CircleGeometryCheckIsWhatEndsTheThrashing) {
   }
   std::printf("circle seeds 1, 10, 19: geometry check %d/3, without %d/3\n", with, without);
   EXPECT_GE(with - without, 2);
+}
+
+TEST(Integration, CircleNoiseAwareRulesHoldTheCircleAtSigmaPointZeroFive) {
+  // Statistical guard at the noise the paper says C tolerates: robust C on seeds it solves at sigma 0.05,
+  // paired with the robust variant before the noise-aware rules (no noise estimate, entry turns lost
+  // in stands), which measured 0/20 on seeds 1-20 (docs/behaviors.md).
+  const ParamMap before{{"noise_estimate_rounds", std::int64_t{0}}, {"hold_entry_turn", false}};
+  int with = 0;
+  int without = 0;
+  for (const std::uint64_t seed : kCircleGuardSeeds) {
+    RunSpec on{"circle", 15, seed, 0.05, {}, 3000, true, false, {}};
+    RunSpec off{"circle", 15, seed, 0.05, before, 3000, true, false, {}};
+    const bool a = RunBehavior(on).success;
+    const bool b = RunBehavior(off).success;
+    std::printf("circle sigma 0.05 seed %llu: noise-aware %d, before %d\n", static_cast<unsigned long long>(seed), a,
+                b);
+    with += a ? 1 : 0;
+    without += b ? 1 : 0;
+  }
+  EXPECT_GE(with, kCircleGuardNeed);
+  EXPECT_LE(without, 1);
 }
 
 TEST(Integration, ComRendezvousRobustSucceedsAtSigmaZero) {

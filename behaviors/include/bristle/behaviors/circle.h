@@ -32,6 +32,10 @@ struct CircleConfig {
   double outer_fraction = 0.5;     ///< (7): turn radius r7 = r * (f + (1 - f) * k / (k + 2)) after k crossings (6)->(7)
   int debounce_rounds = 1;         ///< a zone counts only once read this many rounds running (1 = at once)
   double approach_rate = 0.0;      ///< robust: in (7), go straight while dd_iP/dt <= -approach_rate (room units / round); 0 = off
+  int noise_rounds = 0;            ///< robust: time constant of the robot's own reading-noise estimate (rounds); 0 = none
+  double approach_margin = 0.0;    ///< robust: the approach drop must clear this many estimated sigmas; 0 = one-round test
+  double edge_margin = 0.0;        ///< robust: hysteresis at the band edges (estimated sigmas); 0 = none
+  bool hold_entry_turn = false;    ///< robust: an entry turn due while the robot stands is made when it next drives
   int settle_rounds = 20;          ///< part 2 starts after all n report in band this many rounds running
   int probe_rounds = 5;            ///< the probing robot stands this many rounds to tell front from back
   double probe_min_change = 0.1;   ///< the two neighbours' distance changes must differ by this to decide (room units)
@@ -72,6 +76,8 @@ class CircleController final : public Controller {
   bool Probing() const { return m_probeLeft > 0; }
   /// The part-1 command for a reading (advances the band memory); exposed for tests.
   Command BandCommand(std::optional<double> toP);
+  /// The robot's own estimate of the noise on d_iP (room units; 0 until three readings in a row).
+  double NoiseEstimate() const { return m_noiseSigma; }
 
  private:
   // One neighbour's message of this round. Flat and fixed-size: the inbox digest is rebuilt every
@@ -124,6 +130,8 @@ class CircleController final : public Controller {
     bool m_ordered = true;  // senders strictly ascending so far
   };
   void DropLinks();
+  // Robust hold_entry_turn: keeps this round's entry turn for the next round when the robot stands.
+  void HoldEntryTurn(const Command& band);
   void Discover(const Perception& perception, const HeardList& heard);
   // True when this round's readings or the neighbours' lists contradict the current links.
   bool LinksContradicted(const Perception& perception, const HeardList& heard) const;
@@ -140,6 +148,17 @@ class CircleController final : public Controller {
   int m_candidateRounds = 0;
   std::int64_t m_crossings = 0;
   std::optional<double> m_lastToP;
+  // The last readings of d_iP, newest at m_recent[(m_recentHead - 1) mod size]: the noise estimate's
+  // second differences and the approach test's multi-round drop.
+  static constexpr std::size_t kRecent = 16;
+  std::array<double, kRecent> m_recent{};
+  std::size_t m_recentHead = 0;
+  std::size_t m_recentCount = 0;
+  double m_meanAbsSecond = 0.0;  // running mean of |d(t) - 2 d(t-1) + d(t-2)|
+  std::int64_t m_secondSamples = 0;
+  double m_noiseSigma = 0.0;
+  bool m_entryTurn = false;         // the last band command carries a memory-rule-1 entry turn
+  double m_pendingEntryTurn = 0.0;  // robust: an entry turn swallowed by a stand, made next round (0 = none)
   // Part 2.
   bool m_partTwo = false;
   int m_allInBandRounds = 0;
