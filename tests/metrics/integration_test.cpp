@@ -135,23 +135,25 @@ TEST(Integration, FollowLeaderJoinTestHoldsACrowdOf24) {
 }
 
 TEST(Integration, CircleRobustSucceedsAtSigmaZero) {
-  // The issue's target: 19/20. Measured 20/20 with the geometry check on the links, 17/20
-  // (seeds 1, 10, 19 fail) with it switched off alone (docs/behaviors.md).
+  // The issue's target: 19/20. Measured 20/20 with the geometry check on the links, 13/20 with it
+  // switched off alone (17/20 before the noise-aware part-1 rules; docs/behaviors.md).
   EXPECT_GE(RunSeeds("circle", 15, 0.0, "robust", 3000, true, false).success, 19);
 }
 
 TEST(Integration, CircleGeometryCheckIsWhatEndsTheThrashing) {
-  // Ablation of the robust geometry check alone, on the seeds where part 2 used to thrash:
-  // links stay stale without it (measured 0/3), and are redone with it (3/3).
+  // Ablation of the robust geometry check alone, on seeds where part 2 thrashes without it: links stay
+  // stale without it, and are redone with it. With the noise-aware part-1 rules (issue 16) the noise-free
+  // trajectories changed: seeds 1-20 measured 20/20 with the check and 13/20 without (fail 1, 3, 6, 7, 9,
+  // 13, 17; before those rules 17/20, fail 1, 10, 19).
   int with = 0;
   int without = 0;
-  for (const std::uint64_t seed : {1U, 10U, 19U}) {
+  for (const std::uint64_t seed : {1U, 3U, 6U}) {
     RunSpec on{"circle", 15, seed, 0.0, {}, 3000, true, false, {}};
     RunSpec off{"circle", 15, seed, 0.0, {{"geometry_check_rounds", std::int64_t{0}}}, 3000, true, false, {}};
     with += RunBehavior(on).success ? 1 : 0;
     without += RunBehavior(off).success ? 1 : 0;
   }
-  std::printf("circle seeds 1, 10, 19: geometry check %d/3, without %d/3\n", with, without);
+  std::printf("circle seeds 1, 3, 6: geometry check %d/3, without %d/3\n", with, without);
   EXPECT_GE(with - without, 2);
 }
 
