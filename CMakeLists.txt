@@ -14,9 +14,20 @@ option(BRISTLE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(BRISTLE_BUILD_APP "Build the bristle command line (needs toml++, CLI11, nlohmann-json, OSMesa)" ON)
 option(BRISTLE_BUILD_PYTHON "Build the Python module bristle (needs pybind11-dev, python3-dev, python3-numpy)" ON)
 option(BRISTLE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(BRISTLE_MCU "Cross build for a Cortex-M0+ (preset mcu): controller API, behaviors and replay firmware only" OFF)
 
 include(GNUInstallDirs)
 include(cmake/BristleWarnings.cmake)
+
+# The microcontroller build (docs/budgets.md, "On a Cortex-M0+"): the same behavior sources,
+# cross-compiled, and the replay images in mcu/; nothing that needs Box2D or the host.
+if(BRISTLE_MCU)
+  set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
+  add_subdirectory(engine/api)
+  add_subdirectory(behaviors)
+  add_subdirectory(mcu)
+  return()
+endif()
 
 # Engine and controller API: the exported package needs only these.
 find_package(box2d 2.4 CONFIG REQUIRED)
@@ -41,7 +52,7 @@ if(BRISTLE_BUILD_APP)
     message(FATAL_ERROR "BRISTLE_MPI is ON but no MPI was found: install libopenmpi-dev, or configure with -DBRISTLE_MPI=OFF")
   endif()
   # Each of these folders is optional until its issue lands.
-  foreach(_dir render render/viewer scenarios app)
+  foreach(_dir render render/viewer scenarios app mcu)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
       add_subdirectory(${_dir})
     endif()

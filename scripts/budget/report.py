@@ -202,6 +202,15 @@ def main():
       "(C's digest of heard lists, D's filter buffers) and work.")
     w("- Radio budgets are hard floors: no behavior degrades to a shorter message; each refuses a smaller cap.")
     text = "\n".join(lines) + "\n"
+    # The "On a Cortex-M0+" section is scripts/mcu-budget's (from mcu.json): kept as it is.
+    begin, end = "<!-- mcu-budget: begin", "<!-- mcu-budget: end -->"
+    try:
+        with open(args.report) as f:
+            old = f.read()
+    except OSError:
+        old = ""
+    if begin in old and end in old:
+        text += "\n" + old[old.index(begin):old.index(end) + len(end)] + "\n"
     tmp = args.report + ".tmp"
     with open(tmp, "w") as f:
         f.write(text)
