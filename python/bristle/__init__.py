@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _bristle
+from . import _bristle, _data
 from ._bristle import Decision, Limits, Perception, ScenarioError, STATUS_NAMES
 
 __version__ = _bristle.VERSION
@@ -44,6 +44,25 @@ _CONTACT_INT_COLUMNS = ("begin_round", "end_round", "a")
 def behaviors():
     """The registered behaviors: [{name, summary, params: [{name, type, default, min, max, choices, doc}]}]."""
     return _bristle._behaviors()
+
+
+def _scenario_dir():
+    """The shipped scenarios: BRISTLE_SCENARIOS, else the build's sources, else the installed package's copy."""
+    return os.environ.get("BRISTLE_SCENARIOS") or _data.SCENARIOS or os.path.join(os.path.dirname(__file__),
+                                                                                    "scenarios")
+
+
+def _find_scenario(name_or_path):
+    """`name_or_path` if it is a file, else the shipped scenario of that name (with or without .toml), else None."""
+    given = os.fspath(name_or_path)
+    if os.path.isfile(given):
+        return given
+    if os.path.dirname(given):
+        return None
+    for candidate in (os.path.join(_scenario_dir(), given), os.path.join(_scenario_dir(), given + ".toml")):
+        if os.path.isfile(candidate):
+            return candidate
+    return None
 
 
 def _scenario_error(message):
@@ -146,10 +165,10 @@ class Scenario:
 
 def load(name_or_path, *, seed=None, noise=None, robots=None, rounds=None, set=None):
     """A shipped scenario by name, or a file, with the same overrides as bristle.run."""
-    found = _bristle._find_scenario(os.fspath(name_or_path))
+    found = _find_scenario(name_or_path)
     if found is None:
         raise _scenario_error(f"scenario '{os.fspath(name_or_path)}' not found: not a file, and not a shipped scenario "
-                              f"in {_bristle._shipped_dir()} (see `bristle list`)")
+                              f"in {_scenario_dir()} (see `bristle list`)")
     return Scenario._make(("file", found), _overrides(seed, noise, robots, rounds, set))
 
 
@@ -157,7 +176,7 @@ def _as_scenario(scenario, overrides):
     if isinstance(scenario, Scenario):
         return scenario._with(overrides)
     if isinstance(scenario, (str, os.PathLike)):
-        found = _bristle._find_scenario(os.fspath(scenario))
+        found = _find_scenario(scenario)
         if found is None:
             load(scenario)  # raises the command line's message
         return Scenario._make(("file", found), overrides)

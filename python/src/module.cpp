@@ -377,11 +377,6 @@ PYBIND11_MODULE(_bristle, m) {
     const std::vector<Override> given = ToOverrides(overrides);
     return ParseScenario(text, label, given);
   });
-  m.def("_find_scenario", [](const std::string& name) -> std::optional<std::string> {
-    if (const auto file = FindScenarioFile(name)) return file->string();
-    return std::nullopt;
-  });
-  m.def("_shipped_dir", [] { return ShippedScenarioDir().string(); });
   m.def("_stderr_is_terminal", &app::StderrIsTerminal);
   m.def("_behaviors", &BehaviorList);
 

@@ -19,14 +19,16 @@ def test_installed_module_imports_and_runs(tmp_path):
     package = prefix / INSTALL_DIR / "bristle"
     assert (package / "__init__.py").is_file()
     assert any(name.startswith("_bristle.") and name.endswith(".so") for name in os.listdir(package))
+    assert (package / "scenarios" / "fig1_rendezvous_leader.toml").is_file()  # its own copy of the shipped ones
     # The folder is the one this interpreter reads under /usr/local (Debian: lib/python3.X/dist-packages).
     local = [Path(p).relative_to("/usr/local") for p in site.getsitepackages() if p.startswith("/usr/local/")]
     assert Path(INSTALL_DIR) in local
     code = ("import bristle, sys; r = bristle.run('fig1_rendezvous_leader', robots=4, rounds=20); "
-            "print(bristle.__file__, r.summary['rounds'])")
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+            "print(bristle.__file__, r.summary['rounds'], bristle.load('fig3_circle').file)")
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "BRISTLE_SCENARIOS")}
     env["PYTHONPATH"] = str(prefix / INSTALL_DIR)
     done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    where, rounds = done.stdout.split()
+    where, rounds, shipped = done.stdout.split()
     assert where == str(package / "__init__.py") and int(rounds) >= 1
+    assert shipped == str(package / "scenarios" / "fig3_circle.toml")
