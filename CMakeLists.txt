@@ -35,6 +35,7 @@ find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)
 
 add_subdirectory(engine)
 add_subdirectory(behaviors)
+add_subdirectory(registry)
 
 if(BRISTLE_BUILD_APP)
   find_package(PkgConfig REQUIRED)

@@ -1,7 +1,10 @@
 # SPDX-License-Identifier: MIT
-# bristle_cli: the command's run, sweep, figure, budget and reproduce code as a library (the bristle
-# program and the Python module, python/, share it); bristle: the command line (main.cpp) over it.
+# bristle_cli (bristle::cli): the command line as a library (run, figures, validate, list, sweep,
+# merge, budget, reproduce), thin over scenarios/, the registry, the engine and the renderer;
+# <bristle/cli/main.h> declares bristle::cli::Main. The bristle program (main.cpp, one line) and the
+# Python module (python/) share it; src/ headers are for the Python module inside this build only.
 add_library(bristle_cli STATIC
+  src/cli_main.cpp
   src/budget.cpp
   src/files.cpp
   src/interrupt.cpp
@@ -12,12 +15,19 @@ add_library(bristle_cli STATIC
   src/sweep_command.cpp
   src/sweep_plot.cpp
   src/reproduce.cpp)
-target_include_directories(bristle_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_library(bristle::cli ALIAS bristle_cli)
+set_target_properties(bristle_cli PROPERTIES EXPORT_NAME cli)
+target_include_directories(bristle_cli PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bristle_cli PUBLIC
-  bristle_scenarios bristle_sweep bristle_budget bristle_metrics bristle_render bristle_viewer bristle_behaviors bristle_engine
-  CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+  bristle_registry bristle_scenarios bristle_sweep bristle_budget bristle_metrics bristle_render bristle_viewer
+  bristle_behaviors bristle_engine bristle_api CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(bristle_cli PUBLIC BRISTLE_VERSION="${PROJECT_VERSION}")
 bristle_warnings(bristle_cli)
+install(TARGETS bristle_cli EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_executable(bristle src/main.cpp)
 target_link_libraries(bristle PRIVATE bristle_cli)

@@ -13,8 +13,12 @@ add_library(bristle_render STATIC
   src/figure.cpp)
 add_library(bristle::render ALIAS bristle_render)
 set_target_properties(bristle_render PROPERTIES EXPORT_NAME render)
-target_include_directories(bristle_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(bristle_render PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bristle_render
   PUBLIC bristle_engine
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype Threads::Threads)
 bristle_warnings(bristle_render)
+install(TARGETS bristle_render EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

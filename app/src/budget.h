@@ -14,6 +14,7 @@ struct BudgetArgs {
   std::string seed, noise, robots, rounds, out;  ///< optional overrides and the output folder
   std::vector<std::string> sets;   ///< --set key.path=value
   bool json = false;               ///< print budget.json to standard output instead of the table
+  std::string instructions = "auto";  ///< count instructions under callgrind: auto (when valgrind is installed), on, off
 };
 
 /// Adds the `budget` subcommand to `app`, filling `args`; returns it (test `*subcommand` after parsing).

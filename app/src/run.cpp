@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bristle/engine/trace.h"
-#include "bristle/metrics/evaluators.h"
+#include "bristle/registry/registry.h"
 #include "bristle/render/render.h"
 #include "bristle/scenarios/setup.h"
 #include "bristle/viewer/viewer.h"
@@ -232,7 +232,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
       {"noise", scenario.world.sensing.sigma},
       {"rounds", report.rounds},
       {"round_limit", scenario.rounds},
-      {"success", report.outcome.success},
+      {"success", report.outcome.has_criterion ? nlohmann::json(report.outcome.success) : nlohmann::json()},
       {"success_round", report.outcome.success_round ? nlohmann::json(*report.outcome.success_round) : nlohmann::json()},
       {"metrics", MetricsJson(report.outcome.metrics)},
       {"panels", PanelsJson(panels.Results())},

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "bristle/behaviors/registry.h"
+#include "bristle/registry/registry.h"
 #include "bristle/scenarios/scenario.h"
 #include "bristle/scenarios/sweep.h"
 #include "files.h"
@@ -212,7 +212,8 @@ std::string Sweep(const std::string& scenario_file, const std::vector<OverrideTu
 py::list BehaviorList() {
   static constexpr const char* kTypes[] = {"bool", "int", "real", "text", "table"};
   py::list out;
-  for (const BehaviorInfo& behavior : Behaviors()) {
+  for (const BehaviorEntry& registered : RegisteredBehaviors()) {
+    const BehaviorInfo& behavior = registered.info;
     py::list params;
     for (const ParamSpec& spec : behavior.params) {
       py::dict param;

@@ -18,7 +18,12 @@ add_library(bristle_viewer STATIC src/viewer_trace.cpp src/viewer_recorder.cpp $
 add_library(bristle::viewer ALIAS bristle_viewer)
 set_target_properties(bristle_viewer PROPERTIES EXPORT_NAME viewer)
 target_include_directories(bristle_viewer
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(bristle_viewer PUBLIC bristle_engine PRIVATE ZLIB::ZLIB)
 bristle_warnings(bristle_viewer)
+install(TARGETS bristle_viewer EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The page is embedded in the library (viewer.html needs nothing at run time); its sources are installed
+# next to the scenarios for reference and for tools that build their own pages.
+install(FILES ${_web}/viewer.html ${_web}/viewer.js ${_web}/viewer.css DESTINATION ${CMAKE_INSTALL_DATADIR}/bristle/viewer)

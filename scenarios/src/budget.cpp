@@ -6,6 +6,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#if defined(__x86_64__) || defined(__i386__)
+#include <x86intrin.h>
+#endif
 #include <cmath>
 #include <memory>
 #include <set>
@@ -15,7 +19,7 @@
 #include "bristle/api/forwarding_perception.h"
 #include "bristle/api/params.h"
 #include "bristle/engine/observer.h"
-#include "bristle/metrics/evaluators.h"
+#include "bristle/registry/registry.h"
 #include "bristle/scenarios/setup.h"
 
 namespace bristle {
@@ -57,7 +61,10 @@ class ProbedController final : public Controller {
       m_meter->Resume();
     }
     std::optional<Message> message = m_inner->Communicate(metered);
-    if (m_meter != nullptr) m_meter->Pause();
+    if (m_meter != nullptr) {
+      m_meter->Pause();
+      m_meter->EndCall(false);
+    }
     return message;
   }
 
@@ -69,7 +76,10 @@ class ProbedController final : public Controller {
       m_meter->Resume();
     }
     const Decision decision = m_inner->Decide(metered);
-    if (m_meter != nullptr) m_meter->Pause();
+    if (m_meter != nullptr) {
+      m_meter->Pause();
+      m_meter->EndCall(true);
+    }
     Sample(perception.Round() == 1);
     return decision;
   }
@@ -93,6 +103,117 @@ class ProbedController final : public Controller {
   std::unique_ptr<Controller> m_inner;
   ProbeStats& m_stats;
   WorkMeter* m_meter;
+};
+
+// A time stamp in ticks: the CPU's time-stamp counter where there is one (a nanosecond clock reads in
+// steps of 10 ns or more on a virtual machine, longer than a small Decide), else the steady clock in ns.
+std::uint64_t Ticks() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_lfence();  // keep the reading in order with the work it brackets
+  return __rdtsc();
+#else
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
+#endif
+}
+
+// Times controller calls in ticks, around another meter (which may be null): its own readings come
+// before the inner meter resumes and after it pauses, so they never count as the inner's work.
+// Ticks become nanoseconds by the steady clock's length of the whole run.
+class CallClock final : public WorkMeter {
+ public:
+  explicit CallClock(WorkMeter* inner)
+      : m_inner(inner), m_overhead(TickOverhead()), m_wallStart(std::chrono::steady_clock::now()), m_tickStart(Ticks()) {}
+
+  void BeginCall() override {
+    if (m_inner != nullptr) m_inner->BeginCall();
+    m_call = 0.0;
+  }
+  void Resume() override {
+    m_start = Ticks();
+    if (m_inner != nullptr) m_inner->Resume();
+  }
+  void Pause() override {
+    if (m_inner != nullptr) m_inner->Pause();
+    m_call += static_cast<double>(Ticks() - m_start) - m_overhead;
+  }
+  void EndCall(bool decide) override {
+    if (m_inner != nullptr) m_inner->EndCall(decide);
+    m_roundAll += m_call;
+    if (!decide) return;
+    m_roundSum += m_call;
+    ++m_roundCalls;
+    ++m_calls;
+  }
+  // Closes a round: its mean Decide time. One call is often shorter than the clock's step (10-20 ns
+  // on a virtual machine); a round's mean over n calls is not, since steps fall at random offsets.
+  void EndRound() {
+    if (m_roundCalls == 0) return;
+    m_decide.push_back(std::max(0.0, m_roundSum / static_cast<double>(m_roundCalls)));
+    m_all.push_back(std::max(0.0, m_roundAll / static_cast<double>(m_roundCalls)));
+    m_roundSum = 0.0;
+    m_roundAll = 0.0;
+    m_roundCalls = 0;
+  }
+
+  void Fill(ComputeStats& stats) {
+    const double wall_ns =
+        std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - m_wallStart).count();
+    const double ticks = static_cast<double>(Ticks() - m_tickStart);
+    const double ns_per_tick = ticks > 0.0 ? wall_ns / ticks : 1.0;
+    stats.decide_calls = m_calls;
+    stats.decide_rounds = m_decide.size();
+    stats.clock_overhead_ns = m_overhead * ns_per_tick;
+    if (m_decide.empty()) return;
+    stats.decide_ns_median = Percentile(m_decide, 0.5) * ns_per_tick;
+    stats.decide_ns_p10 = Percentile(m_decide, 0.1) * ns_per_tick;
+    stats.decide_ns_p90 = Percentile(m_decide, 0.9) * ns_per_tick;
+    stats.ns_per_robot_round = Percentile(m_all, 0.5) * ns_per_tick;
+  }
+
+ private:
+  static double Percentile(std::vector<double>& values, double q) {
+    const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
+    std::nth_element(values.begin(), values.begin() + k, values.end());
+    return values[static_cast<std::size_t>(k)];
+  }
+
+  // The median of many back-to-back readings: what an empty timed stretch measures (ticks).
+  static double TickOverhead() {
+    std::vector<std::uint64_t> samples(2001);
+    for (std::uint64_t& sample : samples) {
+      const std::uint64_t a = Ticks();
+      sample = Ticks() - a;
+    }
+    std::nth_element(samples.begin(), samples.begin() + 1000, samples.end());
+    return static_cast<double>(samples[1000]);
+  }
+
+  WorkMeter* m_inner;
+  double m_overhead;
+  std::chrono::steady_clock::time_point m_wallStart;
+  std::uint64_t m_tickStart;
+  std::uint64_t m_start = 0;
+  double m_call = 0.0;
+  double m_roundSum = 0.0;
+  double m_roundAll = 0.0;
+  std::uint64_t m_roundCalls = 0;
+  std::uint64_t m_calls = 0;
+  std::vector<double> m_decide;  // per round: mean ticks per Decide call
+  std::vector<double> m_all;     // per round: Communicate + Decide ticks per robot
+};
+
+// Closes the clock's round after every round of the world.
+class RoundCloser final : public Observer {
+ public:
+  explicit RoundCloser(CallClock& clock) : m_clock(clock) {}
+  void OnRound(const World& world) override {
+    (void)world;
+    m_clock.EndRound();
+  }
+
+ private:
+  CallClock& m_clock;
 };
 
 // Tallies the reading log and the messages of every round.
@@ -217,9 +338,10 @@ BudgetReport MeasureBudget(const Scenario& scenario, WorkMeter* meter) {
   WorldDef world_def = scenario.world;
   world_def.threads = 1;
   std::unique_ptr<World> world;
+  CallClock clock(meter);
   try {
     world = std::make_unique<World>(world_def, poses,
-                                    MakeProbedFactory(MakeControllerFactory(scenario), report.probe, meter));
+                                    MakeProbedFactory(MakeControllerFactory(scenario), report.probe, &clock));
   } catch (const DefinitionError& error) {
     throw scenario.ErrorAt(error.Key(), error.what());
   } catch (const ParamError& error) {
@@ -228,12 +350,15 @@ BudgetReport MeasureBudget(const Scenario& scenario, WorkMeter* meter) {
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
   BudgetObserver tally(scenario.robots, FixedLeader(scenario));
   world->RecordReadings(true);
-  std::vector<Observer*> observers{evaluator.get(), &tally};
+  RoundCloser closer(clock);
+  std::vector<Observer*> observers{evaluator.get(), &tally, &closer};
   report.rounds = RunRounds(*world, scenario.rounds, observers);
   const Outcome outcome = evaluator->Result();
+  report.has_criterion = outcome.has_criterion;
   report.success = outcome.success;
   report.success_round = outcome.success_round;
   tally.Fill(report);
+  clock.Fill(report.compute);
   return report;
 }
 
@@ -245,7 +370,7 @@ nlohmann::json BudgetJson(const BudgetReport& report) {
   json["noise"] = report.sigma;
   json["seed"] = report.seed;
   json["rounds"] = report.rounds;
-  json["success"] = report.success;
+  json["success"] = report.has_criterion ? nlohmann::json(report.success) : nlohmann::json();
   json["success_round"] = report.success_round ? nlohmann::json(*report.success_round) : nlohmann::json();
   json["sensing"] = {{"readings_per_robot_round", report.readings_mean},
                      {"readings_max", report.readings_max},
@@ -267,6 +392,19 @@ nlohmann::json BudgetJson(const BudgetReport& report) {
                     {"state_bytes_min", probe.state_reported ? OptionalJson(probe.state_bytes_min) : nlohmann::json()},
                     {"state_bytes_max", probe.state_reported ? OptionalJson(probe.state_bytes_max) : nlohmann::json()}};
   json["calls"] = {{"communicate", probe.communicate_calls}, {"decide", probe.decide_calls}};
+  const ComputeStats& compute = report.compute;
+  json["compute"] = {
+      {"threads", 1},
+      {"decide_calls_timed", compute.decide_calls},
+      {"decide_rounds", compute.decide_rounds},
+      {"decide_ns_median", compute.decide_ns_median},
+      {"decide_ns_p10", compute.decide_ns_p10},
+      {"decide_ns_p90", compute.decide_ns_p90},
+      {"ns_per_robot_round", compute.ns_per_robot_round},
+      {"clock_overhead_ns", compute.clock_overhead_ns},
+      {"instructions_per_robot_round",
+       compute.instructions_per_robot_round ? nlohmann::json(*compute.instructions_per_robot_round) : nlohmann::json()},
+      {"instructions_counter", compute.instructions_counter.empty() ? nlohmann::json() : nlohmann::json(compute.instructions_counter)}};
   return json;
 }
 
@@ -277,8 +415,9 @@ std::string BudgetText(const BudgetReport& report) {
                                 : std::string("not reported by the behavior");
   std::string text = fmt::format("{} ({}, n = {}, sigma = {}, seed {}): {} after {} rounds\n", report.scenario,
                                  report.behavior, report.robots, report.sigma, report.seed,
-                                 report.success ? fmt::format("success at round {}", report.success_round.value_or(-1))
-                                                : std::string("no success"),
+                                 !report.has_criterion ? std::string("no criterion")
+                                 : report.success      ? fmt::format("success at round {}", report.success_round.value_or(-1))
+                                                       : std::string("no success"),
                                  report.rounds);
   text += fmt::format("  sensing   {:.3f} readings per robot per round (max {}); targets: {}\n", report.readings_mean,
                       report.readings_max, report.targets);
@@ -290,6 +429,16 @@ std::string BudgetText(const BudgetReport& report) {
   text += fmt::format("            {:.1f} bytes on the air per round (peak {})\n", report.channel_bytes_mean,
                       report.channel_bytes_peak);
   text += fmt::format("  memory    {}\n", state);
+  const ComputeStats& compute = report.compute;
+  text += fmt::format(
+      "  compute   {:.1f} ns per Decide (median over {} rounds of the round's mean, one thread; 10-90% {:.1f} .. {:.1f} ns)\n",
+      compute.decide_ns_median, compute.decide_rounds, compute.decide_ns_p10, compute.decide_ns_p90);
+  text += fmt::format("            {:.1f} ns per robot per round (median; Communicate + Decide, sensor calls excluded); {}\n",
+                      compute.ns_per_robot_round,
+                      compute.instructions_per_robot_round
+                          ? fmt::format("{:.0f} instructions per robot-round ({})", *compute.instructions_per_robot_round,
+                                        compute.instructions_counter)
+                          : std::string("instructions not counted (needs valgrind)"));
   return text;
 }
 

@@ -15,8 +15,7 @@
 #include <toml++/toml.h>
 
 #include "bristle/api/controller.h"
-#include "bristle/behaviors/registry.h"
-#include "bristle/metrics/evaluators.h"
+#include "bristle/registry/registry.h"
 
 namespace bristle {
 namespace {
@@ -585,14 +584,15 @@ class Loader {
   }
 
   void ReadBehavior(Scenario& scenario) {
-    scenario.behavior = "rendezvous_leader";
+    scenario.behavior = DefaultBehaviorName();
     if (auto value = Text(scenario, "behavior.name")) scenario.behavior = *value;
-    const BehaviorInfo* info = FindBehavior(scenario.behavior);
+    const BehaviorEntry* entry = FindRegistered(scenario.behavior);
+    const BehaviorInfo* info = entry != nullptr ? &entry->info : nullptr;
     std::vector<std::string> names;
     std::string allowed;
-    for (const BehaviorInfo& behavior : Behaviors()) {
-      names.push_back(behavior.name);
-      allowed += (allowed.empty() ? "" : ", ") + behavior.name;
+    for (const BehaviorEntry& registered : RegisteredBehaviors()) {
+      names.push_back(registered.info.name);
+      allowed += (allowed.empty() ? "" : ", ") + registered.info.name;
     }
     if (info == nullptr) {
       throw ErrorAt("behavior.name", Node("behavior.name"), "unknown behavior '" + scenario.behavior + "'", allowed,
@@ -795,7 +795,10 @@ class Loader {
   }
 
   void ReadField(Scenario& scenario) {
-    bool enabled = scenario.behavior == "circle";
+    // The behavior's registry entry says whether it needs the field and which ring it steers for.
+    const BehaviorEntry* entry = FindRegistered(scenario.behavior);
+    const FieldRule rule = entry != nullptr ? entry->field : FieldRule{};
+    bool enabled = rule.enabled_by_default;
     if (auto value = Bool(scenario, "field.enabled")) enabled = *value;
     const double size = scenario.world.room_size;
     BeaconDef beacon;
@@ -803,24 +806,19 @@ class Loader {
     beacon.x = size / 2.0;
     beacon.y = size / 2.0;
     // The ring drawn around P is the circle the behavior steers for; the field keys only
-    // move or redraw it, so the default follows behavior.params.radius / band.
-    beacon.ring_radius = ParamNumber(scenario, "radius").value_or(0.0);
-    beacon.ring_band = ParamNumber(scenario, "band").value_or(0.0);
-    // The robust circle steers for wide_band instead of band (behaviors/src/circle.cpp).
-    const auto wide = ParamNumber(scenario, "wide_band");
-    if (wide && *wide > 0.0 && scenario.params.Has("variant") && scenario.params.Text("variant") == "robust") {
-      beacon.ring_band = *wide;
-    }
+    // move or redraw it, so the default follows the behavior's parameters.
+    if (rule.ring) rule.ring(scenario.params, beacon);
     if (auto value = Real(scenario, "field.x", 0.0, size)) beacon.x = *value;
     if (auto value = Real(scenario, "field.y", 0.0, size)) beacon.y = *value;
     if (auto value = Real(scenario, "field.radius", 0.0, size)) beacon.ring_radius = *value;
     if (auto value = Real(scenario, "field.band", 0.0, size)) beacon.ring_band = *value;
-    if (const auto param = ParamNumber(scenario, "radius");
+    if (const auto param = rule.radius_param.empty() ? std::nullopt : ParamNumber(scenario, rule.radius_param);
         param && scenario.sources.count("field.radius") != 0 && std::abs(*param - beacon.ring_radius) > 1e-12) {
+      const std::string key = "behavior.params." + rule.radius_param;
       throw ErrorAt("field.radius", Node("field.radius"),
-                    "field.radius = " + FormatNumber(beacon.ring_radius) + " differs from behavior.params.radius = " +
+                    "field.radius = " + FormatNumber(beacon.ring_radius) + " differs from " + key + " = " +
                         FormatNumber(*param) + ", so the drawn circle would not be the one robots steer for",
-                    "leave field.radius out (it follows behavior.params.radius) or make them equal");
+                    "leave field.radius out (it follows " + key + ") or make them equal");
     }
     if (enabled) scenario.world.beacons.push_back(beacon);
   }
@@ -1313,9 +1311,44 @@ std::string ResolvedJson(const Scenario& scenario) {
   return out.str();
 }
 
+namespace {
+
+std::filesystem::path& PackageDataDir() {
+  static std::filesystem::path dir;
+  return dir;
+}
+
+// Whether `path` lies inside the folder `dir` (both absolute, lexically normal).
+bool IsInside(const std::filesystem::path& path, const std::filesystem::path& dir) {
+  const std::filesystem::path relative = path.lexically_normal().lexically_relative(dir.lexically_normal());
+  return !relative.empty() && *relative.begin() != "..";
+}
+
+}  // namespace
+
+void SetPackageDataDir(const std::filesystem::path& dir) { PackageDataDir() = dir; }
+
 std::filesystem::path ShippedScenarioDir() {
   if (const char* dir = std::getenv("BRISTLE_SCENARIOS"); dir != nullptr && dir[0] != '\0') return dir;
-  return BRISTLE_SCENARIO_DIR;
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  // An installed program: <prefix>/bin/NAME reads <prefix>/share/bristle/scenarios.
+  std::filesystem::path installed;
+  if (!error) {
+    std::filesystem::path prefix = exe.parent_path();
+    for (const auto& part : std::filesystem::path(BRISTLE_INSTALL_BINDIR)) {
+      (void)part;
+      prefix = prefix.parent_path();
+    }
+    installed = prefix / BRISTLE_INSTALL_DATADIR / "bristle" / "scenarios";
+    std::error_code missing;
+    if (std::filesystem::is_directory(installed, missing)) return installed;
+  }
+  // A program in Bristle's own build tree reads the sources' folder.
+  if (!error && IsInside(exe, BRISTLE_BUILD_DIR)) return BRISTLE_SCENARIO_DIR;
+  // A downstream program that is not installed: the installed Bristle package it was built against.
+  if (!PackageDataDir().empty()) return PackageDataDir() / "scenarios";
+  return installed;
 }
 
 std::optional<std::filesystem::path> FindScenarioFile(std::string_view name_or_path) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "bristle/scenarios/setup.h"
 
-#include "bristle/behaviors/registry.h"
+#include "bristle/registry/registry.h"
 
 namespace bristle {
 
@@ -33,7 +33,8 @@ ControllerFactory InScenarioContext(const Scenario& scenario, ControllerFactory 
 }  // namespace
 
 ControllerFactory MakeControllerFactory(const Scenario& scenario) {
-  const BehaviorInfo* info = FindBehavior(scenario.behavior);
+  const BehaviorEntry* entry = FindRegistered(scenario.behavior);
+  const BehaviorInfo* info = entry != nullptr ? &entry->info : nullptr;
   if (info == nullptr) throw scenario.ErrorAt("behavior.name", "unknown behavior '" + scenario.behavior + "'");
   const Params params = scenario.params;
   return InScenarioContext(scenario,

@@ -23,7 +23,7 @@
 #include <thread>
 
 #include "bristle/engine/observer.h"
-#include "bristle/metrics/evaluators.h"
+#include "bristle/registry/registry.h"
 #include "bristle/scenarios/setup.h"
 
 namespace bristle {
@@ -325,7 +325,7 @@ nlohmann::json RunScenarioRecord(const Scenario& scenario, const StopRequest& st
       {"seed", scenario.world.seed},
       {"rounds", rounds},
       {"round_limit", scenario.rounds},
-      {"success", outcome.success},
+      {"success", outcome.has_criterion ? nlohmann::json(outcome.success) : nlohmann::json()},
       {"success_round", outcome.success_round ? nlohmann::json(*outcome.success_round) : nlohmann::json()},
       {"metrics", metrics},
       {"contacts",

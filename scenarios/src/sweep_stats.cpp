@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "bristle/registry/registry.h"
 #include "bristle/scenarios/sweep.h"
 
 namespace bristle {
@@ -210,13 +211,8 @@ Sigma50 EstimateSigma50(std::span<const double> x, std::span<const std::int64_t>
 }
 
 std::string MainMetric(std::string_view behavior) {
-  // The number each algorithm's claim is about: how close the gathering is (A, D), how much of the swarm
-  // keeps up (B), how much of it travels in the band (C).
-  if (behavior == "rendezvous_leader") return "final_mean_distance";
-  if (behavior == "follow_leader") return "close_fraction_second_half";
-  if (behavior == "circle") return "fraction_in_band";
-  if (behavior == "com_rendezvous") return "radius_of_gyration";
-  return "";
+  const BehaviorEntry* entry = FindRegistered(behavior);
+  return entry != nullptr ? entry->main_metric : std::string();
 }
 
 }  // namespace bristle

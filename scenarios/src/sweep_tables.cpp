@@ -39,9 +39,14 @@ std::vector<std::string> MetricNames(std::span<const std::optional<nlohmann::jso
   return names;
 }
 
+// A run's success: false, true, or null when its behavior has no criterion ("no criterion").
+bool Judged(const nlohmann::json& record) { return record.contains("success") && record["success"].is_boolean(); }
+bool Succeeded(const nlohmann::json& record) { return Judged(record) && record["success"].get<bool>(); }
+
 struct CellSummary {
   std::int64_t runs = 0;
   std::int64_t successes = 0;
+  std::int64_t judged = 0;  ///< runs with a success criterion
 };
 
 CellSummary Summarise(const SweepPlan& plan, std::span<const std::optional<nlohmann::json>> records, std::size_t cell) {
@@ -49,7 +54,8 @@ CellSummary Summarise(const SweepPlan& plan, std::span<const std::optional<nlohm
   for (std::size_t i = 0; i < plan.Runs().size(); ++i) {
     if (plan.Runs()[i].cell != cell || !records[i]) continue;
     ++summary.runs;
-    if (records[i]->value("success", false)) ++summary.successes;
+    if (Judged(*records[i])) ++summary.judged;
+    if (Succeeded(*records[i])) ++summary.successes;
   }
   return summary;
 }
@@ -77,6 +83,7 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
     std::vector<std::optional<std::int64_t>> success_rounds;
     std::int64_t limit = 0;
     std::int64_t successes = 0;
+    std::int64_t judged = 0;
     std::vector<double> metric_sum(metrics.size(), 0.0);
     std::vector<int> metric_count(metrics.size(), 0);
     double rr_rate = 0.0;
@@ -87,8 +94,9 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
     for (std::size_t i = 0; i < plan.Runs().size(); ++i) {
       if (plan.Runs()[i].cell != c || !records[i]) continue;
       const nlohmann::json& record = *records[i];
-      const bool success = record.value("success", false);
+      const bool success = Succeeded(record);
       successes += success ? 1 : 0;
+      judged += Judged(record) ? 1 : 0;
       const nlohmann::json& round = record["success_round"];
       success_rounds.push_back(success && round.is_number_integer() ? std::optional<std::int64_t>(round.get<std::int64_t>())
                                                                     : std::nullopt);
@@ -120,8 +128,12 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
     const std::optional<double> median = CensoredMedian(success_rounds, limit);
     out += fmt::format("{},{},{}", Field(cell.behavior), cell.robots, cell.noise_text);
     for (const std::string& value : cell.axis_values) out.append(",").append(Field(value));
-    out += fmt::format(",{},{},{},{},{},{}", runs, successes, Number(static_cast<double>(successes) / n), Number(ci.low),
-                       Number(ci.high), median ? Number(*median) : std::string());
+    if (judged == 0) {
+      out += fmt::format(",{},,,,,", runs);  // no criterion: no successes, rate or rounds to report
+    } else {
+      out += fmt::format(",{},{},{},{},{},{}", runs, successes, Number(static_cast<double>(successes) / n),
+                         Number(ci.low), Number(ci.high), median ? Number(*median) : std::string());
+    }
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       out.append(",").append(metric_count[m] > 0 ? Number(metric_sum[m] / metric_count[m]) : std::string());
     }
@@ -148,9 +160,11 @@ std::string Sigma50Csv(const SweepPlan& plan, std::span<const std::optional<nloh
     std::vector<std::int64_t> successes;
     std::vector<std::int64_t> trials;
     std::int64_t runs = 0;
+    bool judged = false;
     for (const std::size_t c : cells) {
       const CellSummary summary = Summarise(plan, records, c);
       if (summary.runs == 0) continue;
+      judged = judged || summary.judged > 0;
       x.push_back(plan.Cells()[c].noise);
       successes.push_back(summary.successes);
       trials.push_back(summary.runs);
@@ -160,6 +174,10 @@ std::string Sigma50Csv(const SweepPlan& plan, std::span<const std::optional<nloh
     const SweepCell& first = plan.Cells()[cells.front()];
     out += fmt::format("{},{}", Field(first.behavior), first.robots);
     for (const std::string& value : first.axis_values) out.append(",").append(Field(value));
+    if (!judged) {
+      out += fmt::format(",{},{},,,,no criterion\n", x.size(), runs);
+      continue;
+    }
     if (x.size() < 2) {
       out += fmt::format(",{},{},,,,one noise level\n", x.size(), runs);
       continue;

@@ -221,4 +221,39 @@ TEST_F(CliTest, FramesAndFigure) {
   EXPECT_TRUE(fs::exists(m_dir / "o" / "figure.png"));
 }
 
+// budget's compute figures: Decide time on one thread with a spread, and instructions under callgrind.
+TEST_F(CliTest, BudgetReportsComputePerDecideAndRobotRound) {
+  Write("s.toml", "behavior.name = \"com_rendezvous\"\nrobots = 6\nrounds = 40\n");
+  const Result r = Bristle("budget s.toml --json --instructions off --out b");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json, nlohmann::json::parse(ReadFile(m_dir / "b" / "budget.json")));
+  const nlohmann::json& compute = json["compute"];
+  EXPECT_EQ(compute["threads"], 1);
+  EXPECT_EQ(compute["decide_calls_timed"], json["calls"]["decide"]);
+  EXPECT_EQ(compute["decide_rounds"], json["rounds"]);
+  EXPECT_GT(compute["decide_ns_median"].get<double>(), 0.0);  // com_rendezvous reads n - 1 robots every Decide
+  EXPECT_LE(compute["decide_ns_p10"].get<double>(), compute["decide_ns_median"].get<double>());
+  EXPECT_LE(compute["decide_ns_median"].get<double>(), compute["decide_ns_p90"].get<double>());
+  EXPECT_GT(compute["ns_per_robot_round"].get<double>(), 0.0);
+  EXPECT_TRUE(compute["instructions_per_robot_round"].is_null());
+  const Result text = Bristle("budget s.toml --instructions off");
+  EXPECT_NE(text.out.find("ns per Decide (median over 40 rounds"), std::string::npos) << text.out;
+  EXPECT_EQ(Bristle("budget s.toml --instructions sometimes").code, 2);
+}
+
+TEST_F(CliTest, BudgetCountsInstructionsUnderCallgrindWhenValgrindIsInstalled) {
+  if (std::system("command -v valgrind >/dev/null 2>&1") != 0) GTEST_SKIP() << "valgrind is not installed";
+  Write("s.toml", "behavior.name = \"com_rendezvous\"\nrobots = 6\nrounds = 20\n");
+  const Result r = Bristle("budget s.toml --json --instructions on");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json compute = nlohmann::json::parse(r.out)["compute"];
+  EXPECT_EQ(compute["instructions_counter"], "callgrind");
+  // Each Decide at least looks at its 5 readings and its inbox: far more than a handful of instructions.
+  EXPECT_GT(compute["instructions_per_robot_round"].get<double>(), 50.0);
+  // The same run counted twice gives the same count (callgrind is deterministic; only the clock is not).
+  const nlohmann::json again = nlohmann::json::parse(Bristle("budget s.toml --json --instructions on").out)["compute"];
+  EXPECT_DOUBLE_EQ(again["instructions_per_robot_round"].get<double>(), compute["instructions_per_robot_round"].get<double>());
+}
+
 }  // namespace

@@ -7,16 +7,6 @@
 
 option(BRISTLE_FUZZ "Build the libFuzzer targets fuzz_scenario and fuzz_cli (clang only)" OFF)
 
-# The command line target needs the bristle sources with main() renamed.
-get_target_property(_app_sources bristle SOURCES)
-get_target_property(_app_dir bristle SOURCE_DIR)
-get_target_property(_app_libs bristle LINK_LIBRARIES)
-get_target_property(_app_defs bristle COMPILE_DEFINITIONS)
-if(NOT _app_defs)
-  set(_app_defs "")  # the definitions live on bristle_cli, which the target links
-endif()
-list(TRANSFORM _app_sources PREPEND ${_app_dir}/)
-
 function(bristle_fuzz_target name kind)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;DEFS" ${ARGN})
   if(kind STREQUAL "replay")
@@ -27,16 +17,11 @@ function(bristle_fuzz_target name kind)
   endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE ${ARG_DEFS})
-  target_include_directories(${name} PRIVATE ${_app_dir}/src)
   bristle_warnings(${name})
 endfunction()
 
-# Only app/src/main.cpp gets main renamed (a source property of this folder's targets), so the
-# replay driver keeps its own main.
-set(_cli_defs ${_app_defs})
-set_source_files_properties(${_app_dir}/src/main.cpp PROPERTIES COMPILE_DEFINITIONS main=BristleCliMain)
 bristle_fuzz_target(fuzz_replay_scenario replay SOURCES scenario_fuzzer.cpp LIBS bristle_scenarios)
-bristle_fuzz_target(fuzz_replay_cli replay SOURCES cli_fuzzer.cpp ${_app_sources} LIBS ${_app_libs} DEFS ${_cli_defs})
+bristle_fuzz_target(fuzz_replay_cli replay SOURCES cli_fuzzer.cpp LIBS bristle_cli)
 
 add_test(NAME fuzz_regressions_scenario
          COMMAND fuzz_replay_scenario ${PROJECT_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/regressions/scenario)
@@ -49,5 +34,5 @@ if(BRISTLE_FUZZ)
     message(FATAL_ERROR "BRISTLE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz does)")
   endif()
   bristle_fuzz_target(fuzz_scenario fuzzer SOURCES scenario_fuzzer.cpp LIBS bristle_scenarios)
-  bristle_fuzz_target(fuzz_cli fuzzer SOURCES cli_fuzzer.cpp ${_app_sources} LIBS ${_app_libs} DEFS ${_cli_defs})
+  bristle_fuzz_target(fuzz_cli fuzzer SOURCES cli_fuzzer.cpp LIBS bristle_cli)
 endif()

@@ -11,8 +11,7 @@
 #include <string_view>
 #include <vector>
 
-// app/src/main.cpp is compiled into this target with main renamed to this.
-int BristleCliMain(int argc, char** argv);
+#include "bristle/cli/main.h"
 
 namespace {
 
@@ -31,7 +30,7 @@ void CheckOne(std::string_view data) {
   std::vector<char*> argv;
   for (std::string& word : words) argv.push_back(word.data());
   argv.push_back(nullptr);
-  BristleCliMain(static_cast<int>(words.size()), argv.data());
+  bristle::cli::Main(static_cast<int>(words.size()), argv.data());
 }
 
 }  // namespace

@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: MIT
-bristle_add_test(metrics_integration_test SOURCES integration_test.cpp LIBS bristle_metrics bristle_behaviors)
+bristle_add_test(metrics_integration_test SOURCES integration_test.cpp LIBS bristle_registry)

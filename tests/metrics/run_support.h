@@ -16,7 +16,7 @@
 #include "bristle/behaviors/registry.h"
 #include "bristle/engine/observer.h"
 #include "bristle/engine/world.h"
-#include "bristle/metrics/evaluators.h"
+#include "bristle/registry/registry.h"
 
 namespace bristle::testing {
 

@@ -130,13 +130,59 @@ class BaseEvaluator : public Evaluator {
   std::vector<std::optional<std::int64_t>> m_eventRounds;
 };
 
-// Behaviors without a criterion: contacts and bytes only, never success.
+// Behaviors without a criterion: contacts, bytes, path length and every controller counter
+// (summed over robots); success is "no criterion", never a pass.
 class GenericEvaluator final : public BaseEvaluator {
  public:
   GenericEvaluator() {
     m_hasCriterion = false;
     m_stopOnSuccess = false;
   }
+  Outcome Result() const override {
+    Outcome outcome = BaseEvaluator::Result();
+    outcome.has_criterion = false;
+    return outcome;
+  }
+
+ protected:
+  void Observe(const World& world) override {
+    const auto robots = world.Robots();
+    if (m_last.empty()) {
+      for (const RobotState& robot : robots) m_last.emplace_back(robot.x, robot.y);
+      m_path.assign(robots.size(), 0.0);
+      return;
+    }
+    for (const RobotState& robot : robots) {
+      const Eigen::Vector2d now(robot.x, robot.y);
+      m_path[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
+      m_last[robot.uid - 1] = now;
+    }
+    m_world = &world;
+  }
+  MetricList Metrics() const override {
+    MetricList metrics{
+        {"path_length_mean", Mean(m_path)},
+        {"path_length_max", m_path.empty() ? kNaN : *std::max_element(m_path.begin(), m_path.end())},
+    };
+    if (m_world == nullptr) return metrics;
+    // Counter names in first-seen order (robot by robot), so the list is stable for a run.
+    std::vector<std::string> names;
+    for (const RobotState& robot : m_world->Robots()) {
+      for (const auto& [key, value] : m_world->CountersOf(robot.uid)) {
+        (void)value;
+        if (std::find(names.begin(), names.end(), key) == names.end()) names.push_back(key);
+      }
+    }
+    for (const std::string& name : names) {
+      metrics.emplace_back("counter_" + name + "_total", static_cast<double>(CounterSum(*m_world, name)));
+    }
+    return metrics;
+  }
+
+ private:
+  std::vector<Eigen::Vector2d> m_last;
+  std::vector<double> m_path;
+  const World* m_world = nullptr;
 };
 
 // ---- A: rendezvous with a stationary leader ----------------------------------------
@@ -582,54 +628,33 @@ class ComEvaluator final : public BaseEvaluator {
   const World* m_world = nullptr;
 };
 
-// Each behavior with a criterion: how to make its evaluator and the figure events that evaluator
-// detects. MakeEvaluator and FigureEventsOf both read this one table.
-struct EvaluatorKind {
-  std::string_view behavior;
-  std::unique_ptr<Evaluator> (*make)(const Params& params, const WorldDef& def);
-  std::vector<FigureEvent> (*events)();
-};
-
-const EvaluatorKind kEvaluatorKinds[] = {
-    {"rendezvous_leader",
-     [](const Params& params, const WorldDef& def) -> std::unique_ptr<Evaluator> {
-       return std::make_unique<RendezvousEvaluator>(params, def);
-     },
-     &RendezvousEvaluator::FigureEvents},
-    {"follow_leader",
-     [](const Params& params, const WorldDef&) -> std::unique_ptr<Evaluator> {
-       return std::make_unique<FollowEvaluator>(params, 0);
-     },
-     &FollowEvaluator::FigureEvents},
-    {"circle",
-     [](const Params& params, const WorldDef& def) -> std::unique_ptr<Evaluator> {
-       return std::make_unique<CircleEvaluator>(params, def);
-     },
-     &CircleEvaluator::FigureEvents},
-    {"com_rendezvous",
-     [](const Params&, const WorldDef& def) -> std::unique_ptr<Evaluator> {
-       return std::make_unique<ComEvaluator>(def);
-     },
-     &ComEvaluator::FigureEvents},
-};
-
-const EvaluatorKind* FindKind(std::string_view behavior) {
-  for (const EvaluatorKind& kind : kEvaluatorKinds) {
-    if (kind.behavior == behavior) return &kind;
-  }
-  return nullptr;
-}
-
 }  // namespace
 
-std::unique_ptr<Evaluator> MakeEvaluator(std::string_view behavior, const Params& params, const WorldDef& def) {
-  const EvaluatorKind* kind = FindKind(behavior);
-  return kind != nullptr ? kind->make(params, def) : std::make_unique<GenericEvaluator>();
+std::unique_ptr<Evaluator> MakeRendezvousLeaderEvaluator(const Params& params, const WorldDef& def) {
+  return std::make_unique<RendezvousEvaluator>(params, def);
 }
+std::unique_ptr<Evaluator> MakeFollowLeaderEvaluator(const Params& params, const WorldDef& def) {
+  (void)def;
+  return std::make_unique<FollowEvaluator>(params, 0);
+}
+std::unique_ptr<Evaluator> MakeCircleEvaluator(const Params& params, const WorldDef& def) {
+  return std::make_unique<CircleEvaluator>(params, def);
+}
+std::unique_ptr<Evaluator> MakeComRendezvousEvaluator(const Params& params, const WorldDef& def) {
+  (void)params;
+  return std::make_unique<ComEvaluator>(def);
+}
+std::vector<FigureEvent> RendezvousLeaderFigureEvents() { return RendezvousEvaluator::FigureEvents(); }
+std::vector<FigureEvent> FollowLeaderFigureEvents() { return FollowEvaluator::FigureEvents(); }
+std::vector<FigureEvent> CircleFigureEvents() { return CircleEvaluator::FigureEvents(); }
+std::vector<FigureEvent> ComRendezvousFigureEvents() { return ComEvaluator::FigureEvents(); }
 
-std::vector<FigureEvent> FigureEventsOf(std::string_view behavior) {
-  const EvaluatorKind* kind = FindKind(behavior);
-  return kind != nullptr ? kind->events() : std::vector<FigureEvent>{};
+std::unique_ptr<Evaluator> MakeGenericEvaluator() { return std::make_unique<GenericEvaluator>(); }
+
+std::string OutcomeText(const Outcome& outcome) {
+  if (!outcome.has_criterion) return "no criterion";
+  if (!outcome.success) return "no success";
+  return "success at round " + std::to_string(outcome.success_round.value_or(-1));
 }
 
 }  // namespace bristle

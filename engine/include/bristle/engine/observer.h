@@ -34,7 +34,8 @@ using MetricList = std::vector<std::pair<std::string, double>>;
 
 /// The outcome of a run by an algorithm's success criterion.
 struct Outcome {
-  bool success = false;                     ///< the criterion held
+  bool has_criterion = true;                ///< false: the behavior has no success criterion ("no criterion")
+  bool success = false;                     ///< the criterion held (always false without one)
   std::optional<std::int64_t> success_round; ///< first round it held; nullopt if never
   MetricList metrics;                       ///< the algorithm's metrics
 };

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bristle/engine/world.h"
 #include "bristle/scenarios/scenario.h"
@@ -26,6 +27,24 @@ class WorkMeter {
   virtual void Pause() = 0;
   /// A controller call (Communicate or Decide) is about to begin; its first Resume follows.
   virtual void BeginCall() {}
+  /// The call begun last ended (its last Pause came first); `decide` tells Decide from Communicate.
+  virtual void EndCall(bool decide) { (void)decide; }
+};
+
+/// What the controllers' own work cost on this machine, measured on one thread with the sensor calls
+/// inside Communicate/Decide excluded (they are the simulator's work, not the robot's).
+struct ComputeStats {
+  std::uint64_t decide_calls = 0;             ///< Decide calls timed
+  std::uint64_t decide_rounds = 0;            ///< rounds with Decide calls
+  /// Median over rounds of the round's mean wall time per Decide call (ns). Per round, because one call
+  /// can be shorter than the clock's step (10-20 ns on a virtual machine); a mean over n calls is not.
+  double decide_ns_median = 0.0;
+  double decide_ns_p10 = 0.0;                 ///< 10th percentile over rounds of the same (ns): the spread's lower end
+  double decide_ns_p90 = 0.0;                 ///< 90th percentile over rounds (ns): the spread's upper end
+  double ns_per_robot_round = 0.0;            ///< median over rounds of Communicate + Decide time per robot (ns)
+  double clock_overhead_ns = 0.0;             ///< an empty timed stretch (time-stamp counter), subtracted from every stretch (ns)
+  std::optional<double> instructions_per_robot_round;  ///< Communicate + Decide instructions per robot-round, when counted
+  std::string instructions_counter;           ///< what counted them ("callgrind"), "" when not counted
 };
 
 /// Wraps `factory` so that every controller it builds is measured: sensor calls made inside
@@ -51,6 +70,7 @@ struct BudgetReport {
   double sigma = 0.0;          ///< sensing.sigma (room units)
   std::uint64_t seed = 0;      ///< seed
   std::int64_t rounds = 0;     ///< rounds run
+  bool has_criterion = true;   ///< false: the behavior has no success criterion (success is then null)
   bool success = false;        ///< the behavior's success criterion held
   std::optional<std::int64_t> success_round;  ///< first round it held
 
@@ -74,13 +94,17 @@ struct BudgetReport {
 
   // Memory and calls.
   ProbeStats probe;                    ///< calls and StateBytes() seen
+
+  // Compute.
+  ComputeStats compute;                ///< time (and instructions, when counted) in the controllers
 };
 
-/// Runs `scenario` (its world, evaluator and round limit, no output files) and measures it;
-/// `meter` (may be null) counts work inside controller calls. Throws ScenarioError for bad input.
+/// Runs `scenario` (its world, evaluator and round limit, no output files, one thread) and measures
+/// it, timing every controller call; `meter` (may be null) also counts work inside controller calls.
+/// Throws ScenarioError for bad input.
 BudgetReport MeasureBudget(const Scenario& scenario, WorkMeter* meter = nullptr);
 
-/// The report as JSON (budget.json): every field above, grouped as sensing, radio, memory, calls.
+/// The report as JSON (budget.json): every field above, grouped as sensing, radio, memory, calls, compute.
 nlohmann::json BudgetJson(const BudgetReport& report);
 
 /// The report as a short aligned text table for the terminal.

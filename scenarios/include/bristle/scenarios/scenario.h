@@ -169,8 +169,14 @@ std::string ResolvedToml(const Scenario& scenario);
 /// The resolved scenario as a JSON object (the `resolved` field of summary.json).
 std::string ResolvedJson(const Scenario& scenario);
 
-/// The folder of the scenarios shipped with Bristle (BRISTLE_SCENARIOS overrides it).
+/// The folder of the scenarios shipped with Bristle: $BRISTLE_SCENARIOS when set; else, for an installed
+/// program (<prefix>/bin/NAME), <prefix>/share/bristle/scenarios; for a program in Bristle's build tree,
+/// the sources' scenarios/; else the installed package's (SetPackageDataDir), never the source tree.
 std::filesystem::path ShippedScenarioDir();
+
+/// The installed Bristle package's data folder (<prefix>/share/bristle) a downstream program was built
+/// against; bristle::cli::Main sets it from the CMake package. Empty = unknown.
+void SetPackageDataDir(const std::filesystem::path& dir);
 
 /// `name_or_path` if it is a file; else the shipped scenario of that name (with or without .toml); nullopt if neither.
 std::optional<std::filesystem::path> FindScenarioFile(std::string_view name_or_path);

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// bristle::cli::Main with extra behaviors, called in-process as a downstream main calls it.
+#include "bristle/cli/main.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bristle {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Idle final : public Controller {
+ public:
+  Decision Decide(const Perception& p) override {
+    (void)p;
+    return {{0.0, 0.0}, Status::Stopped};
+  }
+};
+
+BehaviorInfo IdleInfo(const std::string& name) {
+  return {name, "stands still (cli test)", {}, [](const ControllerContext& context, const Params& params) {
+            (void)context;
+            (void)params;
+            return std::unique_ptr<Controller>(std::make_unique<Idle>());
+          }};
+}
+
+// Success in round 1, so a run with it ends there.
+class FirstRound final : public Evaluator {
+ public:
+  void OnRound(const World& world) override { m_done = world.Round() >= 1; }
+  bool WantsStop() const override { return m_done; }
+  Outcome Result() const override {
+    Outcome outcome;
+    outcome.success = m_done;
+    if (m_done) outcome.success_round = 1;
+    return outcome;
+  }
+
+ private:
+  bool m_done = false;
+};
+
+int CallMain(std::vector<std::string> words, const std::vector<BehaviorEntry>& extra) {
+  words.insert(words.begin(), "my-bristle");
+  std::vector<char*> argv;
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  return cli::Main(static_cast<int>(words.size()), argv.data(), extra);
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("bristle-cli-main-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+TEST(CliMain, ExtraBehaviorsAreListedAndRunWithAndWithoutEvaluator) {
+  const fs::path dir = TempDir("run");
+  BehaviorEntry judged{
+      IdleInfo("cli_judged"),
+      [](const Params&, const WorldDef&) { return std::unique_ptr<Evaluator>(std::make_unique<FirstRound>()); },
+      "",
+      {},
+      {}};
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(CallMain({"list"}, {BehaviorEntry{IdleInfo("cli_plain"), {}, {}, {}, {}}, judged}), 0);
+  const std::string listed = testing::internal::GetCapturedStdout();
+  EXPECT_NE(listed.find("cli_plain: stands still (cli test)"), std::string::npos) << listed;
+  EXPECT_NE(listed.find("cli_judged: stands still (cli test)"), std::string::npos) << listed;
+
+  std::ofstream(dir / "plain.toml") << "behavior.name = \"cli_plain\"\nrobots = 3\nrounds = 12\n";
+  std::ofstream(dir / "judged.toml") << "behavior.name = \"cli_judged\"\nrobots = 3\nrounds = 12\n";
+  testing::internal::CaptureStdout();
+  ASSERT_EQ(CallMain({"run", (dir / "plain.toml").string(), "--quiet", "--out", (dir / "plain").string()}, {}), 0);
+  ASSERT_EQ(CallMain({"run", (dir / "judged.toml").string(), "--quiet", "--out", (dir / "judged").string()}, {}), 0);
+  const std::string printed = testing::internal::GetCapturedStdout();
+  EXPECT_NE(printed.find("no criterion after 12 rounds"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("success at round 1 after 1 rounds"), std::string::npos) << printed;
+  const nlohmann::json plain = ReadJson(dir / "plain" / "summary.json");
+  EXPECT_TRUE(plain["success"].is_null());
+  EXPECT_EQ(plain["behavior"], "cli_plain");
+  EXPECT_TRUE(plain["metrics"].contains("path_length_mean"));
+  const nlohmann::json judgedSummary = ReadJson(dir / "judged" / "summary.json");
+  EXPECT_EQ(judgedSummary["success"], true);
+  fs::remove_all(dir);
+}
+
+TEST(CliMain, NameClashWithAShippedBehaviorExitsTwoWithTheName) {
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(CallMain({"list"}, {BehaviorEntry{IdleInfo("com_rendezvous"), {}, {}, {}, {}}}), 2);
+  const std::string message = testing::internal::GetCapturedStderr();
+  EXPECT_NE(message.find("behavior 'com_rendezvous' is already registered (a behavior shipped with Bristle"),
+            std::string::npos)
+      << message;
+}
+
+}  // namespace
+}  // namespace bristle
