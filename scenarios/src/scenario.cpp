@@ -1348,6 +1348,9 @@ std::filesystem::path ShippedScenarioDir() {
   if (!error && IsInside(exe, BRISTLE_BUILD_DIR)) return BRISTLE_SCENARIO_DIR;
   // A downstream program that is not installed: the installed Bristle package it was built against.
   if (!PackageDataDir().empty()) return PackageDataDir() / "scenarios";
+  // Code of this build loaded by another program (the Python module under python3): the sources'.
+  std::error_code missing;
+  if (std::filesystem::is_directory(BRISTLE_SCENARIO_DIR, missing)) return BRISTLE_SCENARIO_DIR;
   return installed;
 }
 
