@@ -14,6 +14,7 @@
 #include "bristle/api/forwarding_perception.h"
 #include "bristle/engine/observer.h"
 #include "bristle/metrics/evaluators.h"
+#include "bristle/registry/registry.h"
 #include "bristle/scenarios/scenario.h"
 #include "bristle/scenarios/setup.h"
 
