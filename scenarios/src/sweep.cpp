@@ -529,7 +529,11 @@ SweepResult RunSweep(const SweepPlan& plan, const std::filesystem::path& dir, co
   if (first_error) std::rethrow_exception(first_error);
   result.complete = result.skipped + result.ran == result.total;
   result.stopped = stopped.load();
-  WriteTables(plan, result.records, dir);
+  // A table's metric columns come from the records, so a sweep stopped before its first record has
+  // no table to write (nor to replace): writing one would give a header the finished table lacks.
+  const bool any_record = std::any_of(result.records.begin(), result.records.end(),
+                                      [](const std::optional<nlohmann::json>& record) { return record.has_value(); });
+  if (any_record) WriteTables(plan, result.records, dir);
   return result;
 }
 
