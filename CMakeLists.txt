@@ -81,7 +81,14 @@ if(BRISTLE_BUILD_BENCH)
 endif()
 
 # ---- install and exported package: find_package(bristle) gives bristle::api, bristle::engine, bristle::behaviors
+# and, when GoogleTest was found, bristle::testing
 include(CMakePackageConfigHelpers)
+# bristle::testing links GoogleTest publicly, so the installed package looks for it too.
+get_property(_bristle_needs_gtest GLOBAL PROPERTY BRISTLE_PACKAGE_NEEDS_GTEST)
+set(BRISTLE_FIND_GTEST "")
+if(_bristle_needs_gtest)
+  set(BRISTLE_FIND_GTEST "find_dependency(GTest CONFIG)")
+endif()
 install(EXPORT bristleTargets NAMESPACE bristle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bristle)
 configure_package_config_file(cmake/bristleConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/bristleConfig.cmake

@@ -14,7 +14,8 @@ add_library(bristle_cli STATIC
   src/figures.cpp
   src/sweep_command.cpp
   src/sweep_plot.cpp
-  src/reproduce.cpp)
+  src/reproduce.cpp
+  src/reproduce_crowd.cpp)
 add_library(bristle::cli ALIAS bristle_cli)
 set_target_properties(bristle_cli PROPERTIES EXPORT_NAME cli)
 target_include_directories(bristle_cli PUBLIC

@@ -9,7 +9,7 @@ function(bristle_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(_dir api engine isolation behaviors metrics registry render scenarios app viewer examples budget sweep mpi reliability fuzz python mcu)
+foreach(_dir api engine testing isolation behaviors metrics registry render scenarios app viewer examples budget sweep mpi reliability fuzz python mcu)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
     if(NOT BRISTLE_BUILD_APP AND _dir MATCHES "^(registry|render|scenarios|app|viewer|budget|sweep|mpi|reliability|fuzz|python|mcu)$")
       continue()

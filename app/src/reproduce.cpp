@@ -15,6 +15,7 @@
 #include "files.h"
 #include "interrupt.h"
 #include "progress.h"
+#include "reproduce_crowd.h"
 #include "sweep_command.h"
 #include "sweep_plot.h"
 
@@ -228,14 +229,7 @@ double SigmaValue(const Sigma50& sigma, double top) {
 }
 
 // Exact two-sided McNemar (sign) test on discordant pairs.
-double McNemar(int b, int c) {
-  const int n = b + c;
-  if (n == 0) return 1.0;
-  const int k = std::min(b, c);
-  double tail = 0.0;
-  for (int i = 0; i <= k; ++i) tail += std::exp(std::lgamma(n + 1) - std::lgamma(i + 1) - std::lgamma(n - i + 1) - n * std::log(2.0));
-  return std::min(1.0, 2.0 * tail);
-}
+double McNemar(int b, int c) { return ExactSignTest(b, c); }
 
 std::string PairedText(const Count& first, const Count& second) {
   int b = 0;
@@ -439,6 +433,8 @@ int CommandReproduce(const ReproduceArgs& args) {
     }
     done.emplace(job.id, std::move(finished));
   }
+  // The crowd claim (collisions against n, transitive against direct "close") runs and reports itself.
+  const CrowdReport crowd_claim = RunCrowdClaim(out, quick, threads, bar);
 
   // ---- the report --------------------------------------------------------------------------------
   std::ostringstream md;
@@ -456,7 +452,7 @@ int CommandReproduce(const ReproduceArgs& args) {
   {
     // A resumed report reuses runs, so its wall time says little: the sum of the runs' own times is the
     // cost of the whole reproduction from scratch on one core.
-    std::size_t runs = 0;
+    std::size_t runs = crowd_claim.runs;
     std::size_t reused = 0;
     double run_seconds = 0.0;
     for (const auto& [id, finished] : done) {
@@ -527,6 +523,7 @@ int CommandReproduce(const ReproduceArgs& args) {
     }
     claim("B is \"the least resistant to noise\" (robots look disorganized with any reasonable noise).",
           fmt::format("robust sigma50: B {}{}", SigmaText(sigma_robust["B"], top_noise("B")), others), Verdict(least));
+    claim(crowd_claim.claim, crowd_claim.measured, crowd_claim.verdict.c_str());
   }
   // C: circular travel.
   {
@@ -724,6 +721,7 @@ int CommandReproduce(const ReproduceArgs& args) {
   }
 
   md << CircleNeighbourTable(done.at("C-n-noise"));
+  md << crowd_claim.section;
 
   // ---- hardware budgets ----------------------------------------------------------------------------
   // One probed run per algorithm at the paper's n, sigma 0, seed 1 (bristle budget); the constrained-hardware
@@ -777,6 +775,7 @@ int CommandReproduce(const ReproduceArgs& args) {
       sigma_csv += "\n";
     }
   }
+  md << fmt::format("| B-crowd | {} | {:.0f} | `{}` |\n", crowd_claim.runs, crowd_claim.seconds, crowd_claim.command);
   WriteFileAtomic(out / "sigma50.csv", sigma_csv);
 
   md << "\n## Plots\n\n";

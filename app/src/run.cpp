@@ -189,6 +189,10 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     WriteContactsCsv(world->Contacts(), out);
     out.flush();
     if (!out) throw RunFailure("cannot write '" + (dir / "contacts.csv").string() + "'");
+    std::ofstream robots(pending.Add(TempPathFor(dir / "robots.csv"), dir / "robots.csv"), std::ios::binary);
+    WriteRobotsCsv(*world, robots);
+    robots.flush();
+    if (!robots) throw RunFailure("cannot write '" + (dir / "robots.csv").string() + "'");
   }
   if (scenario.output.figure) {
     try {
@@ -219,7 +223,10 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
   const double robot_rounds = static_cast<double>(scenario.robots) * static_cast<double>(report.rounds);
   nlohmann::json files = nlohmann::json::array();
   if (trace) files.push_back("trace.csv");
-  if (scenario.output.contacts) files.push_back("contacts.csv");
+  if (scenario.output.contacts) {
+    files.push_back("contacts.csv");
+    files.push_back("robots.csv");
+  }
   if (report.frames) files.push_back("frames/");
   if (report.figure) files.push_back("figure.png");
   if (report.viewer) files.push_back("viewer.html");
@@ -236,7 +243,8 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
       {"success_round", report.outcome.success_round ? nlohmann::json(*report.outcome.success_round) : nlohmann::json()},
       {"metrics", MetricsJson(report.outcome.metrics)},
       {"panels", PanelsJson(panels.Results())},
-      {"contacts", {{"robot_robot", contacts.RobotRobot()}, {"robot_wall", contacts.RobotWall()}}},
+      {"contacts",
+       {{"robot_robot", contacts.RobotRobot()}, {"robot_wall", contacts.RobotWall()}, {"jam_rounds", contacts.JamRounds()}}},
       {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world->BytesSent()) / robot_rounds : 0.0},
       {"wall_seconds", report.wall_seconds},
       {"files", files},

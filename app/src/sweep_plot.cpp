@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "sweep_plot.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <set>
@@ -103,16 +103,52 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
   const std::size_t runs_column = table.Column("runs");
   std::vector<std::string> axis_names(table.header.begin() + static_cast<std::ptrdiff_t>(noise_column + 1),
                                       table.header.begin() + static_cast<std::ptrdiff_t>(runs_column));
-  auto group_label = [&](const std::vector<std::string>& row, bool with_robots) {
-    std::string label = row[0];
-    if (with_robots) label += " n=" + row[1];
+  // A label names only what varies between the plot's lines (the whole configuration made the legend half the
+  // image); what every line shares goes into the title. A text value stands alone ("robust"), a number keeps its
+  // key ("max_hops=1", "n=24").
+  auto parts_of = [&](const std::vector<std::string>& row, bool with_robots) {
+    std::vector<std::pair<std::string, std::string>> parts{{"", row[0]}};
+    if (with_robots) parts.emplace_back("n", row[1]);
     for (std::size_t a = 0; a < axis_names.size(); ++a) {
       const std::string& name = axis_names[a];
       const std::size_t dot = name.rfind('.');
-      label += " " + (dot == std::string::npos ? name : name.substr(dot + 1)) + "=" + row[noise_column + 1 + a];
+      parts.emplace_back(dot == std::string::npos ? name : name.substr(dot + 1), row[noise_column + 1 + a]);
     }
-    return label;
+    return parts;
   };
+  std::vector<bool> varies;
+  std::vector<std::pair<std::string, std::string>> first_parts;
+  for (const auto& row : table.rows) {
+    const auto parts = parts_of(row, true);
+    if (first_parts.empty()) {
+      first_parts = parts;
+      varies.assign(parts.size(), false);
+    }
+    for (std::size_t k = 0; k < parts.size() && k < first_parts.size(); ++k) {
+      varies[k] = varies[k] || parts[k].second != first_parts[k].second;
+    }
+  }
+  auto part_text = [](const std::pair<std::string, std::string>& part) {
+    const bool numeric = !part.second.empty() && part.second.find_first_not_of("0123456789.-+e") == std::string::npos;
+    return part.first.empty() || !numeric ? part.second : part.first + "=" + part.second;
+  };
+  auto group_label = [&](const std::vector<std::string>& row, bool with_robots) {
+    const auto parts = parts_of(row, true);
+    std::string label;
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      if (!varies[k] || (!with_robots && parts[k].first == "n" && k == 1)) continue;
+      if (!label.empty()) label += ' ';
+      label += part_text(parts[k]);
+    }
+    return label.empty() ? part_text(parts[0]) : label;
+  };
+  std::string shared;
+  for (std::size_t k = 0; k < first_parts.size(); ++k) {
+    if (varies[k]) continue;
+    if (!shared.empty()) shared += ", ";
+    shared += part_text(first_parts[k]);
+  }
+  const std::string subtitle = shared.empty() ? std::string() : " (" + shared + ")";
 
   std::vector<std::string> order;
   std::map<std::string, std::vector<const std::vector<std::string>*>> groups;
@@ -129,7 +165,11 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
   std::ostringstream script;
   script << "# Written by bristle sweep from table.csv; run `gnuplot plots.gp` in this folder to redraw.\n"
          << "set terminal pngcairo noenhanced size 960,600 font 'DejaVu Sans,11'\n"
-         << "set grid\nset key outside right top\nset datafile missing 'NaN'\n";
+         << "set grid\nset datafile missing 'NaN'\n"
+         // Below the plot, in as many columns as fit: the plot keeps the image's width.
+         << "set key below horizontal maxrows 3 width -2 samplen 2\n"
+         // The axes start and end at the data (no rounding out to the next tic, such as sigma -0.1).
+         << "set autoscale xfix\n";
   std::vector<std::string> rate_plots;
   std::vector<std::string> metric_plots;
   std::set<std::string> metric_names;
@@ -149,7 +189,7 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
                                      GnuplotString(order[g])));
     if (!metric.empty()) {
       metric_plots.push_back(fmt::format("{} using 1:5 with linespoints lw 2 pt 7 title {}", GnuplotString(data),
-                                         GnuplotString(order[g] + " (" + metric + ")")));
+                                         GnuplotString(order[g])));
       metric_names.insert(metric);
     }
   }
@@ -160,15 +200,16 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
   };
   std::vector<std::string> images;
   if (noises.size() > 1) {
-    script << "set output 'rate.png'\nset title " << GnuplotString(title + ": success rate (Wilson 95% interval)") << "\n"
+    script << "set output 'rate.png'\nset title "
+           << GnuplotString(title + ": success rate (Wilson 95% interval)" + subtitle) << "\n"
            << "set xlabel 'distance noise sigma (room units)'\nset ylabel 'success rate'\nset yrange [-0.05:1.05]\n"
-           << "set offsets graph 0.02, graph 0.02, 0, 0\n"
            << "plot " << join(rate_plots) << "\n";
     images.emplace_back("rate.png");
     if (!metric_plots.empty()) {
       std::string names;
       for (const auto& name : metric_names) names += (names.empty() ? "" : ", ") + name;
-      script << "set output 'metric.png'\nset title " << GnuplotString(title + ": main metric (mean over runs)") << "\n"
+      script << "set output 'metric.png'\nset title "
+             << GnuplotString(title + ": " + names + " (mean over runs)" + subtitle) << "\n"
              << "set ylabel " << GnuplotString(names + " (room units or fraction)") << "\nset autoscale y\n"
              << "plot " << join(metric_plots) << "\n";
       images.emplace_back("metric.png");
@@ -179,14 +220,15 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
     std::vector<std::string> order_n;
     std::map<std::string, std::vector<const std::vector<std::string>*>> by_noise;
     for (const auto& row : table.rows) {
-      const std::string label = group_label(row, false) + " sigma=" + row[noise_column];
+      const std::string label = group_label(row, false) + (noises.size() > 1 ? " sigma=" + row[noise_column] : "");
       if (!by_noise.contains(label)) order_n.push_back(label);
       by_noise[label].push_back(&row);
     }
     std::vector<std::string> contact_plots;
     for (std::size_t g = 0; g < order_n.size(); ++g) {
       auto rows = by_noise[order_n[g]];
-      std::sort(rows.begin(), rows.end(), [](const auto* a, const auto* b) { return std::stod((*a)[1]) < std::stod((*b)[1]); });
+      std::sort(rows.begin(), rows.end(),
+                [](const auto* a, const auto* b) { return std::stod((*a)[1]) < std::stod((*b)[1]); });
       const std::string data = fmt::format("contacts{}.dat", g);
       std::ofstream out(plots / data);
       out << "# robots rr_contacts_per_robot_round rw_contacts_per_robot_round mean_contact_rounds\n";
@@ -200,9 +242,9 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
       contact_plots.push_back(fmt::format("{} using 1:3 with linespoints lw 2 pt 5 dt 2 title {}", GnuplotString(data),
                                           GnuplotString(order_n[g] + " robot-wall")));
     }
-    script << "set output 'contacts.png'\nset title " << GnuplotString(title + ": contacts begun per robot-round") << "\n"
+    script << "set output 'contacts.png'\nset title "
+           << GnuplotString(title + ": contacts begun per robot-round" + subtitle) << "\n"
            << "set xlabel 'robots n'\nset ylabel 'contacts per robot-round'\nset autoscale y\nset yrange [0:*]\n"
-           << "set offsets graph 0.02, graph 0.02, 0, 0\n"
            << "plot " << join(contact_plots) << "\n";
     images.emplace_back("contacts.png");
   }

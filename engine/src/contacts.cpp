@@ -7,10 +7,14 @@ namespace bristle {
 
 std::string_view WallName(WallSide side) {
   switch (side) {
-    case WallSide::Left: return "left";
-    case WallSide::Right: return "right";
-    case WallSide::Bottom: return "bottom";
-    case WallSide::Top: return "top";
+    case WallSide::Left:
+      return "left";
+    case WallSide::Right:
+      return "right";
+    case WallSide::Bottom:
+      return "bottom";
+    case WallSide::Top:
+      return "top";
   }
   return "unknown";
 }
@@ -18,6 +22,9 @@ std::string_view WallName(WallSide side) {
 void ContactLog::Reset(std::size_t robots) {
   m_events.clear();
   m_per_robot.assign(robots, 0);
+  m_touching.assign(robots, 0);
+  m_jams.assign(robots, 0);
+  m_jam_total = 0;
   m_robot_robot = 0;
   m_robot_wall = 0;
   m_open = 0;
@@ -25,21 +32,47 @@ void ContactLog::Reset(std::size_t robots) {
 
 std::size_t ContactLog::Begin(const ContactEvent& event) {
   m_events.push_back(event);
+  auto touch = [this](Uid uid) {
+    if (uid < 1 || uid > m_per_robot.size()) return;
+    ++m_per_robot[uid - 1];
+    ++m_touching[uid - 1];
+  };
   if (event.kind == ContactKind::Robot) {
     ++m_robot_robot;
-    if (event.b >= 1 && event.b <= m_per_robot.size()) ++m_per_robot[event.b - 1];
+    touch(event.b);
   } else {
     ++m_robot_wall;
   }
-  if (event.a >= 1 && event.a <= m_per_robot.size()) ++m_per_robot[event.a - 1];
+  touch(event.a);
   ++m_open;
   return m_events.size() - 1;
 }
 
 void ContactLog::End(std::size_t index, std::int64_t round) {
   if (index >= m_events.size() || m_events[index].end_round >= 0) return;
-  m_events[index].end_round = round;
+  ContactEvent& event = m_events[index];
+  event.end_round = round;
+  auto release = [this](Uid uid) {
+    if (uid >= 1 && uid <= m_touching.size()) --m_touching[uid - 1];
+  };
+  release(event.a);
+  if (event.kind == ContactKind::Robot) release(event.b);
   --m_open;
+}
+
+void ContactLog::Jam(Uid uid) {
+  if (uid < 1 || uid > m_jams.size()) return;
+  ++m_jams[uid - 1];
+  ++m_jam_total;
+}
+
+std::int64_t ContactLog::ContactRoundsFor(Uid uid, std::int64_t round) const {
+  std::int64_t rounds = 0;
+  for (const ContactEvent& event : m_events) {
+    if (event.a != uid && !(event.kind == ContactKind::Robot && event.b == uid)) continue;
+    rounds += (event.end_round < 0 ? round : event.end_round) - event.begin_round;
+  }
+  return rounds;
 }
 
 void ContactLog::Impulse(std::size_t index, double impulse) {

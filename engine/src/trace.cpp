@@ -15,16 +15,17 @@ void TraceWriter::WriteRows(const World& world) {
   // %.9g keeps every bit a float position carries, so traces compare exactly between runs.
   char line[160];
   for (const RobotState& robot : world.Robots()) {
-    const int length = std::snprintf(line, sizeof line, "%lld,%u,%.9g,%.9g,%.9g,", static_cast<long long>(world.Round()),
-                                     robot.uid, robot.x, robot.y, robot.heading);
+    const int length = std::snprintf(line, sizeof line, "%lld,%u,%.9g,%.9g,%.9g,",
+                                     static_cast<long long>(world.Round()), robot.uid, robot.x, robot.y, robot.heading);
     m_out.write(line, length);
     m_out << StatusName(robot.status) << '\n';
   }
 }
 
 void WriteContactsCsv(const ContactLog& log, std::ostream& out) {
-  out << "begin_round,end_round,a,b,kind,peak_impulse\n";
+  out << "begin_round,end_round,a,b,kind,peak_impulse,x,y,approach_speed\n";
   char impulse[40];
+  char located[96];
   for (const ContactEvent& event : log.Events()) {
     out << event.begin_round << ',';
     if (event.end_round >= 0) out << event.end_round;
@@ -35,7 +36,19 @@ void WriteContactsCsv(const ContactLog& log, std::ostream& out) {
       out << WallName(event.wall) << ",wall,";
     }
     std::snprintf(impulse, sizeof impulse, "%.6g", event.peak_impulse);
-    out << impulse << '\n';
+    std::snprintf(located, sizeof located, ",%.6g,%.6g,%.6g", event.x, event.y, event.approach_speed);
+    out << impulse << located << '\n';
+  }
+}
+
+void WriteRobotsCsv(const World& world, std::ostream& out) {
+  out << "uid,contacts,contact_rounds,jam_rounds,path_length\n";
+  const ContactLog& log = world.Contacts();
+  char length[40];
+  for (const RobotState& robot : world.Robots()) {
+    std::snprintf(length, sizeof length, "%.6g", world.PathLength(robot.uid));
+    out << robot.uid << ',' << log.CountFor(robot.uid) << ',' << log.ContactRoundsFor(robot.uid, world.Round()) << ','
+        << log.JamRoundsFor(robot.uid) << ',' << length << '\n';
   }
 }
 

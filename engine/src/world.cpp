@@ -46,20 +46,22 @@ struct World::Impl final : b2ContactListener {
   std::vector<std::unique_ptr<Controller>> controllers;
   ContactLog contacts;
   std::unordered_map<const b2Contact*, std::size_t> open_contacts;
+  std::vector<std::int64_t> last_touch;  // per robot: the last round a contact of it began or ended
+  std::vector<double> path_length;       // per robot: distance travelled so far (room units)
 
   // ---- per-round sensing and radio
-  std::vector<double> xs, ys;  // positions at the start of the round (radio)
-  std::vector<double> sx, sy;  // sensing snapshot: positions at the last sensor refresh (sensing.period)
-  std::int64_t snap_round = 0; // round of the last sensor refresh (keys its noise)
-  double full_scale = 0.0;     // sensing range, or the room's diagonal: the quantizer's and outliers' scale
-  bool noise_free = false;     // sigma 0 and no outliers: a reading is the (quantized) truth
-  bool neighbor_lists = false; // readable robots come from neighbor_start/uids (range or max_neighbors)
-  bool inbox_lists = false;    // inboxes come from inbox_start/items (range, loss or dead radios)
+  std::vector<double> xs, ys;   // positions at the start of the round (radio)
+  std::vector<double> sx, sy;   // sensing snapshot: positions at the last sensor refresh (sensing.period)
+  std::int64_t snap_round = 0;  // round of the last sensor refresh (keys its noise)
+  double full_scale = 0.0;      // sensing range, or the room's diagonal: the quantizer's and outliers' scale
+  bool noise_free = false;      // sigma 0 and no outliers: a reading is the (quantized) truth
+  bool neighbor_lists = false;  // readable robots come from neighbor_start/uids (range or max_neighbors)
+  bool inbox_lists = false;     // inboxes come from inbox_start/items (range, loss or dead radios)
   detail::UniformGrid sense_grid, radio_grid;
   std::vector<std::uint32_t> neighbor_start, neighbor_uids;  // CSR of readable robots, ascending UID
-  std::vector<Message> messages;                              // this round's broadcasts, ascending sender
-  std::vector<std::int32_t> message_of;                       // robot index -> index in messages, or -1
-  std::vector<std::uint32_t> inbox_start, inbox_items;        // CSR of delivered message indices
+  std::vector<Message> messages;                             // this round's broadcasts, ascending sender
+  std::vector<std::int32_t> message_of;                      // robot index -> index in messages, or -1
+  std::vector<std::uint32_t> inbox_start, inbox_items;       // CSR of delivered message indices
   std::uint64_t snap_key = 0;  // ReadingKey(seed, snap_round, ., .) up to its last mix (see SnapKey)
   // Buffers of the CSR builders, kept across rounds so the round loop does not allocate.
   std::vector<std::vector<std::uint32_t>> part_items;
@@ -82,7 +84,8 @@ struct World::Impl final : b2ContactListener {
   // ---- the Perception handed to controllers, re-aimed at one robot at a time
   class Senses final : public Perception {
    public:
-    Senses(Impl& impl, std::uint64_t& taken, std::vector<ReadingRecord>& log) : m_impl(impl), m_taken(taken), m_log(log) {}
+    Senses(Impl& impl, std::uint64_t& taken, std::vector<ReadingRecord>& log)
+        : m_impl(impl), m_taken(taken), m_log(log) {}
     void Aim(std::size_t index, bool with_inbox) {
       m_index = index;
       m_withInbox = with_inbox;
@@ -162,7 +165,8 @@ struct World::Impl final : b2ContactListener {
       }
       if (!readable) {
         if (m_impl.record_readings) {
-          m_log.push_back({static_cast<Uid>(observer), logged_target, beacon, std::numeric_limits<double>::quiet_NaN()});
+          m_log.push_back(
+              {static_cast<Uid>(observer), logged_target, beacon, std::numeric_limits<double>::quiet_NaN()});
         }
         return std::nullopt;
       }
@@ -170,8 +174,8 @@ struct World::Impl final : b2ContactListener {
       // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
       // Noise-free readings need no key (the hash is most of a reading's cost); without bits
       // Quantize returns its input.
-      const double value = !m_impl.noise_free ? NoisyDistance(sensing, truth, m_impl.SnapKey(observer, key_target),
-                                                              m_impl.full_scale)
+      const double value = !m_impl.noise_free
+                               ? NoisyDistance(sensing, truth, m_impl.SnapKey(observer, key_target), m_impl.full_scale)
                            : sensing.bits > 0 ? Quantize(truth, sensing.bits, m_impl.full_scale)
                                               : truth;
       if (m_impl.record_readings) m_log.push_back({static_cast<Uid>(observer), logged_target, beacon, value});
@@ -245,8 +249,8 @@ struct World::Impl final : b2ContactListener {
         if (std::sqrt(dx * dx + dy * dy) < def.robot.diameter - kTolerance) {
           std::ostringstream message;
           message << key << " at (" << p.x << ", " << p.y << ") overlaps placement.robots[" << j << "] at ("
-                  << poses[j].x << ", " << poses[j].y << "): centres must be at least robot.diameter = "
-                  << def.robot.diameter << " apart";
+                  << poses[j].x << ", " << poses[j].y
+                  << "): centres must be at least robot.diameter = " << def.robot.diameter << " apart";
           throw DefinitionError(key, message.str());
         }
       });
@@ -307,7 +311,8 @@ struct World::Impl final : b2ContactListener {
         }
         if (limit > 0 && candidates.size() > limit) {
           // Pairs compare by distance, then index: ties go to the lower UID.
-          std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(limit), candidates.end());
+          std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(limit),
+                           candidates.end());
           candidates.resize(limit);
         }
         const std::size_t first = items.size();
@@ -393,8 +398,8 @@ struct World::Impl final : b2ContactListener {
             if (dx * dx + dy * dy > range * range) return;
           }
           if (def.radio.loss > 0.0) {
-            const std::uint64_t key = ReadingKey(def.seed, round, static_cast<std::uint32_t>(sender + 1),
-                                                 static_cast<std::uint32_t>(i + 1));
+            const std::uint64_t key =
+                ReadingKey(def.seed, round, static_cast<std::uint32_t>(sender + 1), static_cast<std::uint32_t>(i + 1));
             if (UniformFromKey(StreamKey(key, KeyStream::RadioLoss)) < def.radio.loss) return;
           }
           items.push_back(k);
@@ -439,7 +444,17 @@ struct World::Impl final : b2ContactListener {
   void Move() {
     for (std::size_t i = 0; i < count; ++i) actuated[i] = Actuate(i);
     room.Round(def.physics, actuated);
-    for (std::size_t i = 0; i < count; ++i) SetPose(i);
+    for (std::size_t i = 0; i < count; ++i) {
+      SetPose(i);
+      // xs, ys still hold the round's start (Sense).
+      const double moved = std::hypot(states[i].x - xs[i], states[i].y - ys[i]);
+      path_length[i] += moved;
+      // A jam: the motors drove forward, something touched the robot this round, and it moved under a tenth of the
+      // step.
+      const auto uid = static_cast<Uid>(i + 1);
+      const bool touched = contacts.TouchingCount(uid) > 0 || last_touch[i] == round;
+      if (actuated[i].speed > 0.0 && touched && moved < 0.1 * actuated[i].speed) contacts.Jam(uid);
+    }
   }
 
   // The robot's state as its body holds it (floats, so not exactly the double pose asked for).
@@ -463,7 +478,8 @@ struct World::Impl final : b2ContactListener {
     double turn = asked.turn + turn_offset[i];
     const auto uid = static_cast<std::uint32_t>(i + 1);
     if (faults.speed_noise > 0.0) {
-      speed *= 1.0 + faults.speed_noise * NormalFromKey(StreamKey(ReadingKey(def.seed, round, uid, 0), KeyStream::SpeedNoise));
+      speed *= 1.0 + faults.speed_noise *
+                         NormalFromKey(StreamKey(ReadingKey(def.seed, round, uid, 0), KeyStream::SpeedNoise));
     }
     if (faults.turn_noise > 0.0) {
       turn += faults.turn_noise * NormalFromKey(StreamKey(ReadingKey(def.seed, round, uid, 0), KeyStream::TurnNoise));
@@ -491,10 +507,22 @@ struct World::Impl final : b2ContactListener {
 
   void BeginContact(b2Contact* contact) override {
     ContactEvent event;
-    if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer, event)) {
+    if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer,
+                  event)) {
       return;
     }
     event.begin_round = round;
+    // The manifold is fresh when Box2D reports a beginning contact: its point lies midway between the
+    // two surfaces, its normal points from body A to body B. Velocities are those the bodies bring in.
+    b2WorldManifold manifold;
+    contact->GetWorldManifold(&manifold);
+    const b2Vec2 point = manifold.points[0];
+    event.x = point.x / kMetersPerUnit;
+    event.y = point.y / kMetersPerUnit;
+    const b2Vec2 closing =
+        contact->GetFixtureA()->GetBody()->GetLinearVelocity() - contact->GetFixtureB()->GetBody()->GetLinearVelocity();
+    event.approach_speed = b2Dot(closing, manifold.normal) / kMetersPerUnit;
+    Touched(event);
     open_contacts[contact] = contacts.Begin(event);
   }
 
@@ -502,7 +530,14 @@ struct World::Impl final : b2ContactListener {
     const auto it = open_contacts.find(contact);
     if (it == open_contacts.end()) return;
     contacts.End(it->second, round);
+    Touched(contacts.Events()[it->second]);
     open_contacts.erase(it);
+  }
+
+  // Marks the robots of `event` as touched this round (a contact that begins and ends within one round counts).
+  void Touched(const ContactEvent& event) {
+    if (event.a >= 1 && event.a <= count) last_touch[event.a - 1] = round;
+    if (event.kind == ContactKind::Robot && event.b >= 1 && event.b <= count) last_touch[event.b - 1] = round;
   }
 
   void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override {
@@ -538,15 +573,16 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   // SnapKey repeats ReadingKey's chain; a change to one without the other must not go unseen.
   impl.snap_round = 1;
   impl.snap_key = Mix64(Mix64(def.seed ^ 0x5EB5E5B0B0B0ULL) ^ std::uint64_t{1});
-  if (impl.SnapKey(2, 3) != ReadingKey(def.seed, 1, 2, 3)) throw std::logic_error("World: SnapKey differs from ReadingKey");
+  if (impl.SnapKey(2, 3) != ReadingKey(def.seed, 1, 2, 3))
+    throw std::logic_error("World: SnapKey differs from ReadingKey");
   impl.snap_round = 0;
   impl.outgoing.resize(poses.size());
   impl.actuated.resize(impl.count);
   impl.sx.resize(impl.count);
   impl.sy.resize(impl.count);
   impl.full_scale = def.sensing.range > 0.0 ? def.sensing.range : std::sqrt(2.0) * def.room_size;
-  impl.noise_free = def.sensing.sigma == 0.0 &&
-                    (def.sensing.noise != NoiseKind::Outlier || def.sensing.outlier_fraction == 0.0);
+  impl.noise_free =
+      def.sensing.sigma == 0.0 && (def.sensing.noise != NoiseKind::Outlier || def.sensing.outlier_fraction == 0.0);
   impl.neighbor_lists = def.sensing.range > 0.0 || def.sensing.max_neighbors > 0;
   impl.inbox_lists = def.radio.range > 0.0 || def.radio.loss > 0.0 || !def.faults.dead_radios.empty();
   impl.ApplyFaultLists();
@@ -555,6 +591,8 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   impl.message_of.assign(impl.count, -1);
   impl.bytes_sent.assign(impl.count, 0);
   impl.contacts.Reset(impl.count);
+  impl.last_touch.assign(impl.count, -1);
+  impl.path_length.assign(impl.count, 0.0);
   if (def.sensing.range > 0.0) impl.sense_grid.Reset(def.room_size, def.sensing.range);
   // Per-robot actuation biases, drawn once per robot from the seed.
   impl.speed_factor.assign(impl.count, 1.0);
@@ -562,9 +600,11 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   for (std::size_t i = 0; i < impl.count; ++i) {
     const std::uint64_t key = ReadingKey(def.seed, 0, static_cast<std::uint32_t>(i + 1), 0);
     if (def.faults.speed_bias > 0.0) {
-      impl.speed_factor[i] = std::max(0.0, 1.0 + def.faults.speed_bias * NormalFromKey(StreamKey(key, KeyStream::SpeedBias)));
+      impl.speed_factor[i] =
+          std::max(0.0, 1.0 + def.faults.speed_bias * NormalFromKey(StreamKey(key, KeyStream::SpeedBias)));
     }
-    if (def.faults.turn_bias > 0.0) impl.turn_offset[i] = def.faults.turn_bias * NormalFromKey(StreamKey(key, KeyStream::TurnBias));
+    if (def.faults.turn_bias > 0.0)
+      impl.turn_offset[i] = def.faults.turn_bias * NormalFromKey(StreamKey(key, KeyStream::TurnBias));
   }
   if (def.radio.range > 0.0) impl.radio_grid.Reset(def.room_size, def.radio.range);
   ControllerContext context;
@@ -581,7 +621,8 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
     state.heading = WrapAngle(poses[i].heading);
     context.uid = state.uid;
     impl.controllers.push_back(factory(context));
-    if (!impl.controllers.back()) throw DefinitionError("behavior.name", "the controller factory returned no controller");
+    if (!impl.controllers.back())
+      throw DefinitionError("behavior.name", "the controller factory returned no controller");
     state.status = impl.controllers.back()->InitialStatus();
   }
 }
@@ -605,6 +646,9 @@ const WorldDef& World::Def() const { return m_impl->def; }
 std::span<const RobotState> World::Robots() const { return m_impl->states; }
 std::span<const Message> World::LastMessages() const { return m_impl->messages; }
 const ContactLog& World::Contacts() const { return m_impl->contacts; }
+double World::PathLength(Uid uid) const {
+  return uid >= 1 && uid <= m_impl->count ? m_impl->path_length[uid - 1] : 0.0;
+}
 std::uint64_t World::BytesSentBy(Uid uid) const {
   return uid >= 1 && uid <= m_impl->count ? m_impl->bytes_sent[uid - 1] : 0;
 }

@@ -332,7 +332,8 @@ nlohmann::json RunScenarioRecord(const Scenario& scenario, const StopRequest& st
        {{"robot_robot", contacts.RobotRobot()},
         {"robot_wall", contacts.RobotWall()},
         {"robot_robot_rounds", rr_rounds},
-        {"robot_wall_rounds", rw_rounds}}},
+        {"robot_wall_rounds", rw_rounds},
+        {"jam_rounds", contacts.JamRounds()}}},
       {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world->BytesSent()) / robot_rounds : 0.0},
       {"wall_seconds", seconds},
   };

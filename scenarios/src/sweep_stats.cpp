@@ -35,8 +35,8 @@ double Sigmoid(double t) { return t >= 0.0 ? 1.0 / (1.0 + std::exp(-t)) : std::e
 // practice, large enough that separated data stop at a finite slope.
 constexpr double kRidge = 1e-3;
 
-double PenalisedLogLikelihood(std::span<const double> z, std::span<const std::int64_t> s, std::span<const std::int64_t> n,
-                              double a, double b) {
+double PenalisedLogLikelihood(std::span<const double> z, std::span<const std::int64_t> s,
+                              std::span<const std::int64_t> n, double a, double b) {
   double sum = 0.0;
   for (std::size_t i = 0; i < z.size(); ++i) {
     const double eta = a + b * z[i];
@@ -54,6 +54,19 @@ double Percentile(std::vector<double> values, double q) {
 }
 
 }  // namespace
+
+double ExactSignTest(std::int64_t b, std::int64_t c) {
+  const std::int64_t n = b + c;
+  if (n == 0) return 1.0;
+  const std::int64_t k = std::min(b, c);
+  const double total = static_cast<double>(n);
+  double tail = 0.0;
+  for (std::int64_t i = 0; i <= k; ++i) {
+    const double x = static_cast<double>(i);
+    tail += std::exp(std::lgamma(total + 1) - std::lgamma(x + 1) - std::lgamma(total - x + 1) - total * std::log(2.0));
+  }
+  return std::min(1.0, 2.0 * tail);
+}
 
 Interval WilsonInterval(std::int64_t successes, std::int64_t trials, double z) {
   if (trials <= 0) return {0.0, 1.0};

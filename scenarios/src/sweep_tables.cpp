@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // table.csv and sigma50.csv from the records of a sweep, summed in plan order so the text never
 // depends on how many threads ran the sweep or in which order runs finished.
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <map>
 
 #include "bristle/scenarios/sweep.h"
@@ -76,7 +76,9 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
   for (const std::string& axis : plan.Axes()) out.append(",").append(Field(axis));
   out += ",runs,successes,rate,ci_low,ci_high,median_rounds";
   for (const std::string& name : metrics) out.append(",").append(name);
-  out += ",rr_contacts_per_robot_round,rw_contacts_per_robot_round,mean_contact_rounds,bytes_per_robot_round\n";
+  out += ",rr_contacts_per_robot_round,rw_contacts_per_robot_round,mean_contact_rounds,bytes_per_robot_round";
+  // Appended (older readers keep their column positions): robot-robot contact duration and jammed robot-rounds.
+  out += ",mean_rr_contact_rounds,jam_rounds_per_robot_round\n";
 
   for (std::size_t c = 0; c < plan.Cells().size(); ++c) {
     const SweepCell& cell = plan.Cells()[c];
@@ -90,6 +92,9 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
     double rw_rate = 0.0;
     double contact_rounds = 0.0;
     double contact_count = 0.0;
+    double rr_contact_rounds = 0.0;
+    double rr_count = 0.0;
+    double jam_rate = 0.0;
     double bytes = 0.0;
     for (std::size_t i = 0; i < plan.Runs().size(); ++i) {
       if (plan.Runs()[i].cell != c || !records[i]) continue;
@@ -98,8 +103,8 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
       successes += success ? 1 : 0;
       judged += Judged(record) ? 1 : 0;
       const nlohmann::json& round = record["success_round"];
-      success_rounds.push_back(success && round.is_number_integer() ? std::optional<std::int64_t>(round.get<std::int64_t>())
-                                                                    : std::nullopt);
+      success_rounds.push_back(
+          success && round.is_number_integer() ? std::optional<std::int64_t>(round.get<std::int64_t>()) : std::nullopt);
       limit = std::max(limit, record.value("round_limit", std::int64_t{0}));
       for (std::size_t m = 0; m < metrics.size(); ++m) {
         const nlohmann::json& metrics_json = record["metrics"];
@@ -110,8 +115,8 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
         ++metric_count[m];
       }
       const nlohmann::json& contacts = record["contacts"];
-      const double robot_rounds = static_cast<double>(record.value("robots", 0)) *
-                                  static_cast<double>(record.value("rounds", std::int64_t{0}));
+      const double robot_rounds =
+          static_cast<double>(record.value("robots", 0)) * static_cast<double>(record.value("rounds", std::int64_t{0}));
       const double rr = NumberOr(contacts.value("robot_robot", nlohmann::json()), 0.0);
       const double rw = NumberOr(contacts.value("robot_wall", nlohmann::json()), 0.0);
       rr_rate += robot_rounds > 0.0 ? rr / robot_rounds : 0.0;
@@ -119,6 +124,10 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
       contact_rounds += NumberOr(contacts.value("robot_robot_rounds", nlohmann::json()), 0.0) +
                         NumberOr(contacts.value("robot_wall_rounds", nlohmann::json()), 0.0);
       contact_count += rr + rw;
+      rr_contact_rounds += NumberOr(contacts.value("robot_robot_rounds", nlohmann::json()), 0.0);
+      rr_count += rr;
+      const double jams = NumberOr(contacts.value("jam_rounds", nlohmann::json()), NAN);
+      jam_rate += robot_rounds > 0.0 ? jams / robot_rounds : 0.0;
       bytes += NumberOr(record.value("bytes_per_robot_round", nlohmann::json()), 0.0);
     }
     const std::int64_t runs = static_cast<std::int64_t>(success_rounds.size());
@@ -137,8 +146,11 @@ std::string TableCsv(const SweepPlan& plan, std::span<const std::optional<nlohma
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       out.append(",").append(metric_count[m] > 0 ? Number(metric_sum[m] / metric_count[m]) : std::string());
     }
-    out += fmt::format(",{},{},{},{}\n", Number(rr_rate / n), Number(rw_rate / n),
+    out += fmt::format(",{},{},{},{}", Number(rr_rate / n), Number(rw_rate / n),
                        contact_count > 0.0 ? Number(contact_rounds / contact_count) : std::string(), Number(bytes / n));
+    // A record from before jams were counted has none: NaN leaves the cell empty rather than claiming zero.
+    out += fmt::format(",{},{}\n", rr_count > 0.0 ? Number(rr_contact_rounds / rr_count) : std::string(),
+                       Number(jam_rate / n));
   }
   return out;
 }

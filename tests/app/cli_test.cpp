@@ -114,7 +114,11 @@ TEST_F(CliTest, RunWritesTheDocumentedOutputs) {
   EXPECT_EQ(trace.substr(0, trace.find('\n')), "round,uid,x,y,heading,status");
   EXPECT_NE(trace.find("\n120,6,"), std::string::npos);
   const std::string contacts = ReadFile(m_dir / "run" / "contacts.csv");
-  EXPECT_EQ(contacts.substr(0, contacts.find('\n')), "begin_round,end_round,a,b,kind,peak_impulse");
+  EXPECT_EQ(contacts.substr(0, contacts.find('\n')), "begin_round,end_round,a,b,kind,peak_impulse,x,y,approach_speed");
+  const std::string robots = ReadFile(m_dir / "run" / "robots.csv");
+  EXPECT_EQ(robots.substr(0, robots.find('\n')), "uid,contacts,contact_rounds,jam_rounds,path_length");
+  EXPECT_NE(robots.find("\n6,"), std::string::npos) << robots;
+  EXPECT_TRUE(summary["contacts"]["jam_rounds"].is_number_integer());
   EXPECT_NE(contacts.find(",left,wall,"), std::string::npos) << contacts;
   EXPECT_NE(contacts.find(",robot,"), std::string::npos) << contacts;
   for (const std::string& name : Entries()) EXPECT_EQ(name.find(".partial"), std::string::npos) << name;

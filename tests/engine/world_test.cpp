@@ -213,7 +213,7 @@ TEST(Outputs, ContactsCsvNamesWallsAndLeavesOpenEndsEmpty) {
   std::ostringstream out;
   WriteContactsCsv(world.Contacts(), out);
   const std::string csv = out.str();
-  EXPECT_EQ(csv.rfind("begin_round,end_round,a,b,kind,peak_impulse\n", 0), 0U);
+  EXPECT_EQ(csv.rfind("begin_round,end_round,a,b,kind,peak_impulse,x,y,approach_speed\n", 0), 0U);
   EXPECT_NE(csv.find(",,1,left,wall,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",,2,3,robot,"), std::string::npos) << csv;
 }

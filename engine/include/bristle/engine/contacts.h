@@ -30,13 +30,17 @@ enum class ContactKind : std::uint8_t {
 
 /// One contact, from the round it began to the round it ended.
 struct ContactEvent {
-  std::int64_t begin_round = 0;   ///< round in which the bodies first touched
-  std::int64_t end_round = -1;    ///< round in which they separated; -1 while still touching
-  Uid a = 0;                      ///< robot UID (the lower UID for robot-robot contacts)
-  Uid b = 0;                      ///< other robot's UID (Robot), 0 for walls
+  std::int64_t begin_round = 0;           ///< round in which the bodies first touched
+  std::int64_t end_round = -1;            ///< round in which they separated; -1 while still touching
+  Uid a = 0;                              ///< robot UID (the lower UID for robot-robot contacts)
+  Uid b = 0;                              ///< other robot's UID (Robot), 0 for walls
   ContactKind kind = ContactKind::Robot;  ///< robot or wall
-  WallSide wall = WallSide::Left; ///< which wall (Wall only)
-  double peak_impulse = 0.0;      ///< largest normal impulse in one substep (robot masses x room units / round)
+  WallSide wall = WallSide::Left;         ///< which wall (Wall only)
+  double peak_impulse = 0.0;              ///< largest normal impulse in one substep (robot masses x room units / round)
+  double x = 0.0;                         ///< contact point when the bodies first touched (room units)
+  double y = 0.0;                         ///< contact point when the bodies first touched (room units)
+  double approach_speed =
+      0.0;  ///< relative normal speed when they first touched, positive closing (room units / round)
 };
 
 /// Every contact of a run, with totals.
@@ -52,6 +56,14 @@ class ContactLog {
   std::int64_t CountFor(Uid uid) const { return uid >= 1 && uid <= m_per_robot.size() ? m_per_robot[uid - 1] : 0; }
   /// Contacts that are touching now.
   std::size_t OpenCount() const { return m_open; }
+  /// Contacts involving robot `uid` that are touching now.
+  std::int64_t TouchingCount(Uid uid) const { return uid >= 1 && uid <= m_touching.size() ? m_touching[uid - 1] : 0; }
+  /// Rounds robot `uid` was jammed: it drove forward, touched something and moved under a tenth of its step.
+  std::int64_t JamRoundsFor(Uid uid) const { return uid >= 1 && uid <= m_jams.size() ? m_jams[uid - 1] : 0; }
+  /// Jammed robot-rounds of all robots.
+  std::int64_t JamRounds() const { return m_jam_total; }
+  /// Rounds of contact robot `uid` had up to `round` (each event from its begin to its end, or to `round` while open).
+  std::int64_t ContactRoundsFor(Uid uid, std::int64_t round) const;
 
   /// Engine use: sizes the per-robot counts.
   void Reset(std::size_t robots);
@@ -61,10 +73,15 @@ class ContactLog {
   void End(std::size_t index, std::int64_t round);
   /// Engine use: raises the peak impulse of the event at `index`.
   void Impulse(std::size_t index, double impulse);
+  /// Engine use: counts one jammed round of robot `uid`.
+  void Jam(Uid uid);
 
  private:
   std::vector<ContactEvent> m_events;
   std::vector<std::int64_t> m_per_robot;
+  std::vector<std::int64_t> m_touching;
+  std::vector<std::int64_t> m_jams;
+  std::int64_t m_jam_total = 0;
   std::int64_t m_robot_robot = 0;
   std::int64_t m_robot_wall = 0;
   std::size_t m_open = 0;

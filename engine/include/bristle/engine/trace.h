@@ -23,8 +23,13 @@ class TraceWriter final : public Observer {
   std::ostream& m_out;
 };
 
-/// Writes contacts.csv: "begin_round,end_round,a,b,kind,peak_impulse" (b is a wall name for walls;
-/// end_round is empty for contacts still touching at the end).
+/// Writes contacts.csv: "begin_round,end_round,a,b,kind,peak_impulse,x,y,approach_speed" (b is a wall name for
+/// walls; end_round is empty for contacts still touching at the end; x, y the point where the bodies first touched,
+/// room units; approach_speed their closing normal speed then, room units per round).
 void WriteContactsCsv(const ContactLog& log, std::ostream& out);
+
+/// Writes robots.csv: "uid,contacts,contact_rounds,jam_rounds,path_length" per robot (contacts begun, rounds in
+/// contact with an open contact counted to the last round, jammed rounds, distance travelled in room units).
+void WriteRobotsCsv(const World& world, std::ostream& out);
 
 }  // namespace bristle

@@ -19,21 +19,21 @@ namespace bristle {
 
 /// A robot as an observer sees it after a round (the global view; controllers never get this).
 struct RobotState {
-  Uid uid = 0;                       ///< UID (index + 1)
-  double x = 0.0;                    ///< centre (room units)
-  double y = 0.0;                    ///< centre (room units)
-  double heading = 0.0;              ///< heading (radians, counterclockwise from +x, in (-pi, pi])
-  Status status = Status::Searching; ///< display status from the last Decide
-  Command command;                   ///< last command after clamping
-  std::uint8_t message_bytes = 0;    ///< payload bytes broadcast in the last round (0 = silent)
+  Uid uid = 0;                        ///< UID (index + 1)
+  double x = 0.0;                     ///< centre (room units)
+  double y = 0.0;                     ///< centre (room units)
+  double heading = 0.0;               ///< heading (radians, counterclockwise from +x, in (-pi, pi])
+  Status status = Status::Searching;  ///< display status from the last Decide
+  Command command;                    ///< last command after clamping
+  std::uint8_t message_bytes = 0;     ///< payload bytes broadcast in the last round (0 = silent)
 };
 
 /// A distance reading a controller asked for (recorded only while RecordReadings is on).
 struct ReadingRecord {
-  Uid observer = 0;        ///< robot that read
-  Uid target = 0;          ///< robot read (UID), or beacon index (when beacon is true)
-  bool beacon = false;     ///< target is a beacon index into WorldDef::beacons
-  double value = 0.0;      ///< the noisy reading returned (room units); NaN when it was not readable
+  Uid observer = 0;     ///< robot that read
+  Uid target = 0;       ///< robot read (UID), or beacon index (when beacon is true)
+  bool beacon = false;  ///< target is a beacon index into WorldDef::beacons
+  double value = 0.0;   ///< the noisy reading returned (room units); NaN when it was not readable
 };
 
 /// Builds the controller of one robot.
@@ -77,6 +77,8 @@ class World {
   std::span<const Message> LastMessages() const;
   /// Contact events and totals so far.
   const ContactLog& Contacts() const;
+  /// Distance robot `uid` has travelled so far (room units; the sum of its per-round displacements).
+  double PathLength(Uid uid) const;
   /// Payload bytes broadcast so far by robot `uid`.
   std::uint64_t BytesSentBy(Uid uid) const;
   /// Payload bytes broadcast so far by all robots.

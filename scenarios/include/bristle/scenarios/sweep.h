@@ -121,7 +121,7 @@ nlohmann::json RunScenarioRecord(const Scenario& scenario, const StopRequest& st
 /// Run `index` of `plan`: RunScenarioRecord of ScenarioFor(index), plus its "key", "cell" and axis values.
 /// The record's fields: key, scenario, behavior, robots, noise, seed, axes{key: value}, rounds, round_limit,
 /// success, success_round (null if none), metrics{name: value|null}, contacts{robot_robot, robot_wall,
-/// robot_robot_rounds, robot_wall_rounds}, bytes_per_robot_round, wall_seconds.
+/// robot_robot_rounds, robot_wall_rounds, jam_rounds}, bytes_per_robot_round, wall_seconds.
 nlohmann::json RunOne(const SweepPlan& plan, std::size_t index, const StopRequest& stop = {});
 
 /// DIR/sweep.json: the plan's fingerprint and scenario. Creates it for a new folder; throws SweepError when the
@@ -199,6 +199,9 @@ struct Interval {
 
 /// Wilson score interval for `successes` of `trials` at normal quantile `z` (1.96 = 95%); {0, 1} for no trials.
 Interval WilsonInterval(std::int64_t successes, std::int64_t trials, double z = 1.96);
+
+/// Exact two-sided sign (McNemar) test: p-value of `b` against `c` discordant pairs under a fair coin (1 for none).
+double ExactSignTest(std::int64_t b, std::int64_t c);
 
 /// Median of rounds to success with failures censored at `limit`; nullopt when fewer than half succeeded.
 std::optional<double> CensoredMedian(std::span<const std::optional<std::int64_t>> success_rounds, std::int64_t limit);
