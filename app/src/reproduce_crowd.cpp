@@ -283,10 +283,13 @@ CrowdReport RunCrowdClaim(const std::filesystem::path& out, bool quick, int thre
   report.verdict = holds ? "**holds**" : partly ? "**partly holds**" : "**does not hold**";
   md += fmt::format(
       "\nVerdict on the collision claim: {} (the growth with n: {}x from n = {} to {} under the "
-      "direct rule, wanted at least 2x; transitive fewer at every n above {}: {}; significant at each: "
-      "{}; transitive at most half the direct rule's at n = {}: {}).\n",
+      "direct rule, wanted at least 2x; transitive fewer at every n above {}: {}; significant (p < 0.05) at "
+      "each n with 6 pairs or more: {}; transitive at most half the direct rule's at n = {}: {}).\n",
       report.verdict, Num(growth, 2), robots.front(), robots.back(), robots.front(), fewer_everywhere ? "yes" : "no",
-      significant_everywhere ? "yes" : "no", robots.back(), halves ? "yes" : "no");
+      pair_counts.back() < 6   ? "not testable (under 6 pairs: a smoke test)"
+      : significant_everywhere ? "yes"
+                               : "no",
+      robots.back(), halves ? "yes" : "no");
   const std::string plot = DrawPlot(out, robots, noise, cells);
   md += plot.empty() ? "\n(no crowd plot: gnuplot is missing or failed)\n"
                      : fmt::format("\n![contacts per robot-round against n, one line per rule]({})\n", plot);

@@ -167,9 +167,10 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
          << "set terminal pngcairo noenhanced size 960,600 font 'DejaVu Sans,11'\n"
          << "set grid\nset datafile missing 'NaN'\n"
          // Below the plot, in as many columns as fit: the plot keeps the image's width.
-         << "set key below horizontal maxrows 3 width -2 samplen 2\n"
-         // The axes start and end at the data (no rounding out to the next tic, such as sigma -0.1).
-         << "set autoscale xfix\n";
+         << "set key below horizontal maxrows 3 reverse Left samplen 2\n"
+         // The x axis starts and ends at the data, 2% either side so end points and their bars stay visible (not
+         // rounded out to the next tic, such as sigma -0.1).
+         << "set autoscale xfix\nset offsets graph 0.02, graph 0.02, 0, 0\n";
   std::vector<std::string> rate_plots;
   std::vector<std::string> metric_plots;
   std::set<std::string> metric_names;
