@@ -10,7 +10,8 @@ add_library(bristle_render STATIC
   src/png_io.cpp
   src/video.cpp
   src/frame_writer.cpp
-  src/figure.cpp)
+  src/figure.cpp
+  src/heatmap.cpp)
 add_library(bristle::render ALIAS bristle_render)
 set_target_properties(bristle_render PROPERTIES EXPORT_NAME render)
 target_include_directories(bristle_render PUBLIC

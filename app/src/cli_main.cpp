@@ -211,7 +211,7 @@ int RunCommandLine(int argc, char** argv) {
   run->add_option("--video", run_args.video, "write a video (.mp4 or .gif; needs ffmpeg)");
   run->add_flag("--figure", run_args.figure, "write figure.png with the panels of render.panels");
   run->add_flag("--trace", run_args.trace, "write trace.csv (round,uid,x,y,heading,status)");
-  run->add_flag("--contacts", run_args.contacts, "write contacts.csv (begin_round,end_round,a,b,kind,peak_impulse)");
+  run->add_flag("--contacts", run_args.contacts, "write contacts.csv, robots.csv and contacts.png (docs/contacts.md)");
   run->add_flag("--viewer", run_args.viewer, "write viewer.html, a self-contained browser replay (docs/viewer.md)");
   run->add_flag("--viewer-detail", run_args.viewer_detail, "--viewer, also recording every reading and message (larger file)");
   run->add_flag("--quiet", run_args.quiet, "no progress bar or notes on standard error");

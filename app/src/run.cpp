@@ -1,15 +1,17 @@
 // SPDX-License-Identifier: MIT
 #include "run.h"
 
+#include <fmt/format.h>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <memory>
 #include <vector>
 
 #include "bristle/engine/trace.h"
 #include "bristle/registry/registry.h"
+#include "bristle/render/heatmap.h"
 #include "bristle/render/render.h"
 #include "bristle/scenarios/setup.h"
 #include "bristle/viewer/viewer.h"
@@ -73,6 +75,32 @@ ViewerColors ViewerColorsOf(const render::Palette& palette) {
   colors.trail = rgb(palette.trail);
   return colors;
 }
+
+// The leader's path for contacts.png: each round, the centre of the robot whose display status is
+// Leader. A new stretch starts when the leader changes or there is none for a round, so two leaders
+// are never joined by a line; a behavior without a leader leaves no path.
+class LeaderPathRecorder : public Observer {
+ public:
+  void OnStart(const World& world) override { Record(world); }
+  void OnRound(const World& world) override { Record(world); }
+  const std::vector<std::vector<render::Point>>& Stretches() const { return m_stretches; }
+
+ private:
+  void Record(const World& world) {
+    const auto robots = world.Robots();
+    const auto leader =
+        std::find_if(robots.begin(), robots.end(), [](const RobotState& r) { return r.status == Status::Leader; });
+    if (leader == robots.end()) {
+      m_last = 0;
+      return;
+    }
+    if (leader->uid != m_last) m_stretches.emplace_back();
+    m_stretches.back().push_back({leader->x, leader->y});
+    m_last = leader->uid;
+  }
+  std::vector<std::vector<render::Point>> m_stretches;
+  Uid m_last = 0;
+};
 
 nlohmann::json MetricsJson(const MetricList& metrics) {
   nlohmann::json object = nlohmann::json::object();
@@ -159,6 +187,9 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     observers.push_back(viewer.get());
   }
 
+  std::optional<LeaderPathRecorder> leader_path;
+  if (scenario.output.contacts) observers.push_back(&leader_path.emplace());
+
   ProgressBar progress(options.label.empty() ? scenario.name : options.label, scenario.rounds, options.progress);
   observers.push_back(&progress);
   // Last, so a Ctrl-C ends the run after a whole round; unwinding then removes the temporaries.
@@ -193,6 +224,19 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
     WriteRobotsCsv(*world, robots);
     robots.flush();
     if (!robots) throw RunFailure("cannot write '" + (dir / "robots.csv").string() + "'");
+    try {
+      render::HeatMapStyle heat;
+      heat.width = style.width;
+      heat.height = style.height;
+      heat.background = style.palette.background;
+      heat.wall = style.palette.wall;
+      render::WritePng(
+          pending.Add(TempPathFor(dir / "contacts.png"), dir / "contacts.png"),
+          render::ContactHeatMap(world->Def().room_size, world->Contacts().Events(), leader_path->Stretches(), heat),
+          style.png_compression);
+    } catch (const render::RenderError& error) {
+      throw RunFailure(std::string("contacts.png: ") + error.what());
+    }
   }
   if (scenario.output.figure) {
     try {
@@ -226,6 +270,7 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
   if (scenario.output.contacts) {
     files.push_back("contacts.csv");
     files.push_back("robots.csv");
+    files.push_back("contacts.png");
   }
   if (report.frames) files.push_back("frames/");
   if (report.figure) files.push_back("figure.png");

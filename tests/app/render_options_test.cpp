@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "bristle/render/render.h"
 
@@ -51,7 +52,8 @@ class CliRender : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / ("bristle-cli-render-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
+    m_dir = fs::temp_directory_path() /
+            ("bristle-cli-render-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
     fs::remove_all(m_dir);
     fs::create_directories(m_dir);
     std::ofstream(m_dir / "one.toml") << kOneRobot;
@@ -91,9 +93,10 @@ TEST_F(CliRender, BackgroundAndPaletteReachTheFramesAndTheViewer) {
   for (const char* antialias : {"", " --antialias 1", " --antialias 16"}) {
     SCOPED_TRACE(std::string("options:") + antialias);
     fs::remove_all(m_dir / "o");
-    const Result r = Bristle(std::string("run one.toml --out o --frames --viewer --quiet --every 1 --background '#203040'"
-                                         " --set 'render.palette.scripted=\"#00c8ff\"'") +
-                             antialias);
+    const Result r =
+        Bristle(std::string("run one.toml --out o --frames --viewer --quiet --every 1 --background '#203040'"
+                            " --set 'render.palette.scripted=\"#00c8ff\"'") +
+                antialias);
     ASSERT_EQ(r.code, 0) << r.err;
     const bristle::render::Image frame = bristle::render::ReadPng(m_dir / "o" / "frames" / "frame_000000.png");
     ASSERT_EQ(frame.width, 800);
@@ -143,3 +146,31 @@ TEST_F(CliRender, BadColourOrNameExitsTwoNamingTheKey) {
 }
 
 }  // namespace
+
+// --contacts also writes contacts.png at the frame size, warm where robots touched each other.
+TEST_F(CliRender, ContactsWritesTheHeatMapAtTheFrameSize) {
+  const Result r = Bristle("run contact_demo --out c --contacts --quiet --size 320x240");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const bristle::render::Image heat = bristle::render::ReadPng(m_dir / "c" / "contacts.png");
+  EXPECT_EQ(heat.width, 320);
+  EXPECT_EQ(heat.height, 240);
+  EXPECT_NE(ReadFile(m_dir / "c" / "summary.json").find("\"contacts.png\""), std::string::npos);
+  // The first robot-robot contact of contacts.csv: begin_round,end_round,a,b,kind,peak_impulse,x,y,approach_speed.
+  std::istringstream csv(ReadFile(m_dir / "c" / "contacts.csv"));
+  std::string line;
+  std::getline(csv, line);
+  bool found = false;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 9u) << line;
+    if (cells[4] != "robot") continue;
+    const Rgba at = PixelAt(heat, std::stod(cells[6]), std::stod(cells[7]));
+    EXPECT_GT(at.r, at.b + 60) << Show(at) << " at " << cells[6] << ", " << cells[7];
+    found = true;
+    break;
+  }
+  EXPECT_TRUE(found) << "contact_demo has robot-robot contacts";
+  EXPECT_EQ(PixelAt(heat, 5.0, 9.5), (Rgba{255, 255, 255, 255})) << "no contact near the top middle";
+}

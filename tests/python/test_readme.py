@@ -21,4 +21,4 @@ def test_readme_example_runs_as_written(tmp_path):
     done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, env=env)
     assert done.returncode == 0, done.stderr
     assert done.stdout == printed
-    assert sorted(os.listdir(tmp_path / "out" / "py-fig1")) == ["contacts.csv", "robots.csv", "summary.json", "trace.csv"]
+    assert sorted(os.listdir(tmp_path / "out" / "py-fig1")) == ["contacts.csv", "contacts.png", "robots.csv", "summary.json", "trace.csv"]

@@ -84,7 +84,7 @@ def test_contacts_have_the_csv_columns_and_values(pair):
 def test_save_writes_the_cli_files(pair, tmp_path):
     out, result = pair
     saved = result.save(tmp_path / "saved")
-    assert sorted(os.listdir(saved)) == ["contacts.csv", "robots.csv", "summary.json", "trace.csv"]
+    assert sorted(os.listdir(saved)) == ["contacts.csv", "contacts.png", "robots.csv", "summary.json", "trace.csv"]
     for name in ("trace.csv", "contacts.csv"):
         assert (saved / name).read_bytes() == (out / name).read_bytes(), name
     assert json.loads((saved / "summary.json").read_text()) == result.summary

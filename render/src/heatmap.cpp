@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: MIT
+#include "bristle/render/heatmap.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "layout.h"
+
+namespace bristle::render {
+namespace {
+
+// Colour of a ramp from white (t = 0) through `middle` (t = 0.5) to `hot` (t = 1).
+Rgba Ramp(double t, Rgba middle, Rgba hot) {
+  const auto mix = [](double a, double b, double f) { return a + (b - a) * f; };
+  const Rgba white{255, 255, 255, 255};
+  const Rgba& from = t < 0.5 ? white : middle;
+  const Rgba& to = t < 0.5 ? middle : hot;
+  const double f = t < 0.5 ? t * 2.0 : (t - 0.5) * 2.0;
+  return Rgba{static_cast<std::uint8_t>(std::lround(mix(from.r, to.r, f))),
+              static_cast<std::uint8_t>(std::lround(mix(from.g, to.g, f))),
+              static_cast<std::uint8_t>(std::lround(mix(from.b, to.b, f))), 255};
+}
+
+// Each contact adds a smooth bump of height 1 that is exactly zero beyond `radius` pixels, so a
+// pixel far from every contact keeps the background colour.
+void Splat(std::vector<float>& density, int width, int height, Point centre, double radius) {
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x - radius)));
+  const int x1 = std::min(width - 1, static_cast<int>(std::ceil(centre.x + radius)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y - radius)));
+  const int y1 = std::min(height - 1, static_cast<int>(std::ceil(centre.y + radius)));
+  const double r2 = radius * radius;
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const double dx = x + 0.5 - centre.x;
+      const double dy = y + 0.5 - centre.y;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= r2) continue;
+      const double fall = 1.0 - d2 / r2;
+      density[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] +=
+          static_cast<float>(fall * fall);
+    }
+  }
+}
+
+// Ramp position of each density: 0 where nothing touched, else 0.15 .. 1 on a log scale up to the densest pixel,
+// so one stray contact shows and a crowded spot does not wash out the rest.
+std::vector<double> RampPositions(const std::vector<float>& density) {
+  const float peak = density.empty() ? 0.0F : *std::max_element(density.begin(), density.end());
+  std::vector<double> t(density.size(), 0.0);
+  if (peak <= 0.0F) return t;
+  const double scale = std::log1p(static_cast<double>(peak));
+  for (std::size_t i = 0; i < density.size(); ++i) {
+    if (density[i] > 0.0F) t[i] = 0.15 + 0.85 * std::log1p(static_cast<double>(density[i])) / scale;
+  }
+  return t;
+}
+
+void FillRect(Image& image, double x0, double y0, double x1, double y1, Rgba color) {
+  const int ix0 = std::clamp(static_cast<int>(std::floor(x0)), 0, image.width);
+  const int ix1 = std::clamp(static_cast<int>(std::ceil(x1)), 0, image.width);
+  const int iy0 = std::clamp(static_cast<int>(std::floor(y0)), 0, image.height);
+  const int iy1 = std::clamp(static_cast<int>(std::ceil(y1)), 0, image.height);
+  for (int y = iy0; y < iy1; ++y) {
+    for (int x = ix0; x < ix1; ++x) image.Set(x, y, color);
+  }
+}
+
+// Pixels within width / 2 of the segment a-b.
+void DrawSegment(Image& image, Point a, Point b, double width, Rgba color) {
+  const double half = width / 2.0;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::min(a.x, b.x) - half)));
+  const int x1 = std::min(image.width - 1, static_cast<int>(std::ceil(std::max(a.x, b.x) + half)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::min(a.y, b.y) - half)));
+  const int y1 = std::min(image.height - 1, static_cast<int>(std::ceil(std::max(a.y, b.y) + half)));
+  const double vx = b.x - a.x;
+  const double vy = b.y - a.y;
+  const double length2 = vx * vx + vy * vy;
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const double px = x + 0.5 - a.x;
+      const double py = y + 0.5 - a.y;
+      const double f = length2 > 0.0 ? std::clamp((px * vx + py * vy) / length2, 0.0, 1.0) : 0.0;
+      const double dx = px - f * vx;
+      const double dy = py - f * vy;
+      if (dx * dx + dy * dy <= half * half) image.Set(x, y, color);
+    }
+  }
+}
+
+}  // namespace
+
+Image ContactHeatMap(double room_size, std::span<const ContactEvent> contacts,
+                     std::span<const std::vector<Point>> leader_path, const HeatMapStyle& style) {
+  if (style.width < 16 || style.width > 8192 || style.height < 16 || style.height > 8192) {
+    throw RenderError("contact heat map: size " + std::to_string(style.width) + "x" + std::to_string(style.height) +
+                      " is outside 16 .. 8192 pixels a side");
+  }
+  Scene scene;
+  scene.room_size = room_size;
+  FrameStyle frame;
+  frame.width = style.width;
+  frame.height = style.height;
+  const detail::Layout layout = detail::MakeLayout(scene, frame);
+
+  const std::size_t pixels = static_cast<std::size_t>(style.width) * static_cast<std::size_t>(style.height);
+  std::vector<float> robot(pixels, 0.0F);
+  std::vector<float> wall(pixels, 0.0F);
+  const double radius = std::max(1.0, style.spread * layout.scale);
+  for (const ContactEvent& event : contacts) {
+    Splat(event.kind == ContactKind::Robot ? robot : wall, style.width, style.height, layout.ToPixel(event.x, event.y),
+          radius);
+  }
+  const std::vector<double> robot_t = RampPositions(robot);
+  const std::vector<double> wall_t = RampPositions(wall);
+
+  // The two ramps multiply: alone each shows its own colour, where both are dense the spot darkens.
+  Image image = Image::Filled(style.width, style.height, style.background);
+  const Rgba robot_middle{250, 160, 50, 255};
+  const Rgba wall_middle{110, 175, 240, 255};
+  const double left = layout.originX;
+  const double top = layout.originY;
+  for (int y = std::max(0, static_cast<int>(std::floor(top)));
+       y < std::min(style.height, static_cast<int>(std::ceil(top + layout.side))); ++y) {
+    for (int x = std::max(0, static_cast<int>(std::floor(left)));
+         x < std::min(style.width, static_cast<int>(std::ceil(left + layout.side))); ++x) {
+      const std::size_t i =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(style.width) + static_cast<std::size_t>(x);
+      if (robot_t[i] == 0.0 && wall_t[i] == 0.0) continue;
+      const Rgba r = Ramp(robot_t[i], robot_middle, style.robot_hot);
+      const Rgba w = Ramp(wall_t[i], wall_middle, style.wall_hot);
+      const auto channel = [](int bg, int a, int b) { return static_cast<std::uint8_t>(bg * a * b / (255 * 255)); };
+      image.Set(x, y,
+                Rgba{channel(style.background.r, r.r, w.r), channel(style.background.g, r.g, w.g),
+                     channel(style.background.b, r.b, w.b), 255});
+    }
+  }
+
+  // Walls just outside the room, as in the frames.
+  const double right = left + layout.side;
+  const double bottom = top + layout.side;
+  const double t = layout.wall;
+  FillRect(image, left - t, top - t, right + t, top, style.wall);
+  FillRect(image, left - t, bottom, right + t, bottom + t, style.wall);
+  FillRect(image, left - t, top, left, bottom, style.wall);
+  FillRect(image, right, top, right + t, bottom, style.wall);
+
+  for (const std::vector<Point>& stretch : leader_path) {
+    for (std::size_t k = 1; k < stretch.size(); ++k) {
+      DrawSegment(image, layout.ToPixel(stretch[k - 1].x, stretch[k - 1].y), layout.ToPixel(stretch[k].x, stretch[k].y),
+                  style.path_width, style.path);
+    }
+  }
+  // A dot where the leader ended, so the path's direction reads at a glance.
+  if (!leader_path.empty() && !leader_path.back().empty()) {
+    const Point end = layout.ToPixel(leader_path.back().back().x, leader_path.back().back().y);
+    DrawSegment(image, end, end, std::max(7.0, 3.5 * style.path_width), style.path);
+  }
+  return image;
+}
+
+}  // namespace bristle::render
