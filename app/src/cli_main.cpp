@@ -217,7 +217,8 @@ int RunCommandLine(int argc, char** argv) {
   run->add_flag("--quiet", run_args.quiet, "no progress bar or notes on standard error");
 
   FiguresOptions figures_options;
-  CLI::App* figures = app.add_subcommand("figures", "render the paper's Figs. 1-4, an animation of each, and index.html");
+  CLI::App* figures = app.add_subcommand(
+      "figures", "render the paper's Figs. 1-4 and a crowding figure beyond the paper, animations, index.html");
   std::string figures_out = figures_options.out_dir.string();
   figures->add_option("--out", figures_out, "output folder")->capture_default_str();
   figures->add_option("--jobs", figures_options.jobs, "figures run at the same time")->capture_default_str()->check(

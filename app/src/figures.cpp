@@ -25,6 +25,7 @@ struct FigureJob {
   const char* scenario;  // shipped scenario name
   const char* title;     // heading on the index page
   const char* caption;   // what the panels show (after the paper's caption)
+  bool beyond_paper = false;  // not one of the paper's figures: listed after them, marked, with contacts.png
 };
 
 // The paper's figures, in its order; each scenario file sets its own panels and render settings.
@@ -42,6 +43,12 @@ constexpr FigureJob kFigures[] = {
     {"fig4_com_rendezvous", "Fig. 4: center-of-mass rendezvous (n = 20, no noise)",
      "(a) initial random placement; (b) most robots heading for the center of mass; (c) shortly after the leader "
      "stops for the first time; (d) the end. Current leader red, searching black, close green."},
+    {"crowded_follow_leader", "Beyond the paper: crowded follow the leader (n = 60 in a 6 x 6 room, no noise)",
+     "Not a figure of the paper: its claim that collisions become a large problem when many robots follow the leader "
+     "(docs/contacts.md). (a) initial random placement; (b) the end. Leader red, far robots black, close green. "
+     "Below the panels, contacts.png: where contacts happened (robot-robot orange to dark red, robot-wall light to "
+     "dark blue, log density) with the leader's path in black, ending at the dot.",
+     true},
 };
 
 struct FigureResult {
@@ -101,7 +108,14 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
                       "shipped scenario named below; <code>bristle run NAME</code> repeats it.{}</p>\n",
                       kVersion, total_seconds,
                       have_video ? "" : " ffmpeg was not found, so each animation is a folder of PNG frames.");
+  bool marked_beyond = false;
   for (const FigureResult& result : results) {
+    if (result.job->beyond_paper && !marked_beyond) {
+      html +=
+          "<hr>\n<h1>Beyond the paper</h1>\n<p>The figures below are not in the paper; they show what Bristle "
+          "measures beyond it.</p>\n";
+      marked_beyond = true;
+    }
     html += "<h2>" + Escape(result.job->title) + "</h2>\n";
     if (!result.error.empty()) {
       html += "<p><strong>This figure failed:</strong> " + Escape(result.error) + "</p>\n";
@@ -111,6 +125,10 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
     html += "<p>" + Escape(result.job->caption) + "</p>\n";
     html += PanelList(report.summary["panels"]);
     if (report.figure) html += fmt::format("<p><img src=\"{}/figure.png\" alt=\"{}\"></p>\n", result.folder, Escape(result.job->title));
+    if (result.job->beyond_paper) {
+      html += fmt::format("<p><img src=\"{}/contacts.png\" alt=\"where contacts happened: {}\" width=\"480\"></p>\n",
+                          result.folder, Escape(result.job->title));
+    }
     if (report.video) {
       const std::string name = report.video->filename().string();
       html += fmt::format("<p><video src=\"{0}/{1}\" controls loop muted playsinline width=\"480\"></video><br>"
@@ -156,7 +174,7 @@ int RunFigures(const FiguresOptions& options) {
   const bool have_video = render::FindFfmpeg().has_value();
   std::vector<Scenario> scenarios;
   std::vector<FigureResult> results(std::size(kFigures));
-  // Load all four first: a broken scenario file stops everything before any output is written.
+  // Load them all first: a broken scenario file stops everything before any output is written.
   for (std::size_t i = 0; i < std::size(kFigures); ++i) {
     const auto file = FindScenarioFile(kFigures[i].scenario);
     if (!file) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `bristle figures`: the paper's Figs. 1-4 as panel figures, an animation of each, and an index page.
+// `bristle figures`: the paper's Figs. 1-4 (and a crowding figure beyond the paper) as panel figures,
+// an animation of each, and an index page.
 #pragma once
 
 #include <filesystem>
@@ -13,7 +14,8 @@ struct FiguresOptions {
   int jobs = 2;                                   ///< figures run at the same time (threads)
 };
 
-/// Runs the four shipped figure scenarios and writes DIR/index.html; returns the exit code.
+/// Runs the four shipped figure scenarios, then crowded_follow_leader, and writes DIR/index.html; returns the exit
+/// code.
 int RunFigures(const FiguresOptions& options);
 
 }  // namespace bristle::app

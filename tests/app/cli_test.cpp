@@ -261,3 +261,21 @@ TEST_F(CliTest, BudgetCountsInstructionsUnderCallgrindWhenValgrindIsInstalled) {
 }
 
 }  // namespace
+
+// The four paper figures come first, in order; the crowding figure follows, marked beyond the paper, with its
+// contacts.png.
+TEST_F(CliTest, FiguresPageEndsWithTheCrowdBeyondThePaper) {
+  const Result r = Bristle("figures --out figs --quiet --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string index = ReadFile(m_dir / "figs" / "index.html");
+  std::size_t at = 0;
+  for (const char* heading :
+       {"<h2>Fig. 1:", "<h2>Fig. 2:", "<h2>Fig. 3:", "<h2>Fig. 4:", "<h1>Beyond the paper</h1>",
+        "<h2>Beyond the paper: crowded follow the leader", "<img src=\"crowded_follow_leader/contacts.png\""}) {
+    const std::size_t found = index.find(heading, at);
+    ASSERT_NE(found, std::string::npos) << heading << " after offset " << at;
+    at = found;
+  }
+  EXPECT_TRUE(fs::exists(m_dir / "figs" / "crowded_follow_leader" / "contacts.png"));
+  EXPECT_TRUE(fs::exists(m_dir / "figs" / "crowded_follow_leader" / "figure.png"));
+}
