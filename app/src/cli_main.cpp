@@ -36,6 +36,7 @@ struct RunArgs {
   std::string scenario;
   std::string seed, noise, robots, rounds, every, size, video, out, background, antialias;
   std::vector<std::string> sets;
+  bool contact_rings = false;
   bool frames = false, trace = false, contacts = false, figure = false, quiet = false, viewer = false, viewer_detail = false;
 };
 
@@ -77,6 +78,7 @@ std::vector<Override> RunOverrides(const RunArgs& args) {
   }
   if (!args.video.empty()) overrides.push_back({"output.video", "\"" + args.video + "\"", "--video " + args.video});
   if (args.frames) overrides.push_back({"output.frames", "true", "--frames"});
+  if (args.contact_rings) overrides.push_back({"render.contact_rings", "true", "--contact-rings"});
   if (args.trace) overrides.push_back({"output.trace", "true", "--trace"});
   if (args.contacts) overrides.push_back({"output.contacts", "true", "--contacts"});
   if (args.figure) overrides.push_back({"output.figure", "true", "--figure"});
@@ -201,6 +203,8 @@ int RunCommandLine(int argc, char** argv) {
   run->add_option("--set", run_args.sets, "set any scenario key: --set key.path=value (repeatable)");
   run->add_option("--out", run_args.out, "output folder (default out/<scenario>/seed-<seed>/)");
   run->add_flag("--frames", run_args.frames, "write frames/frame_NNNNNN.png");
+  run->add_flag("--contact-rings", run_args.contact_rings,
+                "mark touching points in frames and figures with a small ring (sets render.contact_rings)");
   run->add_option("--every", run_args.every, "a frame every K rounds (sets render.every)");
   run->add_option("--size", run_args.size, "frame size WIDTHxHEIGHT in pixels (sets render.width, render.height)");
   run->add_option("--background", run_args.background,

@@ -38,6 +38,7 @@ PanelRecorder::PanelRecorder(const Scenario& scenario, const Evaluator& evaluato
       m_events(PanelEventsOf(scenario.behavior)),
       m_evaluator(evaluator),
       m_keepScenes(keep_scenes),
+      m_contacts(scenario.render.contact_rings),
       m_trails(keep_scenes ? scenario.render.trail : 0),
       m_scenes(m_panels.size()),
       m_shown(m_panels.size()) {
@@ -65,7 +66,7 @@ void PanelRecorder::OnFinish(const World& world) {
   Capture(world, false);
   // A panel not reached shows the end, and its caption says so.
   const bool missing = std::any_of(m_shown.begin(), m_shown.end(), [](const auto& shown) { return !shown; });
-  if (m_keepScenes && missing) m_final = render::SceneFromWorld(world, &m_trails);
+  if (m_keepScenes && missing) m_final = render::SceneFromWorld(world, &m_trails, m_contacts);
   m_recent.clear();
 }
 
@@ -90,7 +91,7 @@ void PanelRecorder::Capture(const World& world, bool record) {
   const std::int64_t round = world.Round();
   std::optional<render::Scene> now;
   auto current = [&]() -> const render::Scene& {
-    if (!now) now = render::SceneFromWorld(world, &m_trails);
+    if (!now) now = render::SceneFromWorld(world, &m_trails, m_contacts);
     return *now;
   };
   if (record && m_keepScenes && m_lead > 0) {

@@ -53,6 +53,7 @@ class PanelRecorder final : public Observer {
   std::vector<FigureEvent> m_events;
   const Evaluator& m_evaluator;
   bool m_keepScenes;
+  bool m_contacts;          // scenes hold the touching points (render.contact_rings)
   std::int64_t m_lead = 0;  // rounds of recent scenes kept for "event-N" panels
   render::TrailBuffer m_trails;
   std::deque<render::Scene> m_recent;  // the last m_lead + 1 scenes, oldest first (keep_scenes only)

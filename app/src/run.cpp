@@ -53,6 +53,7 @@ render::FrameStyle FrameStyleOf(const Scenario& scenario) {
   style.height = scenario.render.height;
   style.trail_length = scenario.render.trail;
   style.antialias = scenario.render.antialias;
+  style.contact_rings = scenario.render.contact_rings;
   style.palette = PaletteOf(scenario);
   return style;
 }

@@ -47,8 +47,8 @@ Image ComposeFigure(std::span<const Image> panels, const FigureOptions& options)
   return figure;
 }
 
-FigureRecorder::FigureRecorder(std::vector<std::int64_t> rounds, bool capture_end, int trail_length)
-    : m_rounds(std::move(rounds)), m_captureEnd(capture_end), m_trails(trail_length) {
+FigureRecorder::FigureRecorder(std::vector<std::int64_t> rounds, bool capture_end, int trail_length, bool contacts)
+    : m_rounds(std::move(rounds)), m_captureEnd(capture_end), m_contacts(contacts), m_trails(trail_length) {
   std::sort(m_rounds.begin(), m_rounds.end());
 }
 
@@ -72,7 +72,7 @@ void FigureRecorder::Keep(const World& world) {
   const std::int64_t round = world.Round();
   const auto same = std::find_if(m_scenes.begin(), m_scenes.end(), [&](const Scene& s) { return s.round == round; });
   if (same != m_scenes.end()) return;
-  Scene scene = SceneFromWorld(world, &m_trails);
+  Scene scene = SceneFromWorld(world, &m_trails, m_contacts);
   const auto at = std::upper_bound(m_scenes.begin(), m_scenes.end(), round,
                                    [](std::int64_t r, const Scene& s) { return r < s.round; });
   m_scenes.insert(at, std::move(scene));

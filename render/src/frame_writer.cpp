@@ -162,17 +162,18 @@ FrameWriter::~FrameWriter() {
 
 void FrameWriter::OnStart(const World& world) {
   m_impl->trails.Record(world.Robots());
-  m_impl->Enqueue(SceneFromWorld(world, &m_impl->trails));
+  m_impl->Enqueue(SceneFromWorld(world, &m_impl->trails, m_impl->options.style.contact_rings));
 }
 
 void FrameWriter::OnRound(const World& world) {
   m_impl->trails.Record(world.Robots());
-  if (world.Round() % m_impl->options.every == 0) m_impl->Enqueue(SceneFromWorld(world, &m_impl->trails));
+  if (world.Round() % m_impl->options.every == 0)
+    m_impl->Enqueue(SceneFromWorld(world, &m_impl->trails, m_impl->options.style.contact_rings));
 }
 
 void FrameWriter::OnFinish(const World& world) {
   if (m_impl->options.final_frame && m_impl->lastRound != world.Round())
-    m_impl->Enqueue(SceneFromWorld(world, &m_impl->trails));
+    m_impl->Enqueue(SceneFromWorld(world, &m_impl->trails, m_impl->options.style.contact_rings));
   Finish();
 }
 

@@ -476,6 +476,16 @@ void BuildMesh(const Scene& scene, const FrameStyle& style, const detail::Layout
     // half-covered ramps on one line, a visible seam across the arrow.
     mesh.Polygon({at(0.4, 0.2), at(-0.8, 0.2), at(-0.8, -0.2), at(0.4, -0.2)}, color);
   }
+
+  // Contact rings last, over the robots they mark: a ring of half a body radius (at least 4 pixels).
+  if (style.contact_rings) {
+    const double outer = std::max(4.0, 0.5 * radius);
+    const double line = std::max(1.5, 0.15 * radius);
+    for (const Point& contact : scene.contacts) {
+      const Point c = layout.ToPixel(contact.x, contact.y);
+      mesh.Annulus(c.x, c.y, outer - line, outer, style.contact_ring);
+    }
+  }
 }
 
 }  // namespace

@@ -288,6 +288,8 @@ std::vector<KeySpec> MakeKeys() {
       {"render.height", KeyType::Int, "800", "16 .. 8192", "pixels", "frame height"},
       {"render.every", KeyType::Int, "10", "1 .. 1000000000", "rounds", "a frame after every k-th round"},
       {"render.trail", KeyType::Int, "0", "0 .. 100000", "rounds", "trail of the last k positions (0 = none)"},
+      {"render.contact_rings", KeyType::Bool, "false", "true, false", "",
+       "a small ring at each point where bodies touch, in frames, figure panels and video"},
       {"render.fps", KeyType::Int, "30", "1 .. 240", "frames per second", "video frame rate"},
       {"render.background", KeyType::Text, "\"#ffffff\"", "\"#rrggbb\" or \"#rrggbbaa\"", "",
        "background of frames, figures and viewer.html (the same colour as render.palette.background)"},
@@ -830,6 +832,7 @@ class Loader {
     if (auto value = Int(scenario, "render.every", 1, kMaxRounds)) render.every = *value;
     if (auto value = Int(scenario, "render.trail", 0, 100000)) render.trail = static_cast<int>(*value);
     if (auto value = Int(scenario, "render.fps", 1, 240)) render.fps = static_cast<int>(*value);
+    if (auto value = Bool(scenario, "render.contact_rings")) render.contact_rings = *value;
     if (auto value = Int(scenario, "render.antialias", 1, 16)) {
       if (*value != 1 && *value != 4 && *value != 9 && *value != 16) {
         throw ErrorAt("render.antialias", Node("render.antialias"),
@@ -1107,6 +1110,7 @@ toml::table ResolvedTable(const Scenario& s) {
                              {"panels", std::move(panels)},
                              {"background", s.render.background},
                              {"antialias", s.render.antialias},
+                             {"contact_rings", s.render.contact_rings},
                              {"palette", std::move(palette)}}},
       {"output", toml::table{{"dir", s.output.dir},
                              {"trace", s.output.trace},

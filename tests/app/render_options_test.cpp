@@ -174,3 +174,23 @@ TEST_F(CliRender, ContactsWritesTheHeatMapAtTheFrameSize) {
   EXPECT_TRUE(found) << "contact_demo has robot-robot contacts";
   EXPECT_EQ(PixelAt(heat, 5.0, 9.5), (Rgba{255, 255, 255, 255})) << "no contact near the top middle";
 }
+
+// --contact-rings marks touching bodies in the frames; without it the frames have no ring colour.
+TEST_F(CliRender, ContactRingsMarkTouchingRobotsInFrames) {
+  ASSERT_EQ(Bristle("run contact_demo --out on --frames --every 120 --quiet --contact-rings").code, 0);
+  ASSERT_EQ(Bristle("run contact_demo --out off --frames --every 120 --quiet").code, 0);
+  const bristle::render::Image on = bristle::render::ReadPng(m_dir / "on" / "frames" / "frame_000001.png");
+  const bristle::render::Image off = bristle::render::ReadPng(m_dir / "off" / "frames" / "frame_000001.png");
+  const Rgba ring = bristle::render::FrameStyle{}.contact_ring;
+  const auto count = [&](const bristle::render::Image& image) {
+    int n = 0;
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < image.width; ++x) n += Near(image.At(x, y), ring, 30) ? 1 : 0;
+    return n;
+  };
+  EXPECT_GT(count(on), 20) << "robots 3 and 4 still touch head-on in round 120";
+  EXPECT_EQ(count(off), 0);
+  EXPECT_EQ(ReadFile(m_dir / "on" / "frames" / "frame_000000.png"),
+            ReadFile(m_dir / "off" / "frames" / "frame_000000.png"))
+      << "nothing touches in round 0: the same frame";
+}

@@ -303,3 +303,42 @@ TEST(render_TrailBuffer, KeepsTheLastPositionsOldestFirst) {
 
 }  // namespace
 }  // namespace bristle::render
+
+namespace bristle::render {
+namespace {
+
+// Two robots of diameter 1 touching at (5, 5), heading up, so the ring's sides land on empty floor.
+Scene TouchingPair() {
+  Scene scene;
+  scene.room_size = 10.0;
+  scene.robot_diameter = 1.0;
+  scene.robots.push_back({4.5, 5.0, 1.5707963267948966, Status::Searching});
+  scene.robots.push_back({5.5, 5.0, 1.5707963267948966, Status::Searching});
+  scene.contacts.push_back({5.0, 5.0});
+  return scene;
+}
+
+TEST(render_ContactRings, OnDrawsARingAtTheContactPointOffDrawsExactlyTheFrameWithoutIt) {
+  FrameStyle style = test::SmallStyle(400);
+  const Scene scene = TouchingPair();
+  const Point c = RoomToPixel(scene, style, {5.0, 5.0});
+  const double radius =
+      scene.robot_diameter / 2.0 * (RoomToPixel(scene, style, {1.0, 0.0}).x - RoomToPixel(scene, style, {0.0, 0.0}).x);
+  const double ring = std::max(4.0, 0.5 * radius) - std::max(1.5, 0.15 * radius) / 2.0;  // middle of the ring line
+  Renderer renderer;
+  const Image off = renderer.Render(scene, style);
+  style.contact_rings = true;
+  const Image on = renderer.Render(scene, style);
+  for (const Point p : {Point{c.x + ring, c.y}, Point{c.x - ring, c.y}}) {
+    EXPECT_TRUE(test::AnyNear(on, p, 1, style.contact_ring, 40)) << "ring at " << p.x << ", " << p.y;
+    EXPECT_FALSE(test::AnyNear(off, p, 1, style.contact_ring, 40)) << "no ring at " << p.x << ", " << p.y;
+  }
+  EXPECT_TRUE(test::Near(test::PixelAt(on, scene, style, 5.0, 8.0), style.palette.background)) << "only at the contact";
+  Scene without = scene;
+  without.contacts.clear();
+  style.contact_rings = false;
+  EXPECT_EQ(renderer.Render(without, style).pixels, off.pixels) << "off: bit-identical to a frame with no contacts";
+}
+
+}  // namespace
+}  // namespace bristle::render

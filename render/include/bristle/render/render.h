@@ -86,6 +86,8 @@ struct FrameStyle {
   int png_compression = 1;         ///< zlib level for PNG files (0 none .. 9 smallest; 1 is fast and good for flat frames)
   double wall_thickness = 0.0;     ///< wall line width (room units; 0 = 0.6% of the image side, at least 2 pixels)
   std::filesystem::path font_path; ///< TrueType font for text (empty = DejaVu Sans from fonts-dejavu-core)
+  bool contact_rings = false;  ///< draw a small ring at each of Scene::contacts (off: frames as before, bit for bit)
+  Rgba contact_ring{0, 180, 220, 255};  ///< colour of the contact rings (cyan: unlike every status colour)
 };
 
 /// The palette entry for a lower-case name: a status word ("searching", "leader", "close", "on_circle",
@@ -130,6 +132,7 @@ struct Scene {
   std::vector<SceneBeacon> beacons;       ///< beacons
   std::vector<std::vector<Point>> trails; ///< per robot (same order as robots), past centres oldest first; may be empty
   std::int64_t round = 0;                 ///< round shown (0 = initial placement)
+  std::vector<Point> contacts;            ///< where bodies touch now (room units); drawn when FrameStyle::contact_rings
 };
 
 /// Remembers the last `length` positions of every robot, for trails.
@@ -151,8 +154,9 @@ class TrailBuffer {
   std::vector<std::vector<Point>> m_ring;   // [robot][slot]
 };
 
-/// The scene of `world` now: room, robots, beacons (with rings), round; trails from `trails` when given.
-Scene SceneFromWorld(const World& world, const TrailBuffer* trails = nullptr);
+/// The scene of `world` now: room, robots, beacons (with rings), round; trails from `trails` when given;
+/// with `contacts`, the points where bodies touch now (midway between two robots, or on the wall).
+Scene SceneFromWorld(const World& world, const TrailBuffer* trails = nullptr, bool contacts = false);
 
 /// An RGBA image, rows top to bottom, 4 bytes per pixel, no padding.
 struct Image {
@@ -330,8 +334,10 @@ Image ComposeFigure(std::span<const Image> panels, const FigureOptions& options 
 /// An observer that keeps the scenes of chosen rounds (and optionally the last one) for a figure.
 class FigureRecorder : public Observer {
  public:
-  /// Keeps rounds `rounds` (0 = initial placement) and, when `capture_end`, the last round; `trail_length` as FrameStyle.
-  explicit FigureRecorder(std::vector<std::int64_t> rounds, bool capture_end = true, int trail_length = 0);
+  /// Keeps rounds `rounds` (0 = initial placement) and, when `capture_end`, the last round; `trail_length` as
+  /// FrameStyle; with `contacts`, the scenes hold the touching points (for FrameStyle::contact_rings).
+  explicit FigureRecorder(std::vector<std::int64_t> rounds, bool capture_end = true, int trail_length = 0,
+                          bool contacts = false);
   /// Keeps round 0 if asked for.
   void OnStart(const World& world) override;
   /// Keeps this round if asked for.
@@ -349,6 +355,7 @@ class FigureRecorder : public Observer {
   void Keep(const World& world);
   std::vector<std::int64_t> m_rounds;
   bool m_captureEnd;
+  bool m_contacts;
   TrailBuffer m_trails;
   std::vector<Scene> m_scenes;
 };

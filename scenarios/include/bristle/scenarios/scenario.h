@@ -95,6 +95,7 @@ struct RenderSettings {
   int trail = 0;                    ///< trail of the last k positions drawn behind each robot (rounds; 0 = none)
   int fps = 30;                     ///< video frame rate (frames per second)
   std::vector<PanelSpec> panels;    ///< figure panels (a), (b), ... in order
+  bool contact_rings = false;       ///< mark each touching point in frames and figure panels with a small ring
   std::string background = "#ffffff";  ///< background colour, "#rrggbb" or "#rrggbbaa" (checked by the loader)
   /// Palette entries given (render.palette.NAME = colour text), NAME one of PaletteNames(); every
   /// other colour keeps the renderer's default (the paper's). Never holds "background" (see above).
