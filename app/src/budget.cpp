@@ -156,16 +156,8 @@ int CommandBudget(const BudgetArgs& args) {
     throw UsageError(fmt::format("scenario '{}' not found: not a file, and not a shipped scenario in {} (see `bristle list`)",
                                  args.scenario, ShippedScenarioDir().string()));
   }
-  std::vector<Override> overrides;
-  for (const std::string& set : args.sets) overrides.push_back(ParseSetOption(set));
-  auto add = [&](const std::string& value, const char* key, const char* option) {
-    if (!value.empty()) overrides.push_back({key, value, std::string(option) + " " + value});
-  };
-  add(args.seed, "seed", "--seed");
-  add(args.noise, "sensing.sigma", "--noise");
-  add(args.robots, "robots", "--robots");
-  add(args.rounds, "rounds", "--rounds");
-  const Scenario scenario = LoadScenarioFile(*file, overrides);
+  const Scenario scenario =
+      LoadScenarioFile(*file, OptionOverrides(args.sets, args.seed, args.noise, args.robots, args.rounds));
   // The folder is checked before the run, so a bad --out costs no simulation.
   if (!args.out.empty()) PrepareOutputDir(args.out);
 

@@ -54,14 +54,10 @@ std::vector<Override> SetOverrides(const std::vector<std::string>& sets) {
 
 // Command-line options become overrides, so their values are checked (and reported) like the file's.
 std::vector<Override> RunOverrides(const RunArgs& args) {
-  std::vector<Override> overrides = SetOverrides(args.sets);
+  std::vector<Override> overrides = OptionOverrides(args.sets, args.seed, args.noise, args.robots, args.rounds);
   auto add = [&](const std::string& value, const char* key, const char* option) {
     if (!value.empty()) overrides.push_back({key, value, std::string(option) + " " + value});
   };
-  add(args.seed, "seed", "--seed");
-  add(args.noise, "sensing.sigma", "--noise");
-  add(args.robots, "robots", "--robots");
-  add(args.rounds, "rounds", "--rounds");
   add(args.every, "render.every", "--every");
   add(args.antialias, "render.antialias", "--antialias");
   // Quoted, so the loader reads the colour as text and reports a bad one at render.background.

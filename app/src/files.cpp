@@ -79,4 +79,18 @@ void PendingOutputs::Commit() {
   }
 }
 
+std::vector<Override> OptionOverrides(const std::vector<std::string>& sets, const std::string& seed,
+                                      const std::string& noise, const std::string& robots, const std::string& rounds) {
+  std::vector<Override> overrides;
+  for (const std::string& set : sets) overrides.push_back(ParseSetOption(set));
+  auto add = [&](const std::string& value, const char* key, const char* option) {
+    if (!value.empty()) overrides.push_back({key, value, std::string(option) + " " + value});
+  };
+  add(seed, "seed", "--seed");
+  add(noise, "sensing.sigma", "--noise");
+  add(robots, "robots", "--robots");
+  add(rounds, "rounds", "--rounds");
+  return overrides;
+}
+
 }  // namespace bristle::app

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "bristle/scenarios/scenario.h"
+
 namespace bristle::app {
 
 /// Bad usage or input (exit code 2): the message says what and where.
@@ -52,5 +54,10 @@ class PendingOutputs {
   };
   std::vector<Entry> m_entries;
 };
+
+/// The overrides of `--set key=value` options, then of --seed, --noise, --robots and --rounds (an empty
+/// value is not given), in that order, each reported under the option that gave it.
+std::vector<Override> OptionOverrides(const std::vector<std::string>& sets, const std::string& seed,
+                                      const std::string& noise, const std::string& robots, const std::string& rounds);
 
 }  // namespace bristle::app
