@@ -25,6 +25,19 @@
 #define BRISTLE_HAVE_CALLGRIND 0
 #endif
 
+// Valgrind cannot run a program built with AddressSanitizer (both want the same shadow memory), so a
+// sanitized bristle never counts instructions: auto skips the count, on says why it cannot.
+#if defined(__SANITIZE_ADDRESS__)
+#define BRISTLE_SANITIZED_BUILD 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BRISTLE_SANITIZED_BUILD 1
+#endif
+#endif
+#ifndef BRISTLE_SANITIZED_BUILD
+#define BRISTLE_SANITIZED_BUILD 0
+#endif
+
 #include "bristle/engine/world.h"
 #include "bristle/scenarios/budget.h"
 #include "bristle/scenarios/scenario.h"
@@ -170,7 +183,12 @@ int CommandBudget(const BudgetArgs& args) {
     throw RunFailure(fmt::format("robot {} broke the controller contract in round {}: {}", error.Robot(), error.Round(),
                                  error.what()));
   }
-  if (args.instructions == "auto" || args.instructions == "on") {
+  if (BRISTLE_SANITIZED_BUILD && args.instructions == "on") {
+    throw UsageError(
+        "--instructions on: this bristle is built with AddressSanitizer, which valgrind cannot run; count "
+        "instructions with a release build, or use --instructions off");
+  }
+  if (!BRISTLE_SANITIZED_BUILD && (args.instructions == "auto" || args.instructions == "on")) {
     report.compute.instructions_per_robot_round = CountInstructions(*file, args);
     if (report.compute.instructions_per_robot_round) {
       report.compute.instructions_counter = "callgrind";

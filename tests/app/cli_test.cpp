@@ -13,6 +13,19 @@
 
 namespace {
 
+// Whether this test (and so the bristle beside it) is built with AddressSanitizer, as the asan preset does.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizerBuild = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizerBuild = true;
+#else
+constexpr bool kAddressSanitizerBuild = false;
+#endif
+#else
+constexpr bool kAddressSanitizerBuild = false;
+#endif
+
 namespace fs = std::filesystem;
 
 struct Result {
@@ -247,8 +260,18 @@ TEST_F(CliTest, BudgetReportsComputePerDecideAndRobotRound) {
 }
 
 TEST_F(CliTest, BudgetCountsInstructionsUnderCallgrindWhenValgrindIsInstalled) {
-  if (std::system("command -v valgrind >/dev/null 2>&1") != 0) GTEST_SKIP() << "valgrind is not installed";
   Write("s.toml", "behavior.name = \"com_rendezvous\"\nrobots = 6\nrounds = 20\n");
+  if (kAddressSanitizerBuild) {
+    // Valgrind cannot run an AddressSanitizer program: auto leaves the count out, on says why.
+    const Result automatic = Bristle("budget s.toml --json");
+    ASSERT_EQ(automatic.code, 0) << automatic.err;
+    EXPECT_TRUE(nlohmann::json::parse(automatic.out)["compute"]["instructions_per_robot_round"].is_null());
+    const Result on = Bristle("budget s.toml --json --instructions on");
+    EXPECT_EQ(on.code, 2);
+    EXPECT_NE(on.err.find("AddressSanitizer"), std::string::npos) << on.err;
+    return;
+  }
+  if (std::system("command -v valgrind >/dev/null 2>&1") != 0) GTEST_SKIP() << "valgrind is not installed";
   const Result r = Bristle("budget s.toml --json --instructions on");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json compute = nlohmann::json::parse(r.out)["compute"];
