@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The bristle command line, run as a user runs it: exit codes, messages, files written or not.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +9,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/files.h"
+#include "support/process.h"
 
 namespace {
 
@@ -28,61 +30,28 @@ constexpr bool kAddressSanitizerBuild = false;
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using bristle::test::ReadFile;
+using Result = bristle::test::Output;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-class CliTest : public ::testing::Test {
+class CliTest : public bristle::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / ("bristle-cli-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
-  }
+  CliTest() : TempDirTest("bristle-cli") {}
 
-  // Runs bristle with `args` (shell words) in the test folder; stdout and stderr captured apart.
+  // Runs bristle with `args` (shell words, split without a shell) in the test folder; stdout and stderr captured apart.
   Result Bristle(const std::string& args) {
-    const fs::path out = m_dir / "stdout.txt";
-    const fs::path err = m_dir / "stderr.txt";
-    const std::string command = "cd '" + m_dir.string() + "' && '" BRISTLE_BINARY "' " + args + " >'" + out.string() +
-                                "' 2>'" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    Result result;
-    result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = ReadFile(out);
-    result.err = ReadFile(err);
-    fs::remove(out);
-    fs::remove(err);
+    Result result = bristle::test::RunCaptured(BRISTLE_BINARY, bristle::test::Words(args), m_dir);
+    fs::remove(m_dir / "stdout.txt");
+    fs::remove(m_dir / "stderr.txt");
     return result;
-  }
-
-  fs::path Write(const std::string& name, const std::string& text) {
-    const fs::path path = m_dir / name;
-    std::ofstream(path) << text;
-    return path;
   }
 
   // True when nothing but the given files is in the test folder.
   std::vector<std::string> Entries() {
     std::vector<std::string> names;
-    for (const auto& entry : fs::recursive_directory_iterator(m_dir)) names.push_back(fs::relative(entry.path(), m_dir).string());
+    for (const auto& entry : fs::recursive_directory_iterator(m_dir))
+      names.push_back(fs::relative(entry.path(), m_dir).string());
     return names;
   }
-
-  fs::path m_dir;
 };
 
 const std::string kScripted = "behavior.name = \"scripted\"\nrobots = 4\nrounds = 30\n";
@@ -111,8 +80,8 @@ TEST_F(CliTest, RunWritesTheDocumentedOutputs) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");  // not a terminal: no progress bar
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "run" / "summary.json"));
-  for (const char* field : {"scenario", "behavior", "robots", "seed", "noise", "rounds", "success", "success_round", "metrics",
-                            "contacts", "bytes_per_robot_round", "wall_seconds", "resolved", "version"}) {
+  for (const char* field : {"scenario", "behavior", "robots", "seed", "noise", "rounds", "success", "success_round",
+                            "metrics", "contacts", "bytes_per_robot_round", "wall_seconds", "resolved", "version"}) {
     EXPECT_TRUE(summary.contains(field)) << field;
   }
   EXPECT_EQ(summary["scenario"], "contact_demo");
@@ -146,7 +115,8 @@ TEST_F(CliTest, DefaultOutputFolderIsNamedByScenarioAndSeed) {
 
 TEST_F(CliTest, SetAndNoiseOverride) {
   Write("three.toml", kScripted);
-  const Result r = Bristle("run three.toml --out o --noise 0.05 --set rounds=12 --set behavior.params.speed=0.04 --robots 3");
+  const Result r =
+      Bristle("run three.toml --out o --noise 0.05 --set rounds=12 --set behavior.params.speed=0.04 --robots 3");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "o" / "summary.json"));
   EXPECT_DOUBLE_EQ(summary["noise"].get<double>(), 0.05);
@@ -271,7 +241,7 @@ TEST_F(CliTest, BudgetCountsInstructionsUnderCallgrindWhenValgrindIsInstalled) {
     EXPECT_NE(on.err.find("AddressSanitizer"), std::string::npos) << on.err;
     return;
   }
-  if (std::system("command -v valgrind >/dev/null 2>&1") != 0) GTEST_SKIP() << "valgrind is not installed";
+  if (!bristle::test::OnPath("valgrind")) GTEST_SKIP() << "valgrind is not installed";
   const Result r = Bristle("budget s.toml --json --instructions on");
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json compute = nlohmann::json::parse(r.out)["compute"];
@@ -280,7 +250,8 @@ TEST_F(CliTest, BudgetCountsInstructionsUnderCallgrindWhenValgrindIsInstalled) {
   EXPECT_GT(compute["instructions_per_robot_round"].get<double>(), 50.0);
   // The same run counted twice gives the same count (callgrind is deterministic; only the clock is not).
   const nlohmann::json again = nlohmann::json::parse(Bristle("budget s.toml --json --instructions on").out)["compute"];
-  EXPECT_DOUBLE_EQ(again["instructions_per_robot_round"].get<double>(), compute["instructions_per_robot_round"].get<double>());
+  EXPECT_DOUBLE_EQ(again["instructions_per_robot_round"].get<double>(),
+                   compute["instructions_per_robot_round"].get<double>());
 }
 
 }  // namespace

@@ -3,8 +3,6 @@
 // every event they name, and trace.csv read at each panel's round shows the event holding there
 // (and at no earlier round), so the captions are true. An event never reached is captioned so.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -19,16 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "support/files.h"
+#include "support/process.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using bristle::test::ReadFile;
 
 struct Row {
   int uid = 0;
@@ -159,26 +155,15 @@ std::optional<std::int64_t> EventFromTrace(const std::string& event, const Trace
   return std::nullopt;
 }
 
-class FigureEventsTest : public ::testing::Test {
+class FigureEventsTest : public bristle::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir =
-        fs::temp_directory_path() / ("bristle-panels-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
-  }
+  FigureEventsTest() : TempDirTest("bristle-panels") {}
+  // Exit code of bristle `args` (shell words, split without a shell) run in the test folder; stderr in *err.
   int Bristle(const std::string& args, std::string* err = nullptr) {
-    const std::string command = "cd '" + m_dir.string() + "' && '" BRISTLE_BINARY "' " + args + " >/dev/null 2>'" +
-                                (m_dir / "err").string() + "'";
-    const int status = std::system(command.c_str());
-    if (err != nullptr) *err = ReadFile(m_dir / "err");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const bristle::test::Output result = bristle::test::RunCaptured(BRISTLE_BINARY, bristle::test::Words(args), m_dir);
+    if (err != nullptr) *err = result.err;
+    return result.code;
   }
-  fs::path m_dir;
 };
 
 TEST_F(FigureEventsTest, ShippedFiguresReachEveryEventAndTheTraceShowsItThere) {

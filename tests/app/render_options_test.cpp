@@ -3,8 +3,6 @@
 // checked, not whole images) and viewer.html; anti-aliasing 1 and the default both draw; bad
 // colours and names exit 2 naming the key.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -15,23 +13,16 @@
 #include <vector>
 
 #include "bristle/render/render.h"
+#include "support/files.h"
+#include "support/process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using bristle::render::Rgba;
 
-struct Result {
-  int code = -1;
-  std::string err;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using bristle::test::ReadFile;
+using Result = bristle::test::Output;
 
 std::string Show(Rgba c) {
   char text[16];
@@ -48,29 +39,19 @@ const std::string kOneRobot =
     "behavior.name = \"scripted\"\nrounds = 2\n[behavior.params]\nspeed = 0.0\nturn_deg = 0.0\n"
     "[[placement.robots]]\nx = 5.0\ny = 5.0\nheading_deg = 0.0\n";
 
-class CliRender : public ::testing::Test {
+class CliRender : public bristle::test::TempDirTest {
  protected:
+  CliRender() : TempDirTest("bristle-cli-render") {}
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() /
-            ("bristle-cli-render-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-    std::ofstream(m_dir / "one.toml") << kOneRobot;
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
+    TempDirTest::SetUp();
+    Write("one.toml", kOneRobot);
   }
 
+  // Runs bristle with `args` (shell words, split without a shell) in the test folder; stderr captured.
   Result Bristle(const std::string& args) {
-    const fs::path err = m_dir / "stderr.txt";
-    const std::string command =
-        "cd '" + m_dir.string() + "' && '" BRISTLE_BINARY "' " + args + " >/dev/null 2>'" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    Result result;
-    result.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.err = ReadFile(err);
-    fs::remove(err);
+    Result result = bristle::test::RunCaptured(BRISTLE_BINARY, bristle::test::Words(args), m_dir);
+    fs::remove(m_dir / "stdout.txt");
+    fs::remove(m_dir / "stderr.txt");
     return result;
   }
 
@@ -83,8 +64,6 @@ class CliRender : public ::testing::Test {
     const bristle::render::Point p = bristle::render::RoomToPixel(scene, style, {x, y});
     return image.At(static_cast<int>(p.x), static_cast<int>(p.y));
   }
-
-  fs::path m_dir;
 };
 
 TEST_F(CliRender, BackgroundAndPaletteReachTheFramesAndTheViewer) {

@@ -6,9 +6,7 @@ set(_bristle_test_mpi 0)
 if(BRISTLE_MPI AND MPIEXEC_EXECUTABLE)
   set(_bristle_test_mpi 1)
 endif()
-bristle_add_test(distributed_sweep_test SOURCES distributed_sweep_test.cpp LIBS nlohmann_json::nlohmann_json)
-add_dependencies(distributed_sweep_test bristle)
+bristle_add_cli_test(distributed_sweep_test SOURCES distributed_sweep_test.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(distributed_sweep_test PRIVATE
-  BRISTLE_BINARY="$<TARGET_FILE:bristle>"
   BRISTLE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
   BRISTLE_TEST_MPI=${_bristle_test_mpi})

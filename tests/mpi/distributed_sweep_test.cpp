@@ -3,12 +3,8 @@
 // compared with a local sweep of the same grid, and a sweep that loses a rank, resumed.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,7 +15,8 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "support/files.h"
+#include "support/process.h"
 
 namespace {
 
@@ -32,17 +29,13 @@ rounds = 120
 )";
 constexpr const char* kGrid = "--noise 0,0.2 --seeds 1..4";
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using bristle::test::ReadFile;
 
-// Exit code of a shell command; its output goes to `log`.
-int Shell(const std::string& command, const fs::path& log) {
-  const int status = std::system((command + " >" + log.string() + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+// Exit code of `words` (a program and its arguments, run without a shell in `dir`); its stdout and
+// stderr both go to `log`.
+int RunLogged(const std::vector<std::string>& words, const fs::path& dir, const fs::path& log) {
+  const std::vector<std::string> args(words.begin() + 1, words.end());
+  return bristle::test::Child(words.front(), args, bristle::test::ChildOptions{dir, log, log, {}}).Wait().code;
 }
 
 // runs.jsonl as key -> record, without the one field that differs between equal runs (wall time).
@@ -60,35 +53,45 @@ std::map<std::string, nlohmann::json> Records(const fs::path& runs) {
   return records;
 }
 
-std::string Mpirun(int ranks) {
-  return std::string(BRISTLE_MPIEXEC) + " --oversubscribe --allow-run-as-root --bind-to none -n " +
-         std::to_string(ranks) + " ";
+std::vector<std::string> Mpirun(int ranks) {
+  return {BRISTLE_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "--bind-to", "none", "-n", std::to_string(ranks)};
 }
 
-class DistributedSweep : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / (std::string("bristle_mpi_") + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-    std::ofstream(m_dir / "small.toml") << kScenario;
+// `words` followed by the words of each of `more` (shell words, split without a shell).
+std::vector<std::string> Command(std::vector<std::string> words, std::initializer_list<std::string> more) {
+  for (const std::string& line : more) {
+    for (std::string& word : bristle::test::Words(line)) words.push_back(std::move(word));
   }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
+  return words;
+}
+
+class DistributedSweep : public bristle::test::TempDirTest {
+ protected:
+  DistributedSweep() : TempDirTest("bristle_mpi") {}
+  void SetUp() override {
+    TempDirTest::SetUp();
+    Write("small.toml", kScenario);
   }
 
-  // bristle sweep over the grid (plus `extra`) into `out`, started by `launcher`; returns the exit code.
-  int Sweep(const std::string& launcher, const std::string& out, const std::string& extra, const std::string& grid = kGrid) {
-    return Shell(launcher + BRISTLE_BINARY + " sweep " + (m_dir / "small.toml").string() + " " + grid + " " + extra +
-                     " --no-plots --out " + (m_dir / out).string(),
-                 m_dir / (out + ".log"));
+  // bristle sweep over the grid (plus `extra`) into `out`, started by `launcher` (empty: directly); returns the exit
+  // code.
+  int Sweep(const std::vector<std::string>& launcher, const std::string& out, const std::string& extra,
+            const std::string& grid = kGrid) {
+    std::vector<std::string> words = launcher;
+    words.insert(words.end(), {BRISTLE_BINARY, "sweep", (m_dir / "small.toml").string()});
+    words = Command(words, {grid, extra});
+    words.insert(words.end(), {"--no-plots", "--out", (m_dir / out).string()});
+    return RunLogged(words, m_dir, m_dir / (out + ".log"));
+  }
+  // bristle merge with `args` (shell words); its output in merge.log.
+  int Merge(const std::string& args) {
+    return RunLogged(Command({BRISTLE_BINARY, "merge"}, {args}), m_dir, m_dir / "merge.log");
   }
   std::string Log(const std::string& out) { return ReadFile(m_dir / (out + ".log")); }
 
   // The reference: a local sweep on two threads, with `runs` runs.
   void LocalSweep(std::size_t runs, const std::string& grid = kGrid) {
-    ASSERT_EQ(Sweep("", "local", "-j 2", grid), 0) << Log("local");
+    ASSERT_EQ(Sweep({}, "local", "-j 2", grid), 0) << Log("local");
     ASSERT_EQ(Records(m_dir / "local" / "runs.jsonl").size(), runs);
   }
 
@@ -97,8 +100,6 @@ class DistributedSweep : public ::testing::Test {
     EXPECT_EQ(ReadFile(m_dir / out / "sigma50.csv"), ReadFile(m_dir / "local" / "sigma50.csv")) << out;
     EXPECT_EQ(Records(m_dir / out / "runs.jsonl"), Records(m_dir / "local" / "runs.jsonl")) << out;
   }
-
-  fs::path m_dir;
 };
 
 TEST_F(DistributedSweep, ShardsMergedEqualTheLocalSweep) {
@@ -106,7 +107,7 @@ TEST_F(DistributedSweep, ShardsMergedEqualTheLocalSweep) {
   std::size_t sum = 0;
   for (int k = 1; k <= 3; ++k) {
     const std::string shard = "shard" + std::to_string(k);
-    ASSERT_EQ(Sweep("", shard, "-j 1 --shard " + std::to_string(k) + "/3"), 0) << Log(shard);
+    ASSERT_EQ(Sweep({}, shard, "-j 1 --shard " + std::to_string(k) + "/3"), 0) << Log(shard);
     EXPECT_TRUE(fs::exists(m_dir / shard / "shard.json"));
     EXPECT_FALSE(fs::exists(m_dir / shard / "table.csv")) << "a shard's table would describe part of the grid";
     sum += Records(m_dir / shard / "runs.jsonl").size();
@@ -117,32 +118,28 @@ TEST_F(DistributedSweep, ShardsMergedEqualTheLocalSweep) {
   const std::pair<const char*, std::string> merges[] = {{"merged", s1 + " " + s2 + " " + s3},
                                                         {"merged_again", s3 + " " + s1 + " " + s2}};
   for (const auto& [out, shards] : merges) {
-    ASSERT_EQ(Shell(std::string(BRISTLE_BINARY) + " merge " + shards + " --no-plots --out " + (m_dir / out).string(),
-                    m_dir / "merge.log"),
-              0)
-        << ReadFile(m_dir / "merge.log");
+    ASSERT_EQ(Merge(shards + " --no-plots --out " + (m_dir / out).string()), 0) << ReadFile(m_dir / "merge.log");
   }
   ExpectSameAsLocal("merged");
   // The merged runs.jsonl is in plan order, whatever the order of the shards: every merge writes the same file.
   EXPECT_EQ(ReadFile(m_dir / "merged" / "runs.jsonl"), ReadFile(m_dir / "merged_again" / "runs.jsonl"));
   // A merged folder is a complete local sweep: resuming it runs nothing.
-  ASSERT_EQ(Sweep("", "merged", "-j 1"), 0) << Log("merged");
+  ASSERT_EQ(Sweep({}, "merged", "-j 1"), 0) << Log("merged");
   EXPECT_NE(Log("merged").find("8 runs in 2 cells (8 already in"), std::string::npos) << Log("merged");
 }
 
 TEST_F(DistributedSweep, MergeReportsMissingDuplicatedAndIncompleteShards) {
   for (int k = 1; k <= 3; ++k) {
-    ASSERT_EQ(Sweep("", "shard" + std::to_string(k), "-j 1 --shard " + std::to_string(k) + "/3"), 0);
+    ASSERT_EQ(Sweep({}, "shard" + std::to_string(k), "-j 1 --shard " + std::to_string(k) + "/3"), 0);
   }
   const std::string s1 = (m_dir / "shard1").string(), s2 = (m_dir / "shard2").string(),
                     s3 = (m_dir / "shard3").string();
   const std::string out = " --out " + (m_dir / "merged").string();
-  auto merge = [&](const std::string& dirs) {
-    return Shell(std::string(BRISTLE_BINARY) + " merge --no-plots " + dirs + out, m_dir / "merge.log");
-  };
+  auto merge = [&](const std::string& dirs) { return Merge("--no-plots " + dirs + out); };
 
   EXPECT_EQ(merge(s1 + " " + s3), 2);
-  EXPECT_NE(ReadFile(m_dir / "merge.log").find("shard 2/3 missing"), std::string::npos) << ReadFile(m_dir / "merge.log");
+  EXPECT_NE(ReadFile(m_dir / "merge.log").find("shard 2/3 missing"), std::string::npos)
+      << ReadFile(m_dir / "merge.log");
 
   fs::copy(m_dir / "shard3", m_dir / "shard3copy");
   EXPECT_EQ(merge(s1 + " " + s2 + " " + s3 + " " + (m_dir / "shard3copy").string()), 2);
@@ -150,7 +147,7 @@ TEST_F(DistributedSweep, MergeReportsMissingDuplicatedAndIncompleteShards) {
       << ReadFile(m_dir / "merge.log");
 
   // A shard cut from another N.
-  ASSERT_EQ(Sweep("", "half", "-j 1 --shard 1/2"), 0);
+  ASSERT_EQ(Sweep({}, "half", "-j 1 --shard 1/2"), 0);
   EXPECT_EQ(merge(s1 + " " + s2 + " " + (m_dir / "half").string()), 2);
   EXPECT_NE(ReadFile(m_dir / "merge.log").find("the same N"), std::string::npos) << ReadFile(m_dir / "merge.log");
 
@@ -167,13 +164,13 @@ TEST_F(DistributedSweep, MergeReportsMissingDuplicatedAndIncompleteShards) {
   EXPECT_FALSE(fs::exists(m_dir / "merged" / "table.csv")) << "a refused merge wrote output";
 
   // Rerunning the shard's command finishes it, and the merge goes through.
-  ASSERT_EQ(Sweep("", "shard2", "-j 1 --shard 2/3"), 0);
+  ASSERT_EQ(Sweep({}, "shard2", "-j 1 --shard 2/3"), 0);
   EXPECT_NE(Log("shard2").find("small 2/3: 3 runs (2 already in"), std::string::npos) << Log("shard2");
   EXPECT_NE(Log("shard2").find(", 1 run now"), std::string::npos) << Log("shard2");
   EXPECT_EQ(merge(s1 + " " + s2 + " " + s3), 0) << ReadFile(m_dir / "merge.log");
 
   // A shard folder refuses another shard's command.
-  EXPECT_EQ(Sweep("", "shard1", "-j 1 --shard 2/3"), 2);
+  EXPECT_EQ(Sweep({}, "shard1", "-j 1 --shard 2/3"), 2);
   EXPECT_NE(Log("shard1").find("holds shard 1/3"), std::string::npos) << Log("shard1");
 }
 
@@ -234,19 +231,18 @@ TEST_F(DistributedSweep, KilledRankLosesNoFinishedRun) {
   LocalSweep(total, grid);
 
   const std::string tag = m_dir.filename().string();
-  const std::string command = Mpirun(3) + BRISTLE_BINARY + " sweep " + (m_dir / "small.toml").string() + " " + grid +
-                              " --no-plots --out " + (m_dir / "mpi").string() + " >" + (m_dir / "killed.log").string() + " 2>&1";
-  ::setenv("BRISTLE_TEST_TAG", tag.c_str(), 1);
-  pid_t shell = 0;
-  const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
-  ASSERT_EQ(::posix_spawn(&shell, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
-  ::unsetenv("BRISTLE_TEST_TAG");
+  std::vector<std::string> words = Mpirun(3);
+  words.insert(words.end(), {BRISTLE_BINARY, "sweep", (m_dir / "small.toml").string()});
+  words = Command(words, {grid});
+  words.insert(words.end(), {"--no-plots", "--out", (m_dir / "mpi").string()});
+  const std::vector<std::string> args(words.begin() + 1, words.end());
+  bristle::test::Child mpirun(
+      words.front(), args, bristle::test::ChildOptions{m_dir, "killed.log", "killed.log", {"BRISTLE_TEST_TAG=" + tag}});
 
   // Wait (without a deadline on how fast it goes) for some finished runs, then kill rank 1.
-  int status = 0;
   bool exited = false;
   while (LineCount(m_dir / "mpi" / "runs.jsonl") < 3) {
-    if (::waitpid(shell, &status, WNOHANG) == shell) {
+    if (!mpirun.Running()) {
       exited = true;
       break;
     }
@@ -256,8 +252,8 @@ TEST_F(DistributedSweep, KilledRankLosesNoFinishedRun) {
   const std::vector<pid_t> victims = RanksOf(tag, 1);
   ASSERT_EQ(victims.size(), 1U);
   ASSERT_EQ(::kill(victims[0], SIGKILL), 0);
-  ASSERT_EQ(::waitpid(shell, &status, 0), shell);
-  EXPECT_NE(WEXITSTATUS(status), 0) << "mpirun reported success after losing a rank";
+  const bristle::test::ChildEnd end = mpirun.Wait();
+  EXPECT_FALSE(end.exited && end.code == 0) << "mpirun reported success after losing a rank";
 
   const std::map<std::string, nlohmann::json> before = Records(m_dir / "mpi" / "runs.jsonl");
   ASSERT_GE(before.size(), 3U);
@@ -266,7 +262,8 @@ TEST_F(DistributedSweep, KilledRankLosesNoFinishedRun) {
   // The resumed sweep runs only what is missing, and ends with the local sweep's results.
   ASSERT_EQ(Sweep(Mpirun(3), "mpi", "", grid), 0) << Log("mpi");
   const std::size_t done = before.size();
-  EXPECT_NE(Log("mpi").find(std::to_string(total) + " runs (" + std::to_string(done) + " already in"), std::string::npos)
+  EXPECT_NE(Log("mpi").find(std::to_string(total) + " runs (" + std::to_string(done) + " already in"),
+            std::string::npos)
       << Log("mpi");
   EXPECT_NE(Log("mpi").find(", " + std::to_string(total - done) + " run now"), std::string::npos) << Log("mpi");
   const std::map<std::string, nlohmann::json> after = Records(m_dir / "mpi" / "runs.jsonl");

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "support/files.h"
+
 namespace bristle {
 namespace {
 
@@ -57,20 +59,14 @@ int CallMain(std::vector<std::string> words, const std::vector<BehaviorEntry>& e
   return cli::Main(static_cast<int>(words.size()), argv.data(), extra);
 }
 
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("bristle-cli-main-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 nlohmann::json ReadJson(const fs::path& file) {
   std::ifstream in(file);
   return nlohmann::json::parse(in);
 }
 
 TEST(CliMain, ExtraBehaviorsAreListedAndRunWithAndWithoutEvaluator) {
-  const fs::path dir = TempDir("run");
+  const test::TempDir temp("bristle-cli-main", "run");
+  const fs::path& dir = temp.Path();
   BehaviorEntry judged{
       IdleInfo("cli_judged"),
       [](const Params&, const WorldDef&) { return std::unique_ptr<Evaluator>(std::make_unique<FirstRound>()); },
@@ -97,7 +93,6 @@ TEST(CliMain, ExtraBehaviorsAreListedAndRunWithAndWithoutEvaluator) {
   EXPECT_TRUE(plain["metrics"].contains("path_length_mean"));
   const nlohmann::json judgedSummary = ReadJson(dir / "judged" / "summary.json");
   EXPECT_EQ(judgedSummary["success"], true);
-  fs::remove_all(dir);
 }
 
 TEST(CliMain, NameClashWithAShippedBehaviorExitsTwoWithTheName) {

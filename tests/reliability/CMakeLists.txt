@@ -10,16 +10,10 @@ target_link_libraries(reliability_soak PRIVATE bristle_scenarios)
 bristle_warnings(reliability_soak)
 
 # `bristle run` as a child process: faults end to end, SIGKILL and SIGINT/SIGTERM.
-bristle_add_test(reliability_outputs_test SOURCES outputs_test.cpp LIBS nlohmann_json::nlohmann_json)
-add_dependencies(reliability_outputs_test bristle)
-target_compile_definitions(reliability_outputs_test PRIVATE BRISTLE_BINARY="$<TARGET_FILE:bristle>")
+bristle_add_cli_test(reliability_outputs_test SOURCES outputs_test.cpp LIBS nlohmann_json::nlohmann_json)
 
 # The edge values through the binary: exit 2 with a clear message, or a finished run.
-bristle_add_test(reliability_edge_cli_test SOURCES edge_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
-add_dependencies(reliability_edge_cli_test bristle)
-target_compile_definitions(reliability_edge_cli_test PRIVATE BRISTLE_BINARY="$<TARGET_FILE:bristle>")
+bristle_add_cli_test(reliability_edge_cli_test SOURCES edge_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 
 # `bristle sweep` as a child process: SIGKILL at random moments then resume, SIGINT.
-bristle_add_test(reliability_sweep_outputs_test SOURCES sweep_outputs_test.cpp LIBS nlohmann_json::nlohmann_json)
-add_dependencies(reliability_sweep_outputs_test bristle)
-target_compile_definitions(reliability_sweep_outputs_test PRIVATE BRISTLE_BINARY="$<TARGET_FILE:bristle>")
+bristle_add_cli_test(reliability_sweep_outputs_test SOURCES sweep_outputs_test.cpp LIBS nlohmann_json::nlohmann_json)

@@ -19,21 +19,10 @@ namespace fs = std::filesystem;
 const std::string kBinary = BRISTLE_BINARY;
 const std::string kBase = "behavior.name = \"com_rendezvous\"\nrobots = 10\nrounds = 50\n";
 
-class EdgeCliTest : public ::testing::Test {
+class EdgeCliTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / ("bristle-rel-edge-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
-  }
-  fs::path Write(const std::string& text) {
-    std::ofstream(m_dir / "edge.toml", std::ios::binary) << text;
-    return m_dir / "edge.toml";
-  }
+  EdgeCliTest() : TempDirTest("bristle-rel-edge") {}
+  fs::path Write(const std::string& text) const { return TempDirTest::Write("edge.toml", text); }
   // `bristle run FILE --set SETS...`; the exit code.
   int Run(const fs::path& file, const std::vector<std::string>& sets = {}) {
     fs::remove_all(m_dir / "out");
@@ -43,7 +32,7 @@ class EdgeCliTest : public ::testing::Test {
     EXPECT_TRUE(end.exited) << "ended by signal " << end.signal;
     return end.code;
   }
-  std::string Stderr() const { return ReadAll(m_dir / "stderr.txt"); }
+  std::string Stderr() const { return ReadFile(m_dir / "stderr.txt"); }
   // Exit 2, a message that names `key` and starts with "bristle: ", and no output folder.
   void ExpectRefused(const fs::path& file, const std::vector<std::string>& sets, const std::string& key) {
     EXPECT_EQ(Run(file, sets), 2) << Stderr();
@@ -55,14 +44,12 @@ class EdgeCliTest : public ::testing::Test {
   // Exit 0 and a summary whose metrics are finite or null.
   void ExpectRuns(const fs::path& file, const std::vector<std::string>& sets) {
     ASSERT_EQ(Run(file, sets), 0) << Stderr();
-    const nlohmann::json summary = nlohmann::json::parse(ReadAll(m_dir / "out" / "summary.json"));
+    const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "out" / "summary.json"));
     EXPECT_GE(summary["rounds"].get<int>(), 1);
     for (const auto& [name, value] : summary["metrics"].items()) {
       EXPECT_TRUE(value.is_null() || std::isfinite(value.get<double>())) << name;
     }
   }
-
-  fs::path m_dir;
 };
 
 TEST_F(EdgeCliTest, HugeSwarm) {
@@ -104,7 +91,8 @@ TEST_F(EdgeCliTest, DeeplyNestedTables) {
   std::string dotted = "a";
   for (int i = 0; i < 10'000; ++i) dotted += ".a";
   ExpectRefused(Write(kBase + dotted + " = 1\n"), {}, "nested more than 64 levels");
-  ExpectRefused(Write(kBase + "x = " + std::string(100'000, '[') + std::string(100'000, ']') + "\n"), {}, "malformed TOML");
+  ExpectRefused(Write(kBase + "x = " + std::string(100'000, '[') + std::string(100'000, ']') + "\n"), {},
+                "malformed TOML");
 }
 
 TEST_F(EdgeCliTest, HundredMegabyteFile) {

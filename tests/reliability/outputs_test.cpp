@@ -18,26 +18,10 @@ namespace fs = std::filesystem;
 
 const std::string kBinary = BRISTLE_BINARY;
 
-class OutputsTest : public ::testing::Test {
+class OutputsTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "-" + info->name();
-    for (char& c : name) c = (c == '/') ? '-' : c;
-    m_dir = fs::temp_directory_path() / ("bristle-rel-" + name + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
-  }
-  fs::path Write(const std::string& name, const std::string& text) {
-    std::ofstream(m_dir / name) << text;
-    return m_dir / name;
-  }
-  std::string Stderr() const { return ReadAll(m_dir / "stderr.txt"); }
-
-  fs::path m_dir;
+  OutputsTest() : TempDirTest("bristle-rel", true) {}
+  std::string Stderr() const { return ReadFile(m_dir / "stderr.txt"); }
 };
 
 // ---- faults ------------------------------------------------------------------------------------
@@ -72,8 +56,8 @@ TEST_P(FaultTest, EveryBehaviorSurvives) {
   const FaultCase& fault = GetParam();
   for (const char* behavior : {"rendezvous_leader", "follow_leader", "circle", "com_rendezvous", "scripted"}) {
     SCOPED_TRACE(behavior);
-    const fs::path file = Write("fault.toml", "behavior.name = \"" + std::string(behavior) +
-                                                  "\"\nrobots = 10\nrounds = 250\nseed = 3\n");
+    const fs::path file =
+        Write("fault.toml", "behavior.name = \"" + std::string(behavior) + "\"\nrobots = 10\nrounds = 250\nseed = 3\n");
     std::vector<std::string> args{"run", file.string(), "--quiet", "--out", "out"};
     for (const std::string& set : fault.sets) {
       args.push_back("--set");
@@ -82,7 +66,7 @@ TEST_P(FaultTest, EveryBehaviorSurvives) {
     const ChildEnd end = RunToEnd(kBinary, args, m_dir);
     ASSERT_TRUE(end.exited) << fault.name << ": " << behavior << " ended by signal " << end.signal << "\n" << Stderr();
     ASSERT_EQ(end.code, 0) << fault.name << ": " << behavior << "\n" << Stderr();
-    const nlohmann::json summary = nlohmann::json::parse(ReadAll(m_dir / "out" / "summary.json"));
+    const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "out" / "summary.json"));
     EXPECT_EQ(summary["behavior"], behavior);
     EXPECT_GE(summary["rounds"].get<int>(), 1);
     EXPECT_TRUE(std::isfinite(summary["bytes_per_robot_round"].get<double>()));
@@ -93,7 +77,9 @@ TEST_P(FaultTest, EveryBehaviorSurvives) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, FaultTest, ::testing::ValuesIn(FaultCases()),
-                         [](const ::testing::TestParamInfo<FaultCase>& fault) { return std::string(fault.param.name); });
+                         [](const ::testing::TestParamInfo<FaultCase>& fault) {
+                           return std::string(fault.param.name);
+                         });
 
 // ---- SIGKILL -----------------------------------------------------------------------------------
 
@@ -101,7 +87,7 @@ INSTANTIATE_TEST_SUITE_P(Faults, FaultTest, ::testing::ValuesIn(FaultCases()),
 void ExpectWholeOrAbsent(const fs::path& out) {
   const fs::path summary_path = out / "summary.json";
   if (!fs::exists(summary_path)) return;
-  const std::string text = ReadAll(summary_path);
+  const std::string text = ReadFile(summary_path);
   nlohmann::json summary;
   ASSERT_NO_THROW(summary = nlohmann::json::parse(text)) << text.substr(0, 200);
   ASSERT_TRUE(summary.contains("version"));
@@ -111,7 +97,7 @@ void ExpectWholeOrAbsent(const fs::path& out) {
     ASSERT_TRUE(fs::exists(out / file)) << file;
     if (file == "trace.csv") {
       // Whole: a header, then one line per robot and round (0 .. rounds), each ending in a newline.
-      const std::string trace = ReadAll(out / file);
+      const std::string trace = ReadFile(out / file);
       ASSERT_FALSE(trace.empty());
       EXPECT_EQ(trace.back(), '\n');
     }
@@ -119,9 +105,10 @@ void ExpectWholeOrAbsent(const fs::path& out) {
 }
 
 TEST_F(OutputsTest, SigkillAtRandomMomentsLeavesWholeOrNoSummary) {
-  const fs::path file = Write("long.toml",
-                              "behavior.name = \"scripted\"\nbehavior.params.speed = 0.1\nbehavior.params.turn_deg = 3\n"
-                              "robots = 20\nrounds = 400\n");
+  const fs::path file =
+      Write("long.toml",
+            "behavior.name = \"scripted\"\nbehavior.params.speed = 0.1\nbehavior.params.turn_deg = 3\n"
+            "robots = 20\nrounds = 400\n");
   const std::vector<std::string> args{"run", file.string(), "--quiet", "--trace", "--contacts", "--out", "out"};
   // How long a whole run takes here, so the kills spread over its start, middle and end.
   const auto start = std::chrono::steady_clock::now();
@@ -134,8 +121,8 @@ TEST_F(OutputsTest, SigkillAtRandomMomentsLeavesWholeOrNoSummary) {
   int killed_running = 0;
   for (int kill = 0; kill < 8; ++kill) {
     const double at = moment(random);
-    SCOPED_TRACE("random seed " + std::to_string(seed) + ", kill " + std::to_string(kill) + " at " + std::to_string(at) +
-                 " s of a " + std::to_string(whole) + " s run");
+    SCOPED_TRACE("random seed " + std::to_string(seed) + ", kill " + std::to_string(kill) + " at " +
+                 std::to_string(at) + " s of a " + std::to_string(whole) + " s run");
     if (kill % 2 == 1) fs::remove_all(m_dir / "out");  // half the kills without a previous output
     Child child(kBinary, args, m_dir);
     std::this_thread::sleep_for(std::chrono::duration<double>(at));
@@ -151,9 +138,10 @@ TEST_F(OutputsTest, SigkillAtRandomMomentsLeavesWholeOrNoSummary) {
 // ---- SIGINT ------------------------------------------------------------------------------------
 
 TEST_F(OutputsTest, SigintStopsCleanlyWithExitCode130) {
-  const fs::path file = Write("endless.toml",
-                              "behavior.name = \"scripted\"\nbehavior.params.speed = 0.1\nbehavior.params.turn_deg = 3\n"
-                              "robots = 20\nrounds = 100000000\n");
+  const fs::path file =
+      Write("endless.toml",
+            "behavior.name = \"scripted\"\nbehavior.params.speed = 0.1\nbehavior.params.turn_deg = 3\n"
+            "robots = 20\nrounds = 100000000\n");
   for (const bool frames : {false, true}) {
     SCOPED_TRACE(frames ? "with frames" : "trace and contacts");
     std::vector<std::string> args{"run", file.string(), "--quiet", "--trace", "--contacts", "--out", "out"};
@@ -172,11 +160,11 @@ TEST_F(OutputsTest, SigintStopsCleanlyWithExitCode130) {
 }
 
 TEST_F(OutputsTest, SigintAndSigtermKeepThePreviousOutput) {
-  const fs::path file = Write("endless.toml",
-                              "behavior.name = \"scripted\"\nbehavior.params.speed = 0.1\nrobots = 20\nrounds = 300\n");
+  const fs::path file =
+      Write("endless.toml", "behavior.name = \"scripted\"\nbehavior.params.speed = 0.1\nrobots = 20\nrounds = 300\n");
   ASSERT_EQ(RunToEnd(kBinary, {"run", file.string(), "--quiet", "--trace", "--out", "out"}, m_dir).code, 0) << Stderr();
-  const std::string summary = ReadAll(m_dir / "out" / "summary.json");
-  const std::string trace = ReadAll(m_dir / "out" / "trace.csv");
+  const std::string summary = ReadFile(m_dir / "out" / "summary.json");
+  const std::string trace = ReadFile(m_dir / "out" / "trace.csv");
   for (const int signal_number : {SIGINT, SIGTERM}) {
     Child child(kBinary, {"run", file.string(), "--quiet", "--trace", "--rounds", "100000000", "--out", "out"}, m_dir);
     ASSERT_TRUE(WaitFor([&] { return !PartialFiles(m_dir / "out").empty(); }, 120.0));
@@ -185,8 +173,8 @@ TEST_F(OutputsTest, SigintAndSigtermKeepThePreviousOutput) {
     ASSERT_TRUE(end.exited);
     EXPECT_EQ(end.code, 128 + signal_number);
     EXPECT_EQ(PartialFiles(m_dir).size(), 0U);
-    EXPECT_EQ(ReadAll(m_dir / "out" / "summary.json"), summary);
-    EXPECT_EQ(ReadAll(m_dir / "out" / "trace.csv"), trace);
+    EXPECT_EQ(ReadFile(m_dir / "out" / "summary.json"), summary);
+    EXPECT_EQ(ReadFile(m_dir / "out" / "trace.csv"), trace);
   }
 }
 

@@ -28,23 +28,22 @@ constexpr const char* kScenario =
     "robots = 20\nrounds = 600\n";
 constexpr int kRuns = 6;
 
-class SweepOutputsTest : public ::testing::Test {
+class SweepOutputsTest : public test::TempDirTest {
  protected:
+  SweepOutputsTest() : TempDirTest("bristle-rel-sweep") {}
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / ("bristle-rel-sweep-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-    std::ofstream(m_dir / "long.toml") << kScenario;
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
+    TempDirTest::SetUp();
+    Write("long.toml", kScenario);
   }
   std::vector<std::string> Args(const std::string& out) const {
-    return {"sweep", (m_dir / "long.toml").string(), "--seeds", "1..3", "--robots", "20,21", "-j", "2", "--no-plots",
-            "--quiet", "--out", out};
+    return {"sweep",      (m_dir / "long.toml").string(),
+            "--seeds",    "1..3",
+            "--robots",   "20,21",
+            "-j",         "2",
+            "--no-plots", "--quiet",
+            "--out",      out};
   }
-  std::string Stderr() const { return ReadAll(m_dir / "stderr.txt"); }
+  std::string Stderr() const { return ReadFile(m_dir / "stderr.txt"); }
   // The uninterrupted sweep into `ref`; returns its wall time in seconds.
   double Reference() {
     const auto start = std::chrono::steady_clock::now();
@@ -52,15 +51,13 @@ class SweepOutputsTest : public ::testing::Test {
     EXPECT_TRUE(end.exited && end.code == 0) << Stderr();
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-
-  fs::path m_dir;
 };
 
 // The records of a runs.jsonl: every line ending in a newline is one whole JSON object with a key.
 // A last line without its newline is allowed (RunsFile cuts it off on the next start) and skipped.
 std::vector<nlohmann::json> WholeRecords(const fs::path& path) {
   std::vector<nlohmann::json> records;
-  const std::string text = ReadAll(path);
+  const std::string text = ReadFile(path);
   std::size_t begin = 0;
   while (begin < text.size()) {
     const std::size_t end = text.find('\n', begin);
@@ -78,16 +75,17 @@ std::vector<nlohmann::json> WholeRecords(const fs::path& path) {
 // A table, when present, is whole: the reference's header and complete rows of as many fields.
 void ExpectWholeTableOrAbsent(const fs::path& table, const fs::path& reference) {
   if (!fs::exists(table)) return;
-  const std::string text = ReadAll(table);
+  const std::string text = ReadFile(table);
   ASSERT_FALSE(text.empty()) << table;
   EXPECT_EQ(text.back(), '\n') << table;
-  const std::string ref = ReadAll(reference);
+  const std::string ref = ReadFile(reference);
   const std::string header = ref.substr(0, ref.find('\n') + 1);
   ASSERT_EQ(text.rfind(header, 0), 0U) << table << ": " << text.substr(0, 200);
   const auto commas = static_cast<std::ptrdiff_t>(std::count(header.begin(), header.end(), ','));
   std::istringstream lines(text);
   std::string line;
-  while (std::getline(lines, line)) EXPECT_EQ(std::count(line.begin(), line.end(), ','), commas) << table << ": " << line;
+  while (std::getline(lines, line))
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), commas) << table << ": " << line;
 }
 
 // Hidden temporaries of the sweep's atomic writes (".table.csv.tmpPID") in `dir`.
@@ -114,8 +112,8 @@ std::map<std::string, nlohmann::json> ByKey(const std::vector<nlohmann::json>& r
 
 // The resumed sweep in `out` ran every run once and its tables are the reference's, byte for byte.
 void ExpectEqualsReference(const fs::path& out, const fs::path& ref) {
-  EXPECT_EQ(ReadAll(out / "table.csv"), ReadAll(ref / "table.csv"));
-  EXPECT_EQ(ReadAll(out / "sigma50.csv"), ReadAll(ref / "sigma50.csv"));
+  EXPECT_EQ(ReadFile(out / "table.csv"), ReadFile(ref / "table.csv"));
+  EXPECT_EQ(ReadFile(out / "sigma50.csv"), ReadFile(ref / "sigma50.csv"));
   const auto resumed = ByKey(WholeRecords(out / "runs.jsonl"));
   const auto whole = ByKey(WholeRecords(ref / "runs.jsonl"));
   EXPECT_EQ(resumed.size(), static_cast<std::size_t>(kRuns));
@@ -134,8 +132,8 @@ TEST_F(SweepOutputsTest, SigkillAtRandomMomentsThenResumeEqualsUninterrupted) {
   std::size_t kept = 0;
   for (int kill = 0; kill < 8; ++kill) {
     const double at = moment(random);
-    SCOPED_TRACE("random seed " + std::to_string(seed) + ", kill " + std::to_string(kill) + " at " + std::to_string(at) +
-                 " s of a " + std::to_string(whole) + " s sweep");
+    SCOPED_TRACE("random seed " + std::to_string(seed) + ", kill " + std::to_string(kill) + " at " +
+                 std::to_string(at) + " s of a " + std::to_string(whole) + " s sweep");
     // The folder is kept from kill to kill, so each start resumes what the previous kills left.
     Child child(kBinary, Args("killed"), m_dir);
     std::this_thread::sleep_for(std::chrono::duration<double>(at));
@@ -148,7 +146,7 @@ TEST_F(SweepOutputsTest, SigkillAtRandomMomentsThenResumeEqualsUninterrupted) {
     ExpectWholeTableOrAbsent(m_dir / "killed" / "table.csv", m_dir / "ref" / "table.csv");
     ExpectWholeTableOrAbsent(m_dir / "killed" / "sigma50.csv", m_dir / "ref" / "sigma50.csv");
     if (fs::exists(m_dir / "killed" / "sweep.json")) {
-      EXPECT_TRUE(nlohmann::json::accept(ReadAll(m_dir / "killed" / "sweep.json")));
+      EXPECT_TRUE(nlohmann::json::accept(ReadFile(m_dir / "killed" / "sweep.json")));
     }
   }
   EXPECT_GT(killed_running, 0) << "every kill came after the sweep had ended";
@@ -185,7 +183,7 @@ TEST_F(SweepOutputsTest, SigintKeepsFinishedRunsDropsThePartialOnesAndExits130) 
     if (after_first) {
       EXPECT_GE(records.size(), 1U);
     }
-    const std::string text = ReadAll(m_dir / "int" / "runs.jsonl");
+    const std::string text = ReadFile(m_dir / "int" / "runs.jsonl");
     EXPECT_TRUE(text.empty() || text.back() == '\n');
     EXPECT_EQ(PartialFiles(m_dir).size(), 0U);
     EXPECT_EQ(SweepTemporaries(m_dir / "int").size(), 0U);
@@ -194,8 +192,9 @@ TEST_F(SweepOutputsTest, SigintKeepsFinishedRunsDropsThePartialOnesAndExits130) 
     // Rerunning the command resumes: the kept runs are reused and the tables equal the whole sweep's.
     const ChildEnd resumed = RunToEnd(kBinary, Args("int"), m_dir);
     ASSERT_TRUE(resumed.exited && resumed.code == 0) << Stderr();
-    EXPECT_NE(ReadAll(m_dir / "stdout.txt").find("(" + std::to_string(records.size()) + " already in"), std::string::npos)
-        << ReadAll(m_dir / "stdout.txt");
+    EXPECT_NE(ReadFile(m_dir / "stdout.txt").find("(" + std::to_string(records.size()) + " already in"),
+              std::string::npos)
+        << ReadFile(m_dir / "stdout.txt");
     ExpectEqualsReference(m_dir / "int", m_dir / "ref");
   }
 }

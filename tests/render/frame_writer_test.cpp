@@ -9,6 +9,7 @@
 
 #include "bristle/engine/observer.h"
 #include "render_test_support.h"
+#include "support/files.h"
 
 namespace bristle::render {
 namespace {
@@ -23,17 +24,11 @@ std::unique_ptr<World> SmallWorld(Status status = Status::Close) {
   WorldDef def;
   def.beacons.push_back({"P", 5.0, 5.0, 2.0, 0.3});
   const auto poses = RandomPlacement(def, 6, 7);
-  return std::make_unique<World>(def, poses, [status](const ControllerContext&) {
-    return std::make_unique<test::Cruise>(status);
-  });
+  return std::make_unique<World>(def, poses,
+                                 [status](const ControllerContext&) { return std::make_unique<test::Cruise>(status); });
 }
 
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using bristle::test::ReadFile;
 
 TEST(render_FrameWriter, WritesEveryKRoundsInRoundOrderWithTheFinalRound) {
   const auto dir = TempDir("every");
@@ -56,7 +51,7 @@ TEST(render_FrameWriter, WritesEveryKRoundsInRoundOrderWithTheFinalRound) {
     ASSERT_TRUE(std::filesystem::exists(dir / name)) << name;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_000005.png"));
-  EXPECT_EQ(ReadAll(dir / "frames.csv"),
+  EXPECT_EQ(ReadFile(dir / "frames.csv"),
             "frame,round,file\n0,0,frame_000000.png\n1,3,frame_000001.png\n2,6,frame_000002.png\n"
             "3,9,frame_000003.png\n4,10,frame_000004.png\n");
   // Frame 0 is the initial placement: robot 1 is where it started, drawn with the status it had
@@ -134,8 +129,9 @@ TEST(render_FrameWriter, PipesTheRunToFfmpegInRoundOrder) {
   Observer* observers[] = {&writer};
   RunRounds(*world, 15, observers);
   ASSERT_TRUE(std::filesystem::exists(dir / "run.gif"));
-  const std::string probe = test::Cat("ffprobe -v error -count_frames -select_streams v:0 -show_entries ",
-                                      "stream=nb_read_frames -of csv=p=0 '", (dir / "run.gif").string(), "' 2>/dev/null");
+  const std::string probe =
+      test::Cat("ffprobe -v error -count_frames -select_streams v:0 -show_entries ",
+                "stream=nb_read_frames -of csv=p=0 '", (dir / "run.gif").string(), "' 2>/dev/null");
   if (std::FILE* pipe = ::popen(probe.c_str(), "r")) {
     int frames = -1;
     if (std::fscanf(pipe, "%d", &frames) == 1) {

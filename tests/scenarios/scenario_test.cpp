@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -11,6 +12,7 @@
 
 #include "bristle/scenarios/scenario.h"
 #include "bristle/scenarios/setup.h"
+#include "support/files.h"
 
 namespace bristle {
 namespace {
@@ -50,7 +52,8 @@ TEST(ScenarioTest, DegreesInFilesRadiansInTheWorld) {
 }
 
 TEST(ScenarioTest, OverridesWinAndBareWordsAreText) {
-  const std::vector<Override> overrides = {ParseSetOption("sensing.sigma=0.05"), ParseSetOption("behavior.params.speed=0.05"),
+  const std::vector<Override> overrides = {ParseSetOption("sensing.sigma=0.05"),
+                                           ParseSetOption("behavior.params.speed=0.05"),
                                            ParseSetOption("behavior.name=scripted"), ParseSetOption("room.size = 12")};
   const Scenario s = ParseScenario("behavior.name = \"nonexistent\"\n[sensing]\nsigma = 0.2\n", "t.toml", overrides);
   EXPECT_DOUBLE_EQ(s.world.sensing.sigma, 0.05);
@@ -97,7 +100,8 @@ TEST(ScenarioTest, WrongTypeSaysWhatIsAllowed) {
   EXPECT_NE(error.Problem().find("must be an integer"), std::string::npos);
   EXPECT_NE(error.Allowed().find("[1, 1000000]"), std::string::npos);
   EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrobots = 2.5\n").Key(), "robots");
-  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[behavior.params]\nspeed = \"fast\"\n").Key(), "behavior.params.speed");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[behavior.params]\nspeed = \"fast\"\n").Key(),
+            "behavior.params.speed");
 }
 
 TEST(ScenarioTest, OutOfRangeValuesAreErrors) {
@@ -133,14 +137,15 @@ TEST(ScenarioTest, ListedPlacementSetsTheSwarm) {
 
 TEST(ScenarioTest, ListedPlacementIsChecked) {
   const std::string two = "behavior.name = \"scripted\"\n[[placement.robots]]\nx = 1\ny = 1\n[[placement.robots]]\n";
-  EXPECT_EQ(ErrorOf(two + "x = 1.1\ny = 1\n").Key(), "placement.robots[1]");             // overlap
-  EXPECT_EQ(ErrorOf(two + "x = 10\ny = 5\n").Key(), "placement.robots[1].x");            // outside
-  EXPECT_EQ(ErrorOf(two + "x = 5\ny = 5\nheadng_deg = 3\n").Suggestion(), "heading_deg"); // misspelt
-  EXPECT_EQ(ErrorOf("robots = 3\n" + two + "x = 5\ny = 5\n").Key(), "robots");           // count
+  EXPECT_EQ(ErrorOf(two + "x = 1.1\ny = 1\n").Key(), "placement.robots[1]");               // overlap
+  EXPECT_EQ(ErrorOf(two + "x = 10\ny = 5\n").Key(), "placement.robots[1].x");              // outside
+  EXPECT_EQ(ErrorOf(two + "x = 5\ny = 5\nheadng_deg = 3\n").Suggestion(), "heading_deg");  // misspelt
+  EXPECT_EQ(ErrorOf("robots = 3\n" + two + "x = 5\ny = 5\n").Key(), "robots");             // count
 }
 
 TEST(ScenarioTest, FieldFollowsTheBehaviorsCircle) {
-  const Scenario s = ParseScenario("behavior.name = \"scripted\"\n[field]\nenabled = true\nx = 4\nradius = 2\n", "t.toml");
+  const Scenario s =
+      ParseScenario("behavior.name = \"scripted\"\n[field]\nenabled = true\nx = 4\nradius = 2\n", "t.toml");
   ASSERT_EQ(s.world.beacons.size(), 1u);
   EXPECT_EQ(s.world.beacons[0].name, "P");
   EXPECT_DOUBLE_EQ(s.world.beacons[0].x, 4.0);
@@ -150,7 +155,8 @@ TEST(ScenarioTest, FieldFollowsTheBehaviorsCircle) {
 }
 
 TEST(ScenarioTest, PanelsTakeRoundsAndEvents) {
-  const Scenario s = ParseScenario("behavior.name = \"scripted\"\n[render]\npanels = [\"start\", 40, \"success\", \"end\"]\n", "t.toml");
+  const Scenario s = ParseScenario(
+      "behavior.name = \"scripted\"\n[render]\npanels = [\"start\", 40, \"success\", \"end\"]\n", "t.toml");
   ASSERT_EQ(s.render.panels.size(), 4u);
   EXPECT_EQ(s.render.panels[1].kind, PanelSpec::Kind::Round);
   EXPECT_EQ(s.render.panels[1].round, 40);
@@ -268,12 +274,14 @@ TEST(ScenarioTest, BadColourNamesKeyLineAndForms) {
   EXPECT_EQ(error.Line(), 3);
   EXPECT_NE(error.Allowed().find("#rrggbb"), std::string::npos) << error.what();
   EXPECT_NE(std::string(error.what()).find("test.toml:3:"), std::string::npos) << error.what();
-  for (const char* bad : {"\"ffffff\"", "\"#fff\"", "\"#ff ff ff\"", "\"#1234567\"", "\"#-12345\"", "16777215", "\"\""}) {
+  for (const char* bad :
+       {"\"ffffff\"", "\"#fff\"", "\"#ff ff ff\"", "\"#1234567\"", "\"#-12345\"", "16777215", "\"\""}) {
     EXPECT_EQ(ErrorOf(std::string("behavior.name = \"scripted\"\nrender.palette.wall = ") + bad + "\n").Key(),
               "render.palette.wall")
         << bad;
   }
-  const ScenarioError option = ErrorOf("behavior.name = \"scripted\"\n", {{"render.background", "\"#zz0000\"", "--background #zz0000"}});
+  const ScenarioError option =
+      ErrorOf("behavior.name = \"scripted\"\n", {{"render.background", "\"#zz0000\"", "--background #zz0000"}});
   EXPECT_EQ(option.File(), "--background #zz0000");
   EXPECT_EQ(option.Key(), "render.background");
 }
@@ -285,11 +293,13 @@ TEST(ScenarioTest, UnknownPaletteNameSuggestsTheNearest) {
   EXPECT_EQ(error.Suggestion(), "leader");
   EXPECT_NE(error.Allowed().find("on_circle"), std::string::npos) << error.what();
   EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrender.palette = \"#d62728\"\n").Key(), "render.palette");
-  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrender.palete.leader = \"#d62728\"\n").Suggestion(), "render.palette");
+  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\nrender.palete.leader = \"#d62728\"\n").Suggestion(),
+            "render.palette");
   // Both spellings of the background at once is ambiguous.
-  EXPECT_EQ(ErrorOf("behavior.name = \"scripted\"\n[render]\nbackground = \"#000000\"\npalette.background = \"#ffffff\"\n")
-                .Key(),
-            "render.palette.background");
+  EXPECT_EQ(
+      ErrorOf("behavior.name = \"scripted\"\n[render]\nbackground = \"#000000\"\npalette.background = \"#ffffff\"\n")
+          .Key(),
+      "render.palette.background");
 }
 
 TEST(ScenarioTest, AntialiasIsASquareSampleCount) {
@@ -306,12 +316,11 @@ TEST(ScenarioTest, AntialiasIsASquareSampleCount) {
 }
 
 TEST(ScenarioTest, DocsListEveryKey) {
-  std::ifstream in(std::string(BRISTLE_SOURCE_DIR) + "/docs/scenarios.md");
-  ASSERT_TRUE(in) << "docs/scenarios.md is missing";
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::filesystem::path page = std::filesystem::path(BRISTLE_SOURCE_DIR) / "docs" / "scenarios.md";
+  ASSERT_TRUE(std::filesystem::is_regular_file(page)) << "docs/scenarios.md is missing";
+  const std::string text = test::ReadFile(page);
   for (const KeySpec& key : ScenarioKeys()) {
-    EXPECT_NE(text.str().find("`" + key.path + "`"), std::string::npos) << key.path << " is not documented";
+    EXPECT_NE(text.find("`" + key.path + "`"), std::string::npos) << key.path << " is not documented";
   }
 }
 

@@ -2,8 +2,6 @@
 // `bristle sweep` and `bristle reproduce --quick` run as a user would: records equal `bristle run`
 // summaries, bad input exits 2 and writes nothing, a changed scenario is refused, plots are drawn.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -12,45 +10,36 @@
 #include <sstream>
 #include <string>
 
+#include "support/files.h"
+#include "support/process.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using bristle::test::ReadFile;
 
-class SweepCli : public ::testing::Test {
+class SweepCli : public bristle::test::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / ("bristle-sweep-" + std::string(info->name()) + "-" + std::to_string(::getpid()));
-    fs::remove_all(m_dir);
-    fs::create_directories(m_dir);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(m_dir);
-  }
-  // Exit code of bristle `args` run in the test folder; standard error kept in m_err.
+  SweepCli() : TempDirTest("bristle-sweep") {}
+  // Exit code of bristle `args` (shell words, split without a shell) run in the test folder; standard error kept in
+  // m_err.
   int Bristle(const std::string& args) {
-    const std::string command = "cd '" + m_dir.string() + "' && '" BRISTLE_BINARY "' " + args + " >stdout.txt 2>stderr.txt";
-    const int status = std::system(command.c_str());
-    m_err = Slurp(m_dir / "stderr.txt");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const bristle::test::Output result = bristle::test::RunCaptured(BRISTLE_BINARY, bristle::test::Words(args), m_dir);
+    m_err = result.err;
+    return result.code;
   }
-  fs::path m_dir;
   std::string m_err;
 };
 
 TEST_F(SweepCli, RecordEqualsBristleRun) {
-  ASSERT_EQ(Bristle("sweep fig1_rendezvous_leader --noise 0.05 --robots 6 --seeds 2..3 --set rounds=400 -j 2 --no-plots --out sw"),
+  ASSERT_EQ(Bristle("sweep fig1_rendezvous_leader --noise 0.05 --robots 6 --seeds 2..3 --set rounds=400 -j 2 "
+                    "--no-plots --out sw"),
             0)
       << m_err;
-  ASSERT_EQ(Bristle("run fig1_rendezvous_leader --seed 3 --noise 0.05 --robots 6 --set rounds=400 --quiet --out r"), 0) << m_err;
-  const nlohmann::json summary = nlohmann::json::parse(Slurp(m_dir / "r" / "summary.json"));
+  ASSERT_EQ(Bristle("run fig1_rendezvous_leader --seed 3 --noise 0.05 --robots 6 --set rounds=400 --quiet --out r"), 0)
+      << m_err;
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "r" / "summary.json"));
   std::ifstream runs(m_dir / "sw" / "runs.jsonl");
   std::string line;
   int matched = 0;
@@ -59,7 +48,8 @@ TEST_F(SweepCli, RecordEqualsBristleRun) {
     if (record["seed"] != 3) continue;
     ++matched;
     EXPECT_EQ(record["key"], "noise=0.05 robots=6 seed=3");
-    for (const char* field : {"success", "success_round", "rounds", "round_limit", "metrics", "bytes_per_robot_round"}) {
+    for (const char* field :
+         {"success", "success_round", "rounds", "round_limit", "metrics", "bytes_per_robot_round"}) {
       EXPECT_EQ(record[field], summary[field]) << field;
     }
     EXPECT_EQ(record["contacts"]["robot_robot"], summary["contacts"]["robot_robot"]);
@@ -79,33 +69,36 @@ TEST_F(SweepCli, BadInputExitsTwoAndWritesNothing) {
 }
 
 TEST_F(SweepCli, ChangedScenarioIsRefused) {
-  ASSERT_EQ(Bristle("sweep fig1_rendezvous_leader --robots 4 --seeds 1..2 --set rounds=100 --no-plots --out sw"), 0) << m_err;
+  ASSERT_EQ(Bristle("sweep fig1_rendezvous_leader --robots 4 --seeds 1..2 --set rounds=100 --no-plots --out sw"), 0)
+      << m_err;
   EXPECT_EQ(Bristle("sweep fig1_rendezvous_leader --robots 4 --seeds 1..2 --set rounds=120 --no-plots --out sw"), 2);
   EXPECT_NE(m_err.find("fingerprint"), std::string::npos) << m_err;
   // More seeds of the same scenario are welcome: the two done are reused.
-  ASSERT_EQ(Bristle("sweep fig1_rendezvous_leader --robots 4 --seeds 1..3 --set rounds=100 --no-plots --out sw"), 0) << m_err;
-  EXPECT_NE(Slurp(m_dir / "stdout.txt").find("(2 already in"), std::string::npos);
+  ASSERT_EQ(Bristle("sweep fig1_rendezvous_leader --robots 4 --seeds 1..3 --set rounds=100 --no-plots --out sw"), 0)
+      << m_err;
+  EXPECT_NE(ReadFile(m_dir / "stdout.txt").find("(2 already in"), std::string::npos);
 }
 
 TEST_F(SweepCli, PlotsAreDrawn) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot-nox is not installed";
-  ASSERT_EQ(Bristle("sweep fig2_follow_leader --noise 0,0.05 --robots 3,5 --seeds 1..2 --set rounds=150 --out sw"), 0) << m_err;
+  if (!bristle::test::OnPath("gnuplot")) GTEST_SKIP() << "gnuplot-nox is not installed";
+  ASSERT_EQ(Bristle("sweep fig2_follow_leader --noise 0,0.05 --robots 3,5 --seeds 1..2 --set rounds=150 --out sw"), 0)
+      << m_err;
   for (const char* image : {"rate.png", "metric.png", "contacts.png"}) {
     const fs::path path = m_dir / "sw" / "plots" / image;
     ASSERT_TRUE(fs::exists(path)) << image;
-    EXPECT_EQ(Slurp(path).substr(1, 3), "PNG");
+    EXPECT_EQ(ReadFile(path).substr(1, 3), "PNG");
   }
 }
 
 TEST_F(SweepCli, ReproduceQuick) {
   ASSERT_EQ(Bristle("reproduce --quick --quiet --out rep"), 0) << m_err;
-  const std::string report = Slurp(m_dir / "rep" / "reproduction.md");
+  const std::string report = ReadFile(m_dir / "rep" / "reproduction.md");
   for (const char* part : {"## Claims", "## Literal against robust", "## Ablation", "## Crowding", "## Sweeps"}) {
     EXPECT_NE(report.find(part), std::string::npos) << part;
   }
   EXPECT_NE(report.find("| 10 |"), std::string::npos);  // ten claims
   EXPECT_TRUE(fs::exists(m_dir / "rep" / "sigma50.csv"));
-  EXPECT_EQ(Slurp(m_dir / "rep" / "sigma50.csv").rfind("sweep,behavior,robots,", 0), 0U);
+  EXPECT_EQ(ReadFile(m_dir / "rep" / "sigma50.csv").rfind("sweep,behavior,robots,", 0), 0U);
 }
 
 }  // namespace

@@ -11,23 +11,20 @@
 #include <sstream>
 
 #include "bristle/scenarios/sweep.h"
+#include "support/files.h"
 
 namespace bristle {
 namespace {
 
 std::filesystem::path TempDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("bristle_sweep_test_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("bristle_sweep_test_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   std::filesystem::remove_all(dir);
   return dir;
 }
 
-std::string Read(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using test::ReadFile;
 
 // A small, fast grid: rendezvous with a leader, 5 robots, 300 rounds, two noise levels, two variants.
 SweepSpec SmallSpec() {
@@ -101,7 +98,8 @@ TEST(Logistic, SeparatedDataStayInsideTheGap) {
 
 TEST(Sigma50, OutsideTheTestedRange) {
   const std::vector<double> x{0.0, 0.1};
-  EXPECT_EQ(EstimateSigma50(x, std::vector<std::int64_t>{10, 9}, std::vector<std::int64_t>{10, 10}).note, "above range");
+  EXPECT_EQ(EstimateSigma50(x, std::vector<std::int64_t>{10, 9}, std::vector<std::int64_t>{10, 10}).note,
+            "above range");
   EXPECT_EQ(EstimateSigma50(x, std::vector<std::int64_t>{2, 0}, std::vector<std::int64_t>{10, 10}).note, "below range");
   EXPECT_EQ(EstimateSigma50(x, std::vector<std::int64_t>{2, 9}, std::vector<std::int64_t>{10, 10}).note, "no fall");
 }
@@ -161,7 +159,11 @@ TEST(RunsFile, TruncatedLastLineIsDroppedAndRepaired) {
   const std::filesystem::path path = dir / "runs.jsonl";
   {
     std::ofstream out(path, std::ios::binary);
-    out << R"({"key":"a","x":1})" << "\n" << R"({"key":"b","x":2})" << "\n" << R"({"key":"c","x)";
+    out << R"({"key":"a","x":1})"
+        << "\n"
+        << R"({"key":"b","x":2})"
+        << "\n"
+        << R"({"key":"c","x)";
   }
   EXPECT_EQ(LoadRecords(path).size(), 2U);
   {
@@ -173,7 +175,9 @@ TEST(RunsFile, TruncatedLastLineIsDroppedAndRepaired) {
   EXPECT_EQ(records[2]["key"], "d");
   {
     std::ofstream out(path, std::ios::binary | std::ios::app);
-    out << "not json\n" << R"({"key":"e"})" << "\n";
+    out << "not json\n"
+        << R"({"key":"e"})"
+        << "\n";
   }
   EXPECT_THROW(LoadRecords(path), SweepError);
   std::filesystem::remove_all(dir);
@@ -206,25 +210,28 @@ TEST(Sweep, ResumeAndThreadsGiveTheSameTables) {
   EXPECT_EQ(second.skipped, 5U);
   EXPECT_EQ(second.ran, 7U);
   EXPECT_EQ(LoadRecords(resumed / "runs.jsonl").size(), 12U);  // nothing counted twice
-  EXPECT_EQ(Read(resumed / "table.csv"), Read(whole / "table.csv"));
-  EXPECT_EQ(Read(resumed / "sigma50.csv"), Read(whole / "sigma50.csv"));
+  EXPECT_EQ(ReadFile(resumed / "table.csv"), ReadFile(whole / "table.csv"));
+  EXPECT_EQ(ReadFile(resumed / "sigma50.csv"), ReadFile(whole / "sigma50.csv"));
 
   SweepOptions two;
   two.jobs = 2;
   RunSweep(plan, threaded, two);
-  EXPECT_EQ(Read(threaded / "table.csv"), Read(whole / "table.csv"));
-  EXPECT_EQ(Read(threaded / "sigma50.csv"), Read(whole / "sigma50.csv"));
+  EXPECT_EQ(ReadFile(threaded / "table.csv"), ReadFile(whole / "table.csv"));
+  EXPECT_EQ(ReadFile(threaded / "sigma50.csv"), ReadFile(whole / "sigma50.csv"));
 
   // A rerun of a finished sweep runs nothing.
   const SweepResult again = RunSweep(plan, whole, two);
   EXPECT_EQ(again.ran, 0U);
   EXPECT_EQ(again.skipped, 12U);
 
-  const std::string table = Read(whole / "table.csv");
-  EXPECT_EQ(table.substr(0, table.find('\n')).rfind("behavior,robots,noise,behavior.params.variant,runs,successes,rate,ci_low,"
-                                                    "ci_high,median_rounds,", 0),
+  const std::string table = ReadFile(whole / "table.csv");
+  EXPECT_EQ(table.substr(0, table.find('\n'))
+                .rfind("behavior,robots,noise,behavior.params.variant,runs,successes,rate,ci_low,"
+                       "ci_high,median_rounds,",
+                       0),
             0U);
-  EXPECT_NE(table.find("rr_contacts_per_robot_round,rw_contacts_per_robot_round,mean_contact_rounds"), std::string::npos);
+  EXPECT_NE(table.find("rr_contacts_per_robot_round,rw_contacts_per_robot_round,mean_contact_rounds"),
+            std::string::npos);
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);  // header + 4 cells
   for (const auto& dir : {whole, resumed, threaded}) std::filesystem::remove_all(dir);
 }
