@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+// The Perception handed to controllers: distance readings (noise, dropout, quantization,
+// range and dead sensors), the neighbour list and the inbox of the round (paper II.B).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "world_impl.h"
+
+namespace bristle {
+
+std::size_t World::Impl::Senses::NeighborCount() const {
+  if (m_impl.SensorDead(m_index)) return 0;
+  if (!m_impl.neighbor_lists) return m_impl.count - 1;
+  return m_impl.neighbor_start[m_index + 1] - m_impl.neighbor_start[m_index];
+}
+Uid World::Impl::Senses::NeighborAt(std::size_t i) const {
+  if (i >= NeighborCount()) throw std::out_of_range("Perception::NeighborAt: index past NeighborCount()");
+  if (!m_impl.neighbor_lists) return static_cast<Uid>(i < m_index ? i + 1 : i + 2);
+  return m_impl.neighbor_uids[m_impl.neighbor_start[m_index] + i];
+}
+std::optional<double> World::Impl::Senses::Distance(Uid target) const {
+  if (target < 1 || target > m_impl.count || target == Self()) return std::nullopt;
+  const std::size_t other = target - 1;
+  bool readable = !m_impl.SensorDead(m_index);
+  if (readable && m_impl.neighbor_lists) {
+    const auto first = m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index];
+    const auto last = m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index + 1];
+    readable = std::binary_search(first, last, target);
+  }
+  const double dx = m_impl.sx[other] - m_impl.sx[m_index];
+  const double dy = m_impl.sy[other] - m_impl.sy[m_index];
+  return Read(std::sqrt(dx * dx + dy * dy), readable, target, false, target);
+}
+std::optional<double> World::Impl::Senses::BeaconDistance(std::string_view name) const {
+  const auto& beacons = m_impl.def.beacons;
+  for (std::size_t b = 0; b < beacons.size(); ++b) {
+    if (beacons[b].name != name) continue;
+    const double dx = beacons[b].x - m_impl.sx[m_index];
+    const double dy = beacons[b].y - m_impl.sy[m_index];
+    const double truth = std::sqrt(dx * dx + dy * dy);
+    const double range = m_impl.def.sensing.range;
+    const bool readable = !m_impl.SensorDead(m_index) && (range <= 0.0 || truth <= range);
+    return Read(truth, readable, BeaconTargetId(static_cast<std::uint32_t>(b)), true, static_cast<Uid>(b));
+  }
+  return std::nullopt;
+}
+std::size_t World::Impl::Senses::InboxSize() const {
+  if (!m_withInbox) return 0;
+  if (m_impl.inbox_lists) return m_impl.inbox_start[m_index + 1] - m_impl.inbox_start[m_index];
+  return m_impl.messages.size() - (m_impl.message_of[m_index] >= 0 ? 1 : 0);
+}
+const Message& World::Impl::Senses::InboxAt(std::size_t i) const {
+  const InboxView inbox = Inbox();
+  if (i >= inbox.size()) throw std::out_of_range("Perception::InboxAt: index past InboxSize()");
+  return inbox[i];
+}
+InboxView World::Impl::Senses::Inbox() const {
+  const std::size_t count = InboxSize();
+  if (count == 0) return {};
+  if (m_impl.inbox_lists)
+    return InboxView::Indexed(m_impl.messages.data(), m_impl.inbox_items.data() + m_impl.inbox_start[m_index], count);
+  // Everyone hears everyone: every message but the robot's own, which sits at message_of[index].
+  const std::int32_t own = m_impl.message_of[m_index];
+  return own >= 0 ? InboxView::Contiguous(m_impl.messages.data(), count, static_cast<std::size_t>(own))
+                  : InboxView::Contiguous(m_impl.messages.data(), count);
+}
+
+// Every path returns its own optional: one built in a stack slot and merged (a byte store
+// of the flag, then a word load of it for the return registers) stalled store forwarding
+// and was most of the cost of a noise-free reading.
+std::optional<double> World::Impl::Senses::Read(double truth, bool readable, std::uint32_t key_target, bool beacon,
+                                                Uid logged_target) const {
+  const SensingDef& sensing = m_impl.def.sensing;
+  const auto observer = static_cast<std::uint32_t>(m_index + 1);
+  if (readable && sensing.dropout > 0.0) {
+    const std::uint64_t drop_key = ReadingKey(m_impl.def.seed, m_impl.round, observer, key_target);
+    readable = UniformFromKey(StreamKey(drop_key, KeyStream::Dropout)) >= sensing.dropout;
+  }
+  if (!readable) {
+    if (m_impl.record_readings) {
+      m_log.push_back({static_cast<Uid>(observer), logged_target, beacon, std::numeric_limits<double>::quiet_NaN()});
+    }
+    return std::nullopt;
+  }
+  ++m_taken;
+  // Keyed by the refresh round: between refreshes the sensor repeats its last reading exactly.
+  // Noise-free readings need no key (the hash is most of a reading's cost); without bits
+  // Quantize returns its input.
+  const double value = !m_impl.noise_free
+                           ? NoisyDistance(sensing, truth, m_impl.SnapKey(observer, key_target), m_impl.full_scale)
+                       : sensing.bits > 0 ? Quantize(truth, sensing.bits, m_impl.full_scale)
+                                          : truth;
+  if (m_impl.record_readings) m_log.push_back({static_cast<Uid>(observer), logged_target, beacon, value});
+  return std::optional<double>(value);
+}
+
+}  // namespace bristle
