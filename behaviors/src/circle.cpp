@@ -124,9 +124,9 @@ Command CircleController::BandCommand(std::optional<double> toP) {
     case BandZone::Band:
       // Memory rule 1: on entering the band, turn hard against the turn that brought the robot in.
       if (m_previous == BandZone::Inner) {
-        command.turn = m_config.max_turn;
+        command.turn = EntryTurn(1.0);
       } else if (m_previous == BandZone::Outer) {
-        command.turn = -m_config.max_turn;
+        command.turn = EntryTurn(-1.0);
       } else if (m_config.hold_entry_turn && m_pendingEntryTurn != 0.0) {
         command.turn = m_pendingEntryTurn;  // robust: the entry turn a stand swallowed, made now
       } else {
@@ -149,7 +149,14 @@ Command CircleController::BandCommand(std::optional<double> toP) {
       break;
     }
   }
-  if (m_zone != BandZone::Band) m_entryTurn = false;
+  if (m_zone != BandZone::Band) {
+    m_entryTurn = false;
+    m_outsideTurn += command.turn;  // taken back in StandInstead when the robot stands this round
+    ++m_outsideRounds;
+  } else {
+    m_outsideTurn = 0.0;
+    m_outsideRounds = 0;
+  }
   m_pendingEntryTurn = 0.0;  // made now, or (Decide) held again when the robot stands this round
   m_lastCommand = command;
   return command;
@@ -188,9 +195,19 @@ std::optional<Message> CircleController::Communicate(const Perception& perceptio
   return writer.Finish();
 }
 
-void CircleController::HoldEntryTurn(const Command& band) {
-  // The robot stands this round, so a memory-rule-1 turn in `band` would be lost with the stop.
+double CircleController::EntryTurn(double direction) const {
+  // Memory rule 1 turns hard against the turn that brought the robot in. Robust graze_rounds: after
+  // an excursion of only a few rounds, no harder than the turning the robot did outside, so a robot
+  // that grazed an edge on noise (and turned a degree or two) is not kicked 10 degrees across the band.
+  if (m_config.graze_rounds == 0 || m_outsideRounds > m_config.graze_rounds) return direction * m_config.max_turn;
+  return direction * std::min(m_config.max_turn, std::max(0.0, -direction * m_outsideTurn));
+}
+
+void CircleController::StandInstead(const Command& band) {
+  // The robot stands this round, so the turn in `band` is not made: a memory-rule-1 turn would be
+  // lost with the stop, and a turn outside the band must not count as turning done there.
   if (m_config.hold_entry_turn && m_entryTurn) m_pendingEntryTurn = band.turn;
+  if (m_zone != BandZone::Band) m_outsideTurn -= band.turn;
 }
 
 void CircleController::DropLinks() {
@@ -228,8 +245,10 @@ void CircleController::HeardList::Finish() {
   if (m_ordered) return;  // no sender out of order or repeated: already sorted and unique
   // The stable sort keeps a duplicate's arrival order.
   const auto by_sender = [](const Heard& a, const Heard& b) { return a.sender < b.sender; };
-  if (!std::is_sorted(m_items.begin(), m_items.end(), by_sender)) std::stable_sort(m_items.begin(), m_items.end(), by_sender);
-  auto last = std::unique(m_items.rbegin(), m_items.rend(), [](const Heard& a, const Heard& b) { return a.sender == b.sender; });
+  if (!std::is_sorted(m_items.begin(), m_items.end(), by_sender))
+    std::stable_sort(m_items.begin(), m_items.end(), by_sender);
+  auto last = std::unique(m_items.rbegin(), m_items.rend(),
+                          [](const Heard& a, const Heard& b) { return a.sender == b.sender; });
   m_items.erase(m_items.begin(), last.base());
 }
 
@@ -300,11 +319,7 @@ bool CircleController::LinksContradicted(const Perception& perception, const Hea
   return false;
 }
 
-Decision CircleController::Decide(const Perception& perception) {
-  // Scratch rebuilt from the inbox every round, so one list per thread serves every robot: one
-  // per robot (999 entries at n = 1,000) spread the writes over memory, nearly all cache misses.
-  static thread_local HeardList scratch;
-  HeardList& heard = scratch;
+void CircleController::ReadInbox(const Perception& perception, HeardList& heard) const {
   heard.Clear();
   const InboxView inbox = perception.Inbox();
   for (std::size_t i = 0; i < inbox.size(); ++i) {
@@ -337,7 +352,9 @@ Decision CircleController::Decide(const Perception& perception) {
     }
   }
   heard.Finish();
+}
 
+void CircleController::WatchPartTwoStart(const HeardList& heard) {
   // Part 2 starts when every robot has reported being in the band for settle_rounds rounds
   // running (or when any robot says it has started, so late listeners follow).
   const bool wasInBand = m_haveZone && m_zone == BandZone::Band;
@@ -350,21 +367,9 @@ Decision CircleController::Decide(const Perception& perception) {
     m_allInBandRounds = all ? m_allInBandRounds + 1 : 0;
     if (m_allInBandRounds >= m_config.settle_rounds) m_partTwo = true;
   }
+}
 
-  // An optional filter on d_iP (default none): the band rules read the filtered distance.
-  const std::optional<double> rawP = perception.BeaconDistance(m_config.beacon);
-  std::optional<double> toP;
-  if (rawP) {
-    toP = m_beaconFilter.Update(*rawP).value;
-  } else {
-    m_beaconFilter.Reset();
-  }
-  const Command band = BandCommand(toP);
-  if (!m_partTwo || m_n < 3) {
-    return {band, m_zone == BandZone::Band ? Status::OnCircle : Status::Searching};
-  }
-
-  const Command stop{0.0, 0.0};
+void CircleController::CheckLinks(const Perception& perception, const HeardList& heard) {
   if (m_linkA == 0 || m_linkB == 0) {
     Discover(perception, heard);
   } else {
@@ -400,7 +405,9 @@ Decision CircleController::Decide(const Perception& perception) {
       }
     }
   }
+}
 
+void CircleController::StartOrientation(const Perception& perception, const HeardList& heard) {
   const bool linked = m_linkA != 0 && m_linkB != 0 && m_consistent;
   if (linked && !m_aware && m_probeLeft == 0) {
     // The ripple: a neighbour that knows its orientation tells me mine by elimination.
@@ -433,8 +440,8 @@ Decision CircleController::Decide(const Perception& perception) {
     for (const Heard& entry : heard) {
       const Uid uid = entry.sender;
       if ((entry.flags & kProbing) != 0) lowest = false;
-      const bool eligible = (entry.flags & kConsistent) != 0 && (entry.flags & kAware) == 0 &&
-                            (entry.flags & kRipplePending) == 0;
+      const bool eligible =
+          (entry.flags & kConsistent) != 0 && (entry.flags & kAware) == 0 && (entry.flags & kRipplePending) == 0;
       if (eligible && uid < m_self) lowest = false;
     }
     const auto da = perception.Distance(m_linkA);
@@ -446,6 +453,32 @@ Decision CircleController::Decide(const Perception& perception) {
       ++m_probes;
     }
   }
+}
+
+Decision CircleController::Decide(const Perception& perception) {
+  // Scratch rebuilt from the inbox every round, so one list per thread serves every robot: one
+  // per robot (999 entries at n = 1,000) spread the writes over memory, nearly all cache misses.
+  static thread_local HeardList scratch;
+  HeardList& heard = scratch;
+  ReadInbox(perception, heard);
+  WatchPartTwoStart(heard);
+
+  // An optional filter on d_iP (default none): the band rules read the filtered distance.
+  const std::optional<double> rawP = perception.BeaconDistance(m_config.beacon);
+  std::optional<double> toP;
+  if (rawP) {
+    toP = m_beaconFilter.Update(*rawP).value;
+  } else {
+    m_beaconFilter.Reset();
+  }
+  const Command band = BandCommand(toP);
+  if (!m_partTwo || m_n < 3) {
+    return {band, m_zone == BandZone::Band ? Status::OnCircle : Status::Searching};
+  }
+  CheckLinks(perception, heard);
+  StartOrientation(perception, heard);
+
+  const Command stop{0.0, 0.0};
   if (m_probeLeft > 0) {
     if (--m_probeLeft == 0) {
       const auto da = perception.Distance(m_linkA);
@@ -462,7 +495,7 @@ Decision CircleController::Decide(const Perception& perception) {
         }
       }
     }
-    HoldEntryTurn(band);
+    StandInstead(band);
     return {stop, Status::Unaware};
   }
   if (m_aware) {
@@ -470,7 +503,7 @@ Decision CircleController::Decide(const Perception& perception) {
     const auto front = perception.Distance(m_linkA);
     const auto back = perception.Distance(m_linkB);
     if (front && back && *front < *back) {
-      HoldEntryTurn(band);
+      StandInstead(band);
       return {stop, Status::Aware};
     }
     return {band, Status::Aware};
@@ -491,54 +524,159 @@ std::optional<std::size_t> CircleController::StateBytes() const {
 std::vector<ParamSpec> CircleParams() {
   return WithFilterParams({
       VariantParam(),
-      {"beacon", ParamType::Text, std::string("P"), 0, 0, {}, "name of the potential-field beacon at the circle's centre"},
-      {"radius", ParamType::Real, 3.0, 0.1, 100.0, {}, "circle radius r (room units); 3 fits a 10 x 10 room with 2 units to spare"},
-      {"band", ParamType::Real, 0.5, 0.01, 100.0, {},
+      {"beacon",
+       ParamType::Text,
+       std::string("P"),
+       0,
+       0,
+       {},
+       "name of the potential-field beacon at the circle's centre"},
+      {"radius",
+       ParamType::Real,
+       3.0,
+       0.1,
+       100.0,
+       {},
+       "circle radius r (room units); 3 fits a 10 x 10 room with 2 units to spare"},
+      {"band",
+       ParamType::Real,
+       0.5,
+       0.01,
+       100.0,
+       {},
        "band width Delta of Eqns (5)-(7) (room units); the paper gives none: 0.5 = two diameters"},
-      {"wide_band", ParamType::Real, 1.0, 0.0, 100.0, {},
+      {"wide_band",
+       ParamType::Real,
+       1.0,
+       0.0,
+       100.0,
+       {},
        "robust: band width used instead of `band` (room units; 0 = off); the paper widened Delta for noise and "
        "1.0 measured 92% in band at sigma 0 against 75% for 0.5"},
-      {"inner_turn_deg", ParamType::Real, 2.0, 0.0, 180.0, {},
+      {"inner_turn_deg",
+       ParamType::Real,
+       2.0,
+       0.0,
+       180.0,
+       {},
        "(5): the slight right turn (degrees/round); 2 curves out over about 3 room units"},
-      {"outer_fraction", ParamType::Real, 0.5, 0.05, 1.0, {},
-       "(7): turn radius r*(f+(1-f)k/(k+2)) after k crossings (6)->(7); f = 0.5 corrects hard at first, then eases to r"},
-      {"edge_debounce_rounds", ParamType::Int, std::int64_t{2}, 1, 100, {},
+      {"outer_fraction",
+       ParamType::Real,
+       0.5,
+       0.05,
+       1.0,
+       {},
+       "(7): turn radius r*(f+(1-f)k/(k+2)) after k crossings (6)->(7); f = 0.5 corrects hard at first, then eases to "
+       "r"},
+      {"edge_debounce_rounds",
+       ParamType::Int,
+       std::int64_t{2},
+       1,
+       100,
+       {},
        "robust: a zone change counts only when read this many rounds running (literal: 1); 2 filters single noisy "
        "flickers that the hard-turn rule would turn into 10-degree kicks"},
-      {"outer_approach_rate", ParamType::Real, 0.05, 0.0, 1.0, {},
+      {"outer_approach_rate",
+       ParamType::Real,
+       0.05,
+       0.0,
+       1.0,
+       {},
        "robust: in (7), go straight while d_iP falls by at least this (room units/round; 0 = off), so a robot far "
        "outside does not loop forever on its tight left turn"},
-      {"noise_estimate_rounds", ParamType::Int, std::int64_t{32}, 0, 100000, {},
+      {"noise_estimate_rounds",
+       ParamType::Int,
+       std::int64_t{32},
+       0,
+       100000,
+       {},
        "robust: the robot estimates its own reading noise sigma from the second differences of d_iP (a plain mean, "
        "then a running mean over about this many rounds; 0 = no estimate, and the two rules below act as noise-free); "
        "32 reads 0.04-0.06 at sigma 0.05 and under 0.005 at sigma 0"},
-      {"approach_noise_margin", ParamType::Real, 3.0, 0.0, 100.0, {},
+      {"approach_noise_margin",
+       ParamType::Real,
+       3.0,
+       0.0,
+       100.0,
+       {},
        "robust: the straight approach tests d_iP's drop over the fewest rounds m in which m * outer_approach_rate "
        "stands this many estimated sigmas above the noise of two readings (0 = one round whatever the noise); the "
        "one-round test fired one round in four at sigma 0.05 and left robots orbiting outside the band"},
-      {"edge_noise_margin", ParamType::Real, 1.0, 0.0, 100.0, {},
+      {"edge_noise_margin",
+       ParamType::Real,
+       1.0,
+       0.0,
+       100.0,
+       {},
        "robust: hysteresis at the band edges: leaving the zone in force takes a reading this many estimated sigmas "
-       "past its edge (0 = none); 1 cut false excursions at sigma 0.05 from 68 to 8 a run, 2 kept robots in (7) too long"},
-      {"hold_entry_turn", ParamType::Bool, true, 0, 0, {},
+       "past its edge (0 = none); 1 cut false excursions at sigma 0.05 from 68 to 8 a run, 2 kept robots in (7) too "
+       "long"},
+      {"hold_entry_turn",
+       ParamType::Bool,
+       true,
+       0,
+       0,
+       {},
        "robust: a memory-rule-1 entry turn due in a round the robot stands (spacing or probe) is made in its next "
        "moving round instead of being lost with the stop (sigma 0.05, seeds 1-20: 18/20 with it, 7/20 without)"},
-      {"settle_rounds", ParamType::Int, std::int64_t{20}, 1, 100000, {},
+      {"graze_rounds",
+       ParamType::Int,
+       std::int64_t{2},
+       0,
+       1000,
+       {},
+       "robust: an excursion out of the band of at most this many rounds is a graze, and memory rule 1's entry "
+       "turn after it is no harder than the turning the robot did outside (0 = always the hard turn); a noisy "
+       "graze of the outer edge otherwise kicks the robot 10 degrees outwards again (n 15, seeds 1-60: 60/60 at sigma "
+       "0.01 and 58/60 at 0.05 with 2, against 59/60 and 54/60 with 0; 4 and more lose sigma-0 seeds)"},
+      {"settle_rounds",
+       ParamType::Int,
+       std::int64_t{20},
+       1,
+       100000,
+       {},
        "part 2 starts after all robots report in band this many rounds running; 20 rounds = a sixth of a lap"},
-      {"probe_rounds", ParamType::Int, std::int64_t{5}, 1, 1000, {},
+      {"probe_rounds",
+       ParamType::Int,
+       std::int64_t{5},
+       1,
+       1000,
+       {},
        "rounds the probing robot stands to tell front from back; 5 rounds move the others 0.5, far above noise"},
-      {"probe_min_change", ParamType::Real, 0.1, 0.0, 100.0, {},
+      {"probe_min_change",
+       ParamType::Real,
+       0.1,
+       0.0,
+       100.0,
+       {},
        "the neighbours' distance changes during a probe must differ by this (room units), else the probe is retried"},
-      {"sanity_check", ParamType::Bool, true, 0, 0, {},
-       "robust: drop neighbour links that are not mutual (or whose front/back disagree) and redo them (paper's results)"},
-      {"geometry_check_rounds", ParamType::Int, std::int64_t{3}, 0, 1000, {},
+      {"sanity_check",
+       ParamType::Bool,
+       true,
+       0,
+       0,
+       {},
+       "robust: drop neighbour links that are not mutual (or whose front/back disagree) and redo them (paper's "
+       "results)"},
+      {"geometry_check_rounds",
+       ParamType::Int,
+       std::int64_t{3},
+       0,
+       1000,
+       {},
        "robust: redo links when this round's readings and lists contradict them (the nearest robot is not a "
        "link, or both links lie on one side) this many rounds running (literal and 0: off); links found while "
        "the circle forms stay mutual and oriented after robots reorder, which the sanity check cannot see "
        "(sigma 0, n 15: 20/20 seeds against 17/20 without it); 3 rounds ride out a single odd reading"},
-      {"list_entries", ParamType::Int, std::int64_t{4}, 2, 14, {},
-       "nearest robots listed per part-2 broadcast (4 bytes each, capped by the radio); 4 covers both neighbours twice"},
+      {"list_entries",
+       ParamType::Int,
+       std::int64_t{4},
+       2,
+       14,
+       {},
+       "nearest robots listed per part-2 broadcast (4 bytes each, capped by the radio); 4 covers both neighbours "
+       "twice"},
   });
-
 }
 
 CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& params) {
@@ -557,6 +695,7 @@ CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& pa
   config.approach_margin = RobustAmount(params, "approach_noise_margin");
   config.edge_margin = RobustAmount(params, "edge_noise_margin");
   config.hold_entry_turn = RobustFlag(params, "hold_entry_turn");
+  config.graze_rounds = IsRobust(params) ? static_cast<int>(params.Int("graze_rounds")) : 0;
   config.settle_rounds = static_cast<int>(params.Int("settle_rounds"));
   config.probe_rounds = static_cast<int>(params.Int("probe_rounds"));
   config.probe_min_change = params.Real("probe_min_change");

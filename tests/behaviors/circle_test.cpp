@@ -67,6 +67,55 @@ TEST(Circle, RobustDebouncesEdgesAndWidensTheBand) {
   EXPECT_EQ(robot.Zone(), BandZone::Outer);
 }
 
+// Out of the band for `outside` rounds at `reading`, then back at r: returns the turns made
+// outside (summed) and the entry turn.
+std::pair<double, double> Excursion(CircleController& robot, double reading, int outside) {
+  for (int i = 0; i < 40; ++i) robot.BandCommand(3.0);  // exact readings: no edge margin
+  robot.BandCommand(reading);                           // the first reading outside is not yet in force
+  double turned = 0.0;
+  for (int i = 0; i < outside - 1; ++i) turned += robot.BandCommand(reading).turn;
+  turned += robot.BandCommand(3.0).turn;  // one reading back in: still outside (debounced)
+  EXPECT_NE(robot.Zone(), BandZone::Band);
+  const double entry = robot.BandCommand(3.0).turn;
+  EXPECT_EQ(robot.Zone(), BandZone::Band);
+  return {turned, entry};
+}
+
+TEST(Circle, RobustEntryAfterAGrazeUndoesOnlyTheTurningOutside) {
+  const CircleConfig config = Config("robust");
+  ASSERT_EQ(config.graze_rounds, 2);
+  {
+    // Two rounds past the outer edge: (7) turned left a little, and the entry turn takes back just that.
+    CircleController robot(1, 15, config);
+    const auto [turned, entry] = Excursion(robot, 3.6, 2);
+    EXPECT_GT(turned, 0.0);
+    EXPECT_LT(turned, config.max_turn);
+    EXPECT_NEAR(entry, -turned, 1e-12);
+  }
+  {
+    // The same past the inner edge: (5) turned right, the entry turns left by as much.
+    CircleController robot(1, 15, config);
+    const auto [turned, entry] = Excursion(robot, 2.4, 2);
+    EXPECT_NEAR(turned, -2.0 * config.inner_turn, 1e-12);
+    EXPECT_NEAR(entry, 2.0 * config.inner_turn, 1e-12);
+  }
+  {
+    // A longer excursion is no graze: memory rule 1's hard turn.
+    CircleController robot(1, 15, config);
+    EXPECT_NEAR(Excursion(robot, 3.6, 3).second, -config.max_turn, 1e-12);
+  }
+  {
+    // graze_rounds = 0 (and the literal variant): the hard turn after any excursion.
+    ControllerContext context;
+    context.robot_count = 15;
+    const CircleConfig off =
+        MakeCircleConfig(context, ResolveParams(FindBehavior("circle")->params, {{"graze_rounds", std::int64_t{0}}}));
+    CircleController robot(1, 15, off);
+    EXPECT_NEAR(Excursion(robot, 3.6, 2).second, -off.max_turn, 1e-12);
+    EXPECT_EQ(Config("literal").graze_rounds, 0);
+  }
+}
+
 TEST(Circle, RobustGoesStraightWhileClosingInFromFarOutside) {
   CircleController robot(1, 15, Config("robust"));
   EXPECT_GT(robot.BandCommand(6.0).turn, 0.0);          // no derivative yet: turn left
@@ -383,9 +432,8 @@ double TurnAfterAStandOnEntry(const CircleConfig& config) {
   robot.Decide(p);
   EXPECT_TRUE(robot.Aware());
   EXPECT_EQ(robot.Links(), std::make_pair(Uid{4}, Uid{2}));
-  p.beacons = {{"P", 3.6}};  // out past the outer edge for two rounds: (7)
-  robot.Decide(p);
-  robot.Decide(p);
+  p.beacons = {{"P", 3.6}};  // out past the outer edge for longer than a graze: (7)
+  for (int i = 0; i < 4; ++i) robot.Decide(p);
   EXPECT_EQ(robot.Zone(), BandZone::Outer);
   p.beacons = {{"P", 3.2}};
   robot.Decide(p);       // back in the band: one reading, not yet in force

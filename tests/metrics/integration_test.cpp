@@ -23,13 +23,12 @@ struct Tally {
 
 using ParamMap = std::map<std::string, ParamValue, std::less<>>;
 
-Tally RunSeeds(const std::string& behavior, int n, double sigma, const std::string& variant,
-               std::int64_t maxRounds, bool beacon, bool leaderAtCentre, ParamMap extra = {}, int seeds = kSeeds) {
+Tally RunSeeds(const std::string& behavior, int n, double sigma, const std::string& variant, std::int64_t maxRounds,
+               bool beacon, bool leaderAtCentre, ParamMap extra = {}, int seeds = kSeeds) {
   Tally tally;
   extra["variant"] = variant;
   for (int seed = 1; seed <= seeds; ++seed) {
-    RunSpec spec{behavior, n, static_cast<std::uint64_t>(seed), sigma, extra, maxRounds, beacon,
-                 leaderAtCentre, {}};
+    RunSpec spec{behavior, n, static_cast<std::uint64_t>(seed), sigma, extra, maxRounds, beacon, leaderAtCentre, {}};
     const Outcome outcome = RunBehavior(spec);
     tally.each.push_back(outcome.success);
     tally.success += outcome.success ? 1 : 0;
@@ -109,8 +108,15 @@ TEST(Integration, FollowLeaderRobustMeetsItsCriterionOnBothCourses) {
   EXPECT_EQ(RunSeeds("follow_leader", 8, 0.0, "robust", 1500, false, true).success, kSeeds);
   int waypoint = 0;
   for (int seed = 1; seed <= 5; ++seed) {
-    RunSpec spec{"follow_leader", 8, static_cast<std::uint64_t>(seed), 0.0,
-                 {{"course", std::string("waypoints")}}, 1500, false, true, {}};
+    RunSpec spec{"follow_leader",
+                 8,
+                 static_cast<std::uint64_t>(seed),
+                 0.0,
+                 {{"course", std::string("waypoints")}},
+                 1500,
+                 false,
+                 true,
+                 {}};
     waypoint += RunBehavior(spec).success ? 1 : 0;
   }
   std::printf("follow_leader waypoints: %d/5\n", waypoint);
@@ -178,6 +184,15 @@ TEST(Integration, CircleNoiseAwareRulesHoldTheCircleAtSigmaPointZeroFive) {
   EXPECT_LE(without, 1);
 }
 
+TEST(Integration, CircleGrazeRuleEndsTheOuterEdgeCycle) {
+  // Seed 60 at sigma 0.01 (docs/behaviors.md): without graze_rounds one robot grazes the outer edge in a
+  // ~55-round cycle for 2,000+ rounds, each noisy graze answered by memory rule 1's 10-degree kick outwards.
+  RunSpec on{"circle", 15, 60, 0.01, {}, 3000, true, false, {}};
+  RunSpec off{"circle", 15, 60, 0.01, {{"graze_rounds", std::int64_t{0}}}, 3000, true, false, {}};
+  EXPECT_TRUE(RunBehavior(on).success);
+  EXPECT_FALSE(RunBehavior(off).success);
+}
+
 TEST(Integration, ComRendezvousRobustSucceedsAtSigmaZero) {
   EXPECT_GE(RunSeeds("com_rendezvous", 20, 0.0, "robust", 3000, false, false).success, 19);
 }
@@ -194,8 +209,8 @@ TEST(Integration, ComRendezvousRobustHoldsAtSigmaPointOneWhereLiteralFails) {
 TEST(Integration, ComRendezvousTouchWindowIsWhatHoldsTheStopChain) {
   // Ablation of the robust touch window alone: one reading per touch test stops robots
   // apart under noise (measured 3/20), the window of 12 gathers them (20/20).
-  const Tally without = RunSeeds("com_rendezvous", 20, 0.1, "robust", 1500, false, false,
-                                 {{"touch_window", std::int64_t{1}}}, 10);
+  const Tally without =
+      RunSeeds("com_rendezvous", 20, 0.1, "robust", 1500, false, false, {{"touch_window", std::int64_t{1}}}, 10);
   const Tally with = RunSeeds("com_rendezvous", 20, 0.1, "robust", 1500, false, false, {}, 10);
   EXPECT_GE(PairedLead(with, without), 5);
 }

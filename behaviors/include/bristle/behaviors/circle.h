@@ -23,26 +23,27 @@ enum class BandZone : std::uint8_t {
 
 /// Resolved settings of one circle robot.
 struct CircleConfig {
-  std::string beacon = "P";        ///< the potential field's beacon name
-  double radius = 3.0;             ///< circle radius r (room units)
-  double band = 1.0;               ///< band width Delta (room units)
-  double speed = 0.10;             ///< forward distance (room units / round)
-  double max_turn = 0.17453292519943295;  ///< hard turn (radians / round)
-  double inner_turn = 0.0349;      ///< (5): slight right turn (radians / round)
-  double outer_fraction = 0.5;     ///< (7): turn radius r7 = r * (f + (1 - f) * k / (k + 2)) after k crossings (6)->(7)
-  int debounce_rounds = 1;         ///< a zone counts only once read this many rounds running (1 = at once)
-  double approach_rate = 0.0;      ///< robust: in (7), go straight while dd_iP/dt <= -approach_rate (room units / round); 0 = off
-  int noise_rounds = 0;            ///< robust: time constant of the robot's own reading-noise estimate (rounds); 0 = none
-  double approach_margin = 0.0;    ///< robust: the approach drop must clear this many estimated sigmas; 0 = one-round test
-  double edge_margin = 0.0;        ///< robust: hysteresis at the band edges (estimated sigmas); 0 = none
-  bool hold_entry_turn = false;    ///< robust: an entry turn due while the robot stands is made when it next drives
-  int settle_rounds = 20;          ///< part 2 starts after all n report in band this many rounds running
-  int probe_rounds = 5;            ///< the probing robot stands this many rounds to tell front from back
-  double probe_min_change = 0.1;   ///< the two neighbours' distance changes must differ by this to decide (room units)
-  bool sanity_check = false;       ///< robust: drop inconsistent neighbour links and redo
-  int geometry_rounds = 0;         ///< robust: redo links the readings and lists contradict this many rounds running (0 = off)
-  FilterConfig filter;             ///< filter on d_iP before the band rules (kind None = the paper)
-  std::size_t list_entries = 4;    ///< nearest robots listed in each part-2 broadcast
+  std::string beacon = "P";                  ///< the potential field's beacon name
+  double radius = 3.0;                       ///< circle radius r (room units)
+  double band = 1.0;                         ///< band width Delta (room units)
+  double speed = 0.10;                       ///< forward distance (room units / round)
+  double max_turn = 0.17453292519943295;     ///< hard turn (radians / round)
+  double inner_turn = 0.0349;                ///< (5): slight right turn (radians / round)
+  double outer_fraction = 0.5;               ///< (7): turn radius r * (f + (1 - f) k / (k + 2)) after k crossings
+  int debounce_rounds = 1;                   ///< a zone counts once read this many rounds running (1 = at once)
+  double approach_rate = 0.0;                ///< robust: (7) goes straight while d_iP falls this fast (units/round)
+  int noise_rounds = 0;                      ///< robust: time constant of the own noise estimate (rounds; 0 = none)
+  double approach_margin = 0.0;              ///< robust: the approach drop clears this many sigmas (0 = one round)
+  double edge_margin = 0.0;                  ///< robust: hysteresis at the band edges (estimated sigmas; 0 = none)
+  bool hold_entry_turn = false;              ///< robust: an entry turn due in a stand is made in the next drive
+  int graze_rounds = 0;                      ///< robust: an excursion this short (rounds) gets a gentler entry turn
+  int settle_rounds = 20;                    ///< part 2 starts after all n report in band this many rounds running
+  int probe_rounds = 5;                      ///< the probing robot stands this many rounds to tell front from back
+  double probe_min_change = 0.1;             ///< the neighbours' distance changes must differ by this (room units)
+  bool sanity_check = false;                 ///< robust: drop inconsistent neighbour links and redo
+  int geometry_rounds = 0;                   ///< robust: redo links contradicted this many rounds running (0 = off)
+  FilterConfig filter;                       ///< filter on d_iP before the band rules (kind None = the paper)
+  std::size_t list_entries = 4;              ///< nearest robots listed in each part-2 broadcast
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
 };
 
@@ -130,8 +131,19 @@ class CircleController final : public Controller {
     bool m_ordered = true;  // senders strictly ascending so far
   };
   void DropLinks();
-  // Robust hold_entry_turn: keeps this round's entry turn for the next round when the robot stands.
-  void HoldEntryTurn(const Command& band);
+  // This round's circle messages, by sender, into `heard`.
+  void ReadInbox(const Perception& perception, HeardList& heard) const;
+  // Part 2 begins once all robots report in band for settle_rounds rounds, or any says it began.
+  void WatchPartTwoStart(const HeardList& heard);
+  // Part 2: finds links, or checks them (sanity and geometry) and redoes them when they fail.
+  void CheckLinks(const Perception& perception, const HeardList& heard);
+  // Part 2: orientation from a neighbour's ripple, or the start of this robot's probe.
+  void StartOrientation(const Perception& perception, const HeardList& heard);
+  // The robot stands this round instead of driving `band`: keeps an entry turn for the next round
+  // (robust hold_entry_turn) and takes `band`'s turn out of the turning done outside the band.
+  void StandInstead(const Command& band);
+  // Memory rule 1's entry turn (radians / round), `direction` +1 from the inner zone, -1 from the outer.
+  double EntryTurn(double direction) const;
   void Discover(const Perception& perception, const HeardList& heard);
   // True when this round's readings or the neighbours' lists contradict the current links.
   bool LinksContradicted(const Perception& perception, const HeardList& heard) const;
@@ -139,7 +151,7 @@ class CircleController final : public Controller {
   Uid m_self;
   int m_n;
   CircleConfig m_config;
-  ScalarFilter m_beaconFilter;     // filter on d_iP
+  ScalarFilter m_beaconFilter;  // filter on d_iP
   // Part 1.
   BandZone m_zone = BandZone::Outer;
   BandZone m_previous = BandZone::Outer;
@@ -159,6 +171,8 @@ class CircleController final : public Controller {
   double m_noiseSigma = 0.0;
   bool m_entryTurn = false;         // the last band command carries a memory-rule-1 entry turn
   double m_pendingEntryTurn = 0.0;  // robust: an entry turn swallowed by a stand, made next round (0 = none)
+  double m_outsideTurn = 0.0;       // turning made since the robot last was in the band (radians)
+  int m_outsideRounds = 0;          // rounds since the robot last was in the band
   // Part 2.
   bool m_partTwo = false;
   int m_allInBandRounds = 0;
@@ -168,7 +182,7 @@ class CircleController final : public Controller {
   bool m_aware = false;
   int m_probeLeft = 0;
   int m_linkAge = 0;
-  int m_geometryConflict = 0;      // rounds running the geometry has contradicted the links
+  int m_geometryConflict = 0;  // rounds running the geometry has contradicted the links
   bool m_ripplePending = false;
   Command m_lastCommand;
   double m_probeStartA = 0.0;
