@@ -166,8 +166,9 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
   script << "# Written by bristle sweep from table.csv; run `gnuplot plots.gp` in this folder to redraw.\n"
          << "set terminal pngcairo noenhanced size 960,600 font 'DejaVu Sans,11'\n"
          << "set grid\nset datafile missing 'NaN'\n"
-         // Below the plot, in as many columns as fit: the plot keeps the image's width.
-         << "set key below horizontal maxrows 3 reverse Left samplen 2\n"
+         // Below the plot, in as many columns as fit: the plot keeps the image's width. One line of
+         // space (height 1) keeps the key clear of the x-axis label above it.
+         << "set key below horizontal maxrows 3 reverse Left samplen 2 height 1\n"
          // The x axis starts and ends at the data, 2% either side so end points and their bars stay visible (not
          // rounded out to the next tic, such as sigma -0.1).
          << "set autoscale xfix\nset offsets graph 0.02, graph 0.02, 0, 0\n";

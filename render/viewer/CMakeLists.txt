@@ -20,7 +20,7 @@ set_target_properties(bristle_viewer PROPERTIES EXPORT_NAME viewer)
 target_include_directories(bristle_viewer
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(bristle_viewer PUBLIC bristle_engine PRIVATE ZLIB::ZLIB)
+target_link_libraries(bristle_viewer PUBLIC bristle_engine PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json fmt::fmt)
 bristle_warnings(bristle_viewer)
 install(TARGETS bristle_viewer EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -143,9 +143,8 @@ try {
   check(contact !== undefined, 'the fixture run has a robot-robot contact');
   if (contact) {
     await showRound(contact.begin_round);
-    const robots = expected.frames[contact.begin_round].robots;
-    const a = robots[contact.a - 1], b = robots[contact.b - 1];
-    const [mx, my] = toPixel((a.x + b.x) / 2, (a.y + b.y) / 2);
+    // At the point where the bodies first touched, as the engine logged it.
+    const [mx, my] = toPixel(contact.x, contact.y);
     const r = expected.diameter * scale * 0.35;
     const ring = await page.evaluate(([x, y, radius]) => {
       const data = document.getElementById('room').getContext('2d').getImageData(0, 0, 800, 800).data;
@@ -159,6 +158,43 @@ try {
     }, [mx, my, r]);
     check(ring >= 16, `contact ${contact.a}-${contact.b} begun in round ${contact.begin_round} is marked (${ring}/64 ring samples orange)`);
   }
+
+  // Touching now: while a contact lasts, a small cyan ring where the bodies touch (between the two
+  // centres, or on the wall beside the robot), as in the PNG frames' contact rings.
+  const lasting = expected.contacts.find((c) => c.end_round < 0 || c.end_round > c.begin_round + 2);
+  check(lasting !== undefined, 'the fixture run has a contact that lasts more than two rounds');
+  if (lasting) {
+    const round = lasting.begin_round + 1;
+    await showRound(round);
+    const open = await page.evaluate(() => window.bristle.touching());
+    check(open.some((c) => c.a === lasting.a && c.b === lasting.b), `contact ${lasting.a}-${lasting.b || lasting.wall} is touching in round ${round} (${JSON.stringify(open)})`);
+    const robots = expected.frames[round].robots;
+    const a = robots[lasting.a - 1];
+    let [cx, cy] = [a.x, a.y];
+    if (lasting.b) {
+      const b = robots[lasting.b - 1];
+      [cx, cy] = [(a.x + b.x) / 2, (a.y + b.y) / 2];
+    } else if (lasting.wall === 'left') cx = 0;
+    else if (lasting.wall === 'right') cx = expected.room;
+    else if (lasting.wall === 'bottom') cy = 0;
+    else cy = expected.room;
+    const [tx, ty] = toPixel(cx, cy);
+    const radius = expected.diameter * scale / 2;
+    const outer = Math.max(4, 0.5 * radius), line = Math.max(1.5, 0.15 * radius);
+    const cyan = await page.evaluate(([x, y, ringRadius]) => {
+      const data = document.getElementById('room').getContext('2d').getImageData(0, 0, 800, 800).data;
+      let hits = 0;
+      for (let k = 0; k < 64; ++k) {
+        const angle = (k / 64) * 2 * Math.PI;
+        const i = (Math.round(y + ringRadius * Math.sin(angle)) * 800 + Math.round(x + ringRadius * Math.cos(angle))) * 4;
+        if (data[i] < 60 && Math.abs(data[i + 1] - 180) < 40 && Math.abs(data[i + 2] - 220) < 40) hits += 1;
+      }
+      return hits;
+    }, [tx, ty, outer - line / 2]);
+    check(cyan >= 16, `the touching contact is ringed in cyan in round ${round} (${cyan}/64 ring samples)`);
+  }
+  await showRound(0);
+  check((await page.evaluate(() => window.bristle.touching())).length === 0, 'nothing touches at the start');
 
   // Trails on, play for a moment, pause: the round advanced and nothing threw.
   await page.check('#trails');

@@ -32,8 +32,10 @@ class FixtureController final : public Controller {
   Decision Decide(const Perception& perception) override {
     for (std::size_t i = 0; i < perception.NeighborCount(); ++i) (void)perception.Distance(perception.NeighborAt(i));
     (void)perception.BeaconDistance("P");
-    static constexpr Status kBefore[] = {Status::Leader, Status::Searching, Status::Close, Status::Aware, Status::Stopped};
-    static constexpr Status kAfter[] = {Status::Leader, Status::OnCircle, Status::Unaware, Status::Aware, Status::Scripted};
+    static constexpr Status kBefore[] = {Status::Leader, Status::Searching, Status::Close, Status::Aware,
+                                         Status::Stopped};
+    static constexpr Status kAfter[] = {Status::Leader, Status::OnCircle, Status::Unaware, Status::Aware,
+                                        Status::Scripted};
     // Index each table on its own: GCC 12 under -fsanitize (the asan preset) took the selected array
     // for an uninitialised temporary (-Wmaybe-uninitialized).
     const std::size_t slot = (m_uid - 1) % 5;
@@ -59,10 +61,10 @@ int Run(const std::string& folder) {
   def.beacons.push_back({"P", 5.0, 5.0, 2.0, 0.3});
   const double deg = std::numbers::pi / 180.0;
   const Lane lanes[] = {
-      {{2.0, 2.0, 0.0}, 0.05, 2.0 * deg},            // 1: leader, slow left arc
-      {{4.0, 7.0, 0.0}, 0.08, 0.0},                  // 2: head-on with robot 3
-      {{8.0, 7.0, std::numbers::pi}, 0.08, 0.0},     // 3
-      {{7.0, 2.0, -std::numbers::pi / 2}, 0.06, 0.0},  // 4: into the bottom wall
+      {{2.0, 2.0, 0.0}, 0.05, 2.0 * deg},                          // 1: leader, slow left arc
+      {{4.0, 7.0, 0.0}, 0.08, 0.0},                                // 2: head-on with robot 3
+      {{8.0, 7.0, std::numbers::pi}, 0.08, 0.0},                   // 3
+      {{7.0, 2.0, -std::numbers::pi / 2}, 0.06, 0.0},              // 4: into the bottom wall
       {{2.0, 8.5, std::numbers::pi / 2 + 0.3}, 0.04, -3.0 * deg},  // 5: right arc
   };
   std::vector<Pose> poses;
@@ -95,7 +97,8 @@ int Run(const std::string& folder) {
       for (const RobotState& r : w.Robots()) {
         const Rgb c = colors.status[static_cast<std::size_t>(r.status)];
         char line[256];
-        std::snprintf(line, sizeof line, "%s{\"uid\":%u,\"x\":%.9g,\"y\":%.9g,\"heading\":%.9g,\"status\":\"%s\",\"rgb\":[%d,%d,%d]}",
+        std::snprintf(line, sizeof line,
+                      "%s{\"uid\":%u,\"x\":%.9g,\"y\":%.9g,\"heading\":%.9g,\"status\":\"%s\",\"rgb\":[%d,%d,%d]}",
                       r.uid == 1 ? "" : ",", r.uid, trace.DecodedPosition(r.x), trace.DecodedPosition(r.y), r.heading,
                       std::string(StatusName(r.status)).c_str(), c.r, c.g, c.b);
         *out << line;
@@ -112,7 +115,8 @@ int Run(const std::string& folder) {
   expected << "],\"contacts\":[";
   bool first = true;
   for (const ContactEvent& event : world.Contacts().Events()) {
-    expected << (first ? "" : ",") << "{\"begin_round\":" << event.begin_round << ",\"a\":" << event.a << ",\"b\":" << event.b
+    expected << (first ? "" : ",") << "{\"begin_round\":" << event.begin_round << ",\"end_round\":" << event.end_round
+             << ",\"a\":" << event.a << ",\"b\":" << event.b << ",\"x\":" << event.x << ",\"y\":" << event.y
              << ",\"wall\":\"" << (event.kind == ContactKind::Wall ? WallName(event.wall) : "") << "\"}";
     first = false;
   }

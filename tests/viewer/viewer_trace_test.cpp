@@ -47,6 +47,30 @@ TEST(ViewerPalette, EqualsThePngRenderersDefaults) {
   }
   EXPECT_EQ(viewer.ring_alpha, png.ring.a);
   EXPECT_EQ(viewer.band_alpha, png.band.a);
+  // The viewer's touching-now ring is the PNG frames' contact ring.
+  const render::FrameStyle frames;
+  EXPECT_EQ(viewer.touching.r, frames.contact_ring.r);
+  EXPECT_EQ(viewer.touching.g, frames.contact_ring.g);
+  EXPECT_EQ(viewer.touching.b, frames.contact_ring.b);
+}
+
+TEST(ViewerTrace, KeepsTheContactsTouchingUntilTheyEnd) {
+  ViewerTrace trace(WorldDef{}, 3, {});
+  const ViewerContact robots{1, 2, WallSide::Left, 5.0, 5.0};
+  const ViewerContact wall{3, 0, WallSide::Top, 4.0, 10.0};
+  const ViewerContact brief{2, 3, WallSide::Left, 6.0, 5.0};
+  const std::vector<ViewerContact> begun = {robots, wall, brief};
+  const std::vector<ViewerContact> endedAtOnce = {brief};  // begun and ended in one round
+  trace.AddRound(0, Line(3), begun, {}, {}, endedAtOnce);
+  using Open = std::pair<Uid, std::uint64_t>;
+  EXPECT_EQ(std::vector<Open>(trace.OpenContacts().begin(), trace.OpenContacts().end()),
+            (std::vector<Open>{{1, 4 + 2}, {3, static_cast<std::uint64_t>(WallSide::Top)}}));
+  trace.AddRound(1, Line(3), {}, {}, {});
+  EXPECT_EQ(trace.OpenContacts().size(), 2u);
+  const std::vector<ViewerContact> ended = {robots};
+  trace.AddRound(2, Line(3), {}, {}, {}, ended);
+  ASSERT_EQ(trace.OpenContacts().size(), 1u);
+  EXPECT_EQ(trace.OpenContacts()[0], (Open{3, static_cast<std::uint64_t>(WallSide::Top)}));
 }
 
 TEST(ViewerTrace, PageIsSelfContained) {

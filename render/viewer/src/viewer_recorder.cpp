@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <stdexcept>
+#include <vector>
 
 #include "bristle/viewer/viewer.h"
 
@@ -17,14 +18,25 @@ void ViewerRecorder::OnRound(const World& world) { Record(world); }
 
 void ViewerRecorder::Record(const World& world) {
   if (!m_trace) m_trace.emplace(world.Def(), world.Robots().size(), m_options);
-  // Events are kept in the order they began, so the new ones are the tail past what was seen.
+  // Events are kept in the order they began, so the new ones are the tail past what was seen; the
+  // ones still open are watched for the round they end (a contact can begin and end in one round).
   const std::span<const ContactEvent> events = world.Contacts().Events();
+  const auto mark = [&events](std::size_t k) {
+    const ContactEvent& event = events[k];
+    return ViewerContact{event.a, event.kind == ContactKind::Robot ? event.b : 0, event.wall, event.x, event.y};
+  };
   m_begun.clear();
+  m_ended.clear();
   for (; m_contactsSeen < events.size(); ++m_contactsSeen) {
-    const ContactEvent& event = events[m_contactsSeen];
-    m_begun.push_back({event.a, event.kind == ContactKind::Robot ? event.b : 0, event.wall});
+    m_begun.push_back(mark(m_contactsSeen));
+    m_openEvents.push_back(m_contactsSeen);
   }
-  m_trace->AddRound(world.Round(), world.Robots(), m_begun, world.LastMessages(), world.LastReadings());
+  std::erase_if(m_openEvents, [&](std::size_t k) {
+    if (events[k].end_round < 0) return false;
+    m_ended.push_back(mark(k));
+    return true;
+  });
+  m_trace->AddRound(world.Round(), world.Robots(), m_begun, world.LastMessages(), world.LastReadings(), m_ended);
 }
 
 void ViewerRecorder::WriteViewer(const std::filesystem::path& path) const { Trace().WriteHtml(path); }

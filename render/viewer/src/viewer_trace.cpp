@@ -2,7 +2,10 @@
 // The viewer trace encoding (docs/viewer.md, "Trace encoding"): per round four sections
 // (robots, contacts begun, messages, readings) of LEB128 varints, keyframes every
 // kKeyframeInterval rounds and deltas between them, deflated once and base64'd into the page.
+#include <fmt/format.h>
 #include <zlib.h>
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -73,50 +76,45 @@ std::vector<std::uint8_t> Deflate(const std::vector<std::uint8_t>& raw) {
   return out;
 }
 
-// JSON string literal that is also safe inside <script>: "</" can never close the element.
-std::string JsonString(std::string_view text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (c == '<' || c == '>' || c == '&' || u < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", u);
-      out += buffer;
+// JSON that is also safe inside <script>: '<', '>' and '&' occur only inside JSON strings, where
+// their \u escapes mean the same, so "</script>" or "<!--" in a name can never end the element.
+std::string ScriptSafe(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  for (const char c : json) {
+    if (c == '<' || c == '>' || c == '&') {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
     } else {
       out += c;
     }
   }
-  return out + "\"";
+  return out;
 }
 
 std::string HtmlEscape(std::string_view text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
-std::string Number(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.9g", value);
-  return buffer;
-}
-
-std::string ColorJson(const Rgb& c) {
-  char buffer[16];
-  std::snprintf(buffer, sizeof buffer, "\"#%02x%02x%02x\"", c.r, c.g, c.b);
-  return buffer;
-}
+std::string ColorJson(const Rgb& c) { return fmt::format("#{:02x}{:02x}{:02x}", c.r, c.g, c.b); }
 
 constexpr int kCosBits = 14;  // the cosine table's fixed point
 constexpr std::int64_t kCosOne = std::int64_t{1} << kCosBits;
@@ -154,7 +152,7 @@ std::size_t ViewerTrace::RawBytes() const { return m_data.size() + (m_frameIndex
 
 void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robots,
                            std::span<const ViewerContact> contacts, std::span<const Message> messages,
-                           std::span<const ReadingRecord> readings) {
+                           std::span<const ReadingRecord> readings, std::span<const ViewerContact> ended) {
   if (robots.size() != m_robots) throw std::invalid_argument("viewer trace: robot count changed during the run");
   if (m_firstRound < 0) {
     m_firstRound = round;
@@ -232,12 +230,37 @@ void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robot
     m_lastStatus[i] = static_cast<std::uint8_t>(robots[i].status);
   }
 
-  // Contacts begun: robot a, then 0..3 for a wall (left, right, bottom, top) or 4 + UID of robot b.
+  // Contacts: robot a, then 0..3 for a wall (left, right, bottom, top) or 4 + UID of robot b. Those
+  // begun, with the point where they began; those ended; at a keyframe, all still touching, so that
+  // a jump finds the touching set from the keyframe before it.
   index[1] = Offset(m_data.size());
+  const auto code = [](const ViewerContact& c) {
+    return c.b == 0 ? static_cast<std::uint64_t>(c.wall) : std::uint64_t{4} + c.b;
+  };
+  const auto quantum = [this](double v) {
+    return static_cast<std::uint64_t>(std::max<std::int64_t>(0, std::llround(v / m_quanta.position)));
+  };
   PutVarint(m_data, contacts.size());
   for (const ViewerContact& c : contacts) {
     PutVarint(m_data, c.a);
-    PutVarint(m_data, c.b == 0 ? static_cast<std::uint64_t>(c.wall) : 4ull + c.b);
+    PutVarint(m_data, code(c));
+    PutVarint(m_data, quantum(c.x));
+    PutVarint(m_data, quantum(c.y));
+    m_open.emplace_back(c.a, code(c));
+  }
+  PutVarint(m_data, ended.size());
+  for (const ViewerContact& c : ended) {
+    PutVarint(m_data, c.a);
+    PutVarint(m_data, code(c));
+    const auto it = std::find(m_open.begin(), m_open.end(), std::pair<Uid, std::uint64_t>(c.a, code(c)));
+    if (it != m_open.end()) m_open.erase(it);
+  }
+  if (keyframe) {
+    PutVarint(m_data, m_open.size());
+    for (const auto& [a, c] : m_open) {
+      PutVarint(m_data, a);
+      PutVarint(m_data, c);
+    }
   }
 
   // Messages: (gap in UID since the last sender, size, payload bytes).
@@ -248,7 +271,8 @@ void ViewerTrace::AddRound(std::int64_t round, std::span<const RobotState> robot
     for (const Message& m : messages) {
       PutVarint(m_data, m.sender - next);
       m_data.push_back(m.size);
-      m_data.insert(m_data.end(), m.payload.begin(), m.payload.begin() + std::min<std::size_t>(m.size, kMaxPayloadBytes));
+      m_data.insert(m_data.end(), m.payload.begin(),
+                    m.payload.begin() + std::min<std::size_t>(m.size, kMaxPayloadBytes));
       next = m.sender + 1;
     }
   }
@@ -298,51 +322,56 @@ std::vector<std::uint8_t> ViewerTrace::Body() const {
 
 std::string ViewerTrace::HeaderJson(std::size_t compressedBytes) const {
   const ViewerColors& colors = m_options.colors;
-  std::string j = "{\"format\":\"bristle-viewer-1\"";
-  j += ",\"title\":" + JsonString(m_options.title);
-  j += ",\"room\":" + Number(m_def.room_size);
-  j += ",\"diameter\":" + Number(m_def.robot.diameter);
-  j += ",\"robots\":" + std::to_string(m_robots);
-  j += ",\"first_round\":" + std::to_string(std::max<std::int64_t>(m_firstRound, 0));
-  j += ",\"frames\":" + std::to_string(m_frameIndex.size());
-  j += ",\"keyframe\":" + std::to_string(kKeyframeInterval);
-  j += ",\"pos_quantum\":" + Number(m_quanta.position);
-  j += ",\"heading_steps\":" + std::to_string(m_quanta.heading_steps);
-  j += ",\"reading_quantum\":" + Number(m_quanta.reading);
-  j += ",\"cos_bits\":" + std::to_string(kCosBits) + ",\"cos_table\":[";
-  for (std::size_t k = 0; k < m_cosTable.size(); ++k) {
-    if (k) j += ',';
-    j += std::to_string(m_cosTable[k]);
-  }
-  j += ']';
-  j += std::string(",\"readings\":") + (m_options.readings ? "true" : "false");
-  j += std::string(",\"messages\":") + (m_options.messages ? "true" : "false");
-  j += ",\"raw_bytes\":" + std::to_string(RawBytes());
-  j += ",\"compressed_bytes\":" + std::to_string(compressedBytes);
-  j += ",\"statuses\":[";
+  nlohmann::ordered_json statuses = nlohmann::ordered_json::array();
+  nlohmann::ordered_json statusColors = nlohmann::ordered_json::array();
   for (int s = 0; s < kStatusCount; ++s) {
-    if (s) j += ',';
-    j += JsonString(StatusName(static_cast<Status>(s)));
+    statuses.push_back(StatusName(static_cast<Status>(s)));
+    statusColors.push_back(ColorJson(colors.status[static_cast<std::size_t>(s)]));
   }
-  j += "],\"beacons\":[";
-  for (std::size_t b = 0; b < m_def.beacons.size(); ++b) {
-    const BeaconDef& beacon = m_def.beacons[b];
-    j += b ? ",{" : "{";
-    j += "\"name\":" + JsonString(beacon.name) + ",\"x\":" + Number(beacon.x) + ",\"y\":" + Number(beacon.y) +
-         ",\"ring_radius\":" + Number(beacon.ring_radius) + ",\"ring_band\":" + Number(beacon.ring_band) + "}";
+  nlohmann::ordered_json beacons = nlohmann::ordered_json::array();
+  for (const BeaconDef& beacon : m_def.beacons) {
+    beacons.push_back({{"name", beacon.name},
+                       {"x", beacon.x},
+                       {"y", beacon.y},
+                       {"ring_radius", beacon.ring_radius},
+                       {"ring_band", beacon.ring_band}});
   }
-  j += "],\"colors\":{\"status\":[";
-  for (int s = 0; s < kStatusCount; ++s) {
-    if (s) j += ',';
-    j += ColorJson(colors.status[static_cast<std::size_t>(s)]);
-  }
-  j += "],\"background\":" + ColorJson(colors.background) + ",\"wall\":" + ColorJson(colors.wall) +
-       ",\"beacon\":" + ColorJson(colors.beacon) + ",\"ring\":" + ColorJson(colors.ring) +
-       ",\"ring_alpha\":" + std::to_string(colors.ring_alpha) + ",\"band\":" + ColorJson(colors.band) +
-       ",\"band_alpha\":" + std::to_string(colors.band_alpha) +
-       ",\"trail\":" + ColorJson(colors.trail) + ",\"contact\":" + ColorJson(colors.contact) +
-       ",\"selection\":" + ColorJson(colors.selection) + "}}";
-  return j;
+  const nlohmann::ordered_json header = {
+      {"format", "bristle-viewer-2"},
+      {"title", m_options.title},
+      {"room", m_def.room_size},
+      {"diameter", m_def.robot.diameter},
+      {"robots", m_robots},
+      {"first_round", std::max<std::int64_t>(m_firstRound, 0)},
+      {"frames", m_frameIndex.size()},
+      {"keyframe", kKeyframeInterval},
+      {"pos_quantum", m_quanta.position},
+      {"heading_steps", m_quanta.heading_steps},
+      {"reading_quantum", m_quanta.reading},
+      {"cos_bits", kCosBits},
+      {"cos_table", m_cosTable},
+      {"readings", m_options.readings},
+      {"messages", m_options.messages},
+      {"raw_bytes", RawBytes()},
+      {"compressed_bytes", compressedBytes},
+      {"statuses", statuses},
+      {"beacons", beacons},
+      {"colors",
+       {{"status", statusColors},
+        {"background", ColorJson(colors.background)},
+        {"wall", ColorJson(colors.wall)},
+        {"beacon", ColorJson(colors.beacon)},
+        {"ring", ColorJson(colors.ring)},
+        {"ring_alpha", colors.ring_alpha},
+        {"band", ColorJson(colors.band)},
+        {"band_alpha", colors.band_alpha},
+        {"trail", ColorJson(colors.trail)},
+        {"contact", ColorJson(colors.contact)},
+        {"touching", ColorJson(colors.touching)},
+        {"selection", ColorJson(colors.selection)}}},
+  };
+  // A title or beacon name that is not UTF-8 is replaced, not an exception halfway through a run.
+  return ScriptSafe(header.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
 }
 
 std::string ViewerTrace::Html() const {

@@ -120,15 +120,45 @@
       if (f > this.frame && this.frame >= key) from = this.frame + 1;
       for (let g = from; g <= f; ++g) this.apply(g);
     }
+    // Contacts begun in frame f, with the point where they began (room units).
     contacts(f) {
       this.p = this.index[f * 4 + 1];
       const list = [];
       for (let c = this.varint(); c > 0; --c) {
         const a = this.varint();
         const code = this.varint();
-        list.push(code >= 4 ? { a, b: code - 4 } : { a, b: 0, wall: code });
+        const x = this.varint() * q, y = this.varint() * q;
+        list.push(code >= 4 ? { a, b: code - 4, x, y } : { a, b: 0, wall: code, x, y });
       }
       return list;
+    }
+    // Contacts touching at the end of frame f, as {a, code}: the keyframe's list, then each frame's
+    // begun and ended contacts up to f.
+    touching(f) {
+      const key = f - (f % K);
+      const open = [];
+      for (let g = key; g <= f; ++g) {
+        this.p = this.index[g * 4 + 1];
+        const begun = [];
+        for (let c = this.varint(); c > 0; --c) {
+          const a = this.varint(), code = this.varint();
+          this.varint();
+          this.varint();
+          begun.push({ a, code });
+        }
+        const ended = [];
+        for (let c = this.varint(); c > 0; --c) ended.push({ a: this.varint(), code: this.varint() });
+        if (g === key) {
+          for (let c = this.varint(); c > 0; --c) open.push({ a: this.varint(), code: this.varint() });
+          continue;  // the keyframe's list already holds its begun and ended contacts
+        }
+        open.push(...begun);
+        for (const e of ended) {
+          const k = open.findIndex((o) => o.a === e.a && o.code === e.code);
+          if (k >= 0) open.splice(k, 1);
+        }
+      }
+      return open;
     }
     message(f, uid) {
       if (!header.messages) return undefined;
@@ -307,6 +337,7 @@
     }
   }
 
+  // Where a contact began: a ring at its point, widening and fading over contactFade rounds.
   function drawContacts(v) {
     ctx.strokeStyle = colors.contact;
     for (let f = Math.max(0, frame - contactFade + 1); f <= frame; ++f) {
@@ -316,19 +347,37 @@
       ctx.lineWidth = Math.max(1.5, header.diameter * v.scale * 0.12);
       ctx.beginPath();
       for (const c of list) {
-        const i = c.a - 1;
-        let x = decoder.x[i] * q, y = decoder.y[i] * q;
-        if (c.b) {
-          x = (x + decoder.x[c.b - 1] * q) / 2;
-          y = (y + decoder.y[c.b - 1] * q) / 2;
-        } else if (c.wall === 0) x = 0; else if (c.wall === 1) x = header.room; else if (c.wall === 2) y = 0; else y = header.room;
         const r = header.diameter * v.scale * (0.35 + 0.5 * (frame - f) / contactFade);
-        ctx.moveTo(px(v, x) + r, py(v, y));
-        ctx.arc(px(v, x), py(v, y), r, 0, 2 * Math.PI);
+        ctx.moveTo(px(v, c.x) + r, py(v, c.y));
+        ctx.arc(px(v, c.x), py(v, c.y), r, 0, 2 * Math.PI);
       }
       ctx.stroke();
     }
     ctx.globalAlpha = 1;
+  }
+
+  // Where bodies touch now, as the PNG frames' contact rings: between two robots' centres, or on
+  // the wall beside the robot. A small ring of half a body radius (at least 4 pixels).
+  function drawTouching(v) {
+    const list = decoder.touching(frame);
+    if (!list.length) return;
+    const radius = header.diameter * v.scale / 2;
+    const outer = Math.max(4, 0.5 * radius), line = Math.max(1.5, 0.15 * radius);
+    ctx.strokeStyle = colors.touching;
+    ctx.lineWidth = line;
+    ctx.beginPath();
+    for (const c of list) {
+      const i = c.a - 1;
+      let x = decoder.x[i] * q, y = decoder.y[i] * q;
+      if (c.code >= 4) {
+        x = (x + decoder.x[c.code - 5] * q) / 2;
+        y = (y + decoder.y[c.code - 5] * q) / 2;
+      } else if (c.code === 0) x = 0; else if (c.code === 1) x = header.room; else if (c.code === 2) y = 0; else y = header.room;
+      const r = outer - line / 2;
+      ctx.moveTo(px(v, x) + r, py(v, y));
+      ctx.arc(px(v, x), py(v, y), r, 0, 2 * Math.PI);
+    }
+    ctx.stroke();
   }
 
   function draw() {
@@ -346,7 +395,10 @@
       drawTrails(v);
     }
     drawRobots(v);
-    if (contactsBox.checked) drawContacts(v);
+    if (contactsBox.checked) {
+      drawContacts(v);
+      drawTouching(v);
+    }
     if (selected) {
       const i = selected - 1;
       ctx.strokeStyle = colors.selection;
@@ -406,6 +458,7 @@
     for (let i = 0; i < n; ++i) used.add(side.status[i]);
     const items = [...used].sort((a, b) => a - b).map((s) => `<div><span class="swatch" style="background:${colors.status[s]}"></span>${esc(header.statuses[s])}</div>`);
     items.push(`<div><span class="swatch" style="background:${colors.contact}"></span>contact begun</div>`);
+    items.push(`<div><span class="swatch" style="background:${colors.touching}"></span>touching now</div>`);
     document.getElementById('legend').innerHTML = `<h2>Status</h2>${items.join('')}`;
   }
 
@@ -489,6 +542,7 @@
     frame: () => frame,
     round: () => header.first_round + frame,
     selected: () => selected,
+    touching: () => decoder.touching(frame).map((c) => (c.code >= 4 ? { a: c.a, b: c.code - 4 } : { a: c.a, b: 0, wall: wallNames[c.code] })),
     robot: (uid) => ({ x: decoder.x[uid - 1] * q, y: decoder.y[uid - 1] * q, heading: decoder.h[uid - 1] * headingStep, status: header.statuses[decoder.status[uid - 1]] }),
     ready: start().catch((error) => {
       const box = document.getElementById('error');

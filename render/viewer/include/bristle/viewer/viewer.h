@@ -45,16 +45,17 @@ struct ViewerColors {
   Rgb band{120, 120, 200};        ///< band either side of the target circle
   std::uint8_t band_alpha = 40;   ///< opacity of the band (0 .. 255)
   Rgb trail{150, 150, 150};       ///< trails of past positions (faded towards the oldest)
-  Rgb contact{255, 140, 0};       ///< contact marks (viewer only; the PNG frames draw none)
+  Rgb contact{255, 140, 0};       ///< ring where a contact began, widening as it fades (viewer only)
+  Rgb touching{0, 180, 220};      ///< ring at each point where bodies touch now (the PNG renderer's contact_ring)
   Rgb selection{0, 170, 255};     ///< ring around the followed robot (viewer only)
 };
 
 /// What the viewer trace records beyond positions, headings, statuses and contacts.
 struct ViewerOptions {
-  bool readings = false;        ///< the distance readings each robot asked for, every round (large: up to n^2 a round)
-  bool messages = false;        ///< each robot's broadcast payload, every round
+  bool readings = false;  ///< the distance readings each robot asked for, every round (large: up to n^2 a round)
+  bool messages = false;  ///< each robot's broadcast payload, every round
   std::string title = "Bristle run";  ///< page title and heading
-  ViewerColors colors;          ///< palette (defaults: the PNG renderer's)
+  ViewerColors colors;                ///< palette (defaults: the PNG renderer's)
 };
 
 /// Quantization the trace uses; the viewer decodes positions as multiples of these.
@@ -64,11 +65,13 @@ struct ViewerQuanta {
   double reading = 0.0;      ///< distance-reading step (room units; 2 x room / 65534)
 };
 
-/// A contact as the viewer marks it, in the round it began.
+/// A contact as the viewer marks it, in the round it began or ended.
 struct ViewerContact {
-  Uid a = 0;                        ///< robot UID
-  Uid b = 0;                        ///< other robot's UID, 0 for a wall
-  WallSide wall = WallSide::Left;   ///< which wall (when b is 0)
+  Uid a = 0;                       ///< robot UID
+  Uid b = 0;                       ///< other robot's UID, 0 for a wall
+  WallSide wall = WallSide::Left;  ///< which wall (when b is 0)
+  double x = 0.0;                  ///< contact point when the bodies first touched (room units; begun contacts)
+  double y = 0.0;                  ///< contact point when the bodies first touched (room units; begun contacts)
 };
 
 /// The encoder behind ViewerRecorder: appends rounds to a compact byte trace (see docs/viewer.md).
@@ -81,9 +84,13 @@ class ViewerTrace {
   ViewerTrace(const WorldDef& def, std::size_t robots, ViewerOptions options);
 
   /// Appends round `round` (rounds must be consecutive): robots by UID - 1, contacts begun in it,
-  /// its broadcasts (ignored unless options.messages) and readings (ignored unless options.readings).
+  /// its broadcasts (ignored unless options.messages), readings (ignored unless options.readings)
+  /// and the contacts that ended in it (a contact begun and ended in one round is in both).
   void AddRound(std::int64_t round, std::span<const RobotState> robots, std::span<const ViewerContact> contacts,
-                std::span<const Message> messages, std::span<const ReadingRecord> readings);
+                std::span<const Message> messages, std::span<const ReadingRecord> readings,
+                std::span<const ViewerContact> ended = {});
+  /// Contacts touching after the last round added, as (robot a, code: 0-3 wall, 4 + UID of b).
+  std::span<const std::pair<Uid, std::uint64_t>> OpenContacts() const { return m_open; }
 
   /// Writes viewer.html to `path` (through a temporary file renamed into place); throws std::runtime_error.
   void WriteHtml(const std::filesystem::path& path) const;
@@ -116,14 +123,15 @@ class ViewerTrace {
   std::int64_t m_firstRound = -1;
   std::vector<std::array<std::uint32_t, 4>> m_frameIndex;  // offsets of each round's four sections
   std::vector<std::uint8_t> m_data;                        // the sections, back to back
-  std::vector<std::int64_t> m_lastX;                        // previous round's quantized values
+  std::vector<std::int64_t> m_lastX;                       // previous round's quantized values
   std::vector<std::int64_t> m_lastY;
   std::vector<std::int64_t> m_lastHeading;
-  std::vector<std::int32_t> m_cosTable;                     // cos of each heading step, fixed point
-  std::vector<std::int64_t> m_prevX;                        // and the round before that
+  std::vector<std::int32_t> m_cosTable;  // cos of each heading step, fixed point
+  std::vector<std::int64_t> m_prevX;     // and the round before that
   std::vector<std::int64_t> m_prevY;
   std::vector<std::int64_t> m_prevHeading;
   std::vector<std::uint8_t> m_lastStatus;
+  std::vector<std::pair<Uid, std::uint64_t>> m_open;  // contacts touching now, in the order they began
 };
 
 /// Records every round of a run for the replay viewer.
@@ -147,7 +155,9 @@ class ViewerRecorder final : public Observer {
   ViewerOptions m_options;
   std::optional<ViewerTrace> m_trace;  // empty until the first round (the world's size is known then)
   std::size_t m_contactsSeen = 0;
+  std::vector<std::size_t> m_openEvents;  // indices of the contact events still touching at the last round
   std::vector<ViewerContact> m_begun;
+  std::vector<ViewerContact> m_ended;
 };
 
 }  // namespace bristle
