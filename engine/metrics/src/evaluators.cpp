@@ -11,6 +11,7 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <span>
 #include <string>
 
 namespace bristle {
@@ -48,6 +49,31 @@ double Mean(const std::vector<double>& values) {
   if (values.empty()) return kNaN;
   return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
 }
+
+// Each robot's distance driven so far (room units), from its positions round by round.
+class PathTracker {
+ public:
+  // Adds the distance from the last positions; the first call only records them. Returns false then.
+  bool Update(std::span<const RobotState> robots) {
+    if (m_last.empty()) {
+      for (const RobotState& robot : robots) m_last.emplace_back(robot.x, robot.y);
+      m_path.assign(robots.size(), 0.0);
+      return false;
+    }
+    for (const RobotState& robot : robots) {
+      const Eigen::Vector2d now(robot.x, robot.y);
+      m_path[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
+      m_last[robot.uid - 1] = now;
+    }
+    return true;
+  }
+  // Path length of each robot, by UID - 1.
+  const std::vector<double>& Lengths() const { return m_path; }
+
+ private:
+  std::vector<Eigen::Vector2d> m_last;
+  std::vector<double> m_path;
+};
 
 // Shared bookkeeping: success round, contacts and bytes for every algorithm.
 class BaseEvaluator : public Evaluator {
@@ -146,23 +172,13 @@ class GenericEvaluator final : public BaseEvaluator {
 
  protected:
   void Observe(const World& world) override {
-    const auto robots = world.Robots();
-    if (m_last.empty()) {
-      for (const RobotState& robot : robots) m_last.emplace_back(robot.x, robot.y);
-      m_path.assign(robots.size(), 0.0);
-      return;
-    }
-    for (const RobotState& robot : robots) {
-      const Eigen::Vector2d now(robot.x, robot.y);
-      m_path[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
-      m_last[robot.uid - 1] = now;
-    }
-    m_world = &world;
+    if (m_paths.Update(world.Robots())) m_world = &world;
   }
   MetricList Metrics() const override {
+    const std::vector<double>& path = m_paths.Lengths();
     MetricList metrics{
-        {"path_length_mean", Mean(m_path)},
-        {"path_length_max", m_path.empty() ? kNaN : *std::max_element(m_path.begin(), m_path.end())},
+        {"path_length_mean", Mean(path)},
+        {"path_length_max", path.empty() ? kNaN : *std::max_element(path.begin(), path.end())},
     };
     if (m_world == nullptr) return metrics;
     // Counter names in first-seen order (robot by robot), so the list is stable for a run.
@@ -180,8 +196,7 @@ class GenericEvaluator final : public BaseEvaluator {
   }
 
  private:
-  std::vector<Eigen::Vector2d> m_last;
-  std::vector<double> m_path;
+  PathTracker m_paths;
   const World* m_world = nullptr;
 };
 
@@ -205,23 +220,18 @@ class RendezvousEvaluator final : public BaseEvaluator {
  protected:
   void Observe(const World& world) override {
     const auto robots = world.Robots();
-    if (m_last.empty()) {
+    if (!m_paths.Update(robots)) {
       const double n = static_cast<double>(robots.size());
       const double stop = m_stopRadius > 0.0 ? m_stopRadius : 0.5 * m_def.robot.diameter * std::sqrt(n / m_packing);
       m_radius = stop + m_def.robot.diameter;
-      m_path.assign(robots.size(), 0.0);
       m_initial.resize(robots.size());
       for (const RobotState& robot : robots) {
-        m_last.emplace_back(robot.x, robot.y);
         m_initial[robot.uid - 1] = m_leader <= robots.size() ? world.TrueDistance(robot.uid, m_leader) : kNaN;
       }
       return;
     }
     bool allStopped = true;
     for (const RobotState& robot : robots) {
-      const Eigen::Vector2d now(robot.x, robot.y);
-      m_path[robot.uid - 1] += (now - m_last[robot.uid - 1]).norm();
-      m_last[robot.uid - 1] = now;
       if (robot.uid != m_leader)
         allStopped = allStopped && robot.status == Status::Stopped && robot.command.speed == 0.0;
     }
@@ -248,7 +258,7 @@ class RendezvousEvaluator final : public BaseEvaluator {
       for (const RobotState& robot : m_world->Robots()) {
         if (robot.uid == m_leader) continue;
         distances.push_back(m_world->TrueDistance(robot.uid, m_leader));
-        if (m_initial[robot.uid - 1] > 0.0) ratios.push_back(m_path[robot.uid - 1] / m_initial[robot.uid - 1]);
+        if (m_initial[robot.uid - 1] > 0.0) ratios.push_back(m_paths.Lengths()[robot.uid - 1] / m_initial[robot.uid - 1]);
         for (const auto& [key, value] : m_world->CountersOf(robot.uid)) {
           if (key != "restarts") continue;
           sum += static_cast<double>(value);
@@ -277,8 +287,7 @@ class RendezvousEvaluator final : public BaseEvaluator {
   double m_stopRadius = 0.0;
   double m_packing = 0.5;
   double m_radius = 0.0;
-  std::vector<Eigen::Vector2d> m_last;
-  std::vector<double> m_path;
+  PathTracker m_paths;
   std::vector<double> m_initial;
   const World* m_world = nullptr;
 };
