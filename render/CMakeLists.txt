@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 add_library(bristle_render STATIC
   src/scene.cpp
   src/world_scene.cpp
+  src/mesh.cpp
   src/renderer.cpp
   src/text.cpp
   src/png_io.cpp

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "bristle/engine/trace.h"
@@ -106,7 +108,8 @@ class LeaderPathRecorder : public Observer {
 nlohmann::json MetricsJson(const MetricList& metrics) {
   nlohmann::json object = nlohmann::json::object();
   // NaN (a metric with no data, such as a mean over no robots) becomes null: JSON has no NaN.
-  for (const auto& [name, value] : metrics) object[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+  for (const auto& [name, value] : metrics)
+    object[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
   return object;
 }
 
@@ -117,155 +120,179 @@ std::filesystem::path DefaultOutDir(const Scenario& scenario) {
 }
 
 namespace {
-RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
-  // Everything that can reject the input happens before the output folder is touched.
-  std::unique_ptr<World> world = options.controllers ? BuildWorld(scenario, options.controllers) : BuildWorld(scenario);
-  std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
-  const render::FrameStyle style = FrameStyleOf(scenario);
-  const std::filesystem::path& dir = options.out_dir;
-  std::optional<std::filesystem::path> video_target;
-  if (!scenario.output.video.empty()) {
-    const std::filesystem::path video(scenario.output.video);
-    video_target = video.is_absolute() ? video : dir / video;
-  }
-  PrepareOutputDir(dir);
-  if (video_target) PrepareOutputDir(video_target->parent_path());
 
-  PendingOutputs pending;
-  std::vector<Observer*> observers{evaluator.get()};
-  observers.insert(observers.end(), options.observers.begin(), options.observers.end());
+// Where output.video goes (relative to the output folder unless absolute); nullopt when none is asked for.
+std::optional<std::filesystem::path> VideoTarget(const Scenario& scenario, const std::filesystem::path& dir) {
+  if (scenario.output.video.empty()) return std::nullopt;
+  const std::filesystem::path video(scenario.output.video);
+  return video.is_absolute() ? video : dir / video;
+}
 
+// The observers of one run and the outputs they write, in the order they see each round.
+struct RunObservers {
+  std::vector<Observer*> order;
   std::ofstream trace_file;
   std::unique_ptr<TraceWriter> trace;
-  if (scenario.output.trace) {
-    trace_file.open(pending.Add(TempPathFor(dir / "trace.csv"), dir / "trace.csv"), std::ios::binary);
-    if (!trace_file) throw RunFailure("cannot write '" + (dir / "trace.csv").string() + "'");
-    trace = std::make_unique<TraceWriter>(trace_file);
-    observers.push_back(trace.get());
-  }
-
-  // Without ffmpeg a requested video falls back to PNG frames, so the animation is never lost.
-  const bool write_frames = scenario.output.frames || (video_target && !render::FindFfmpeg());
+  bool write_frames = false;
   std::unique_ptr<render::FrameWriter> frames;
-  if (write_frames || video_target) {
-    render::FrameWriterOptions frame_options;
-    if (write_frames) frame_options.folder = pending.Add(TempPathFor(dir / "frames"), dir / "frames");
-    frame_options.every = static_cast<int>(std::min<std::int64_t>(scenario.render.every, 1'000'000'000));
-    frame_options.style = style;
-    frame_options.threads = std::max(1, options.render_threads);
-    if (video_target) {
-      render::VideoOptions video;
-      video.output = *video_target;
-      video.fps = scenario.render.fps;
-      frame_options.video = video;
-    }
-    const bool quiet = options.quiet;
-    frame_options.on_message = [quiet](const std::string& note) {
-      if (!quiet) std::fputs(("bristle: " + note + "\n").c_str(), stderr);
-    };
-    try {
-      frames = std::make_unique<render::FrameWriter>(std::move(frame_options));
-    } catch (const render::RenderError& error) {
-      throw RunFailure(std::string("renderer: ") + error.what());
-    }
-    observers.push_back(frames.get());
-  }
+  std::optional<PanelRecorder> panels;
+  std::unique_ptr<ViewerRecorder> viewer;
+  std::optional<LeaderPathRecorder> leader_path;
+  std::optional<ProgressBar> progress;
+  InterruptObserver interrupt;
+};
 
+// trace.csv, written to its temporary while the run goes.
+void OpenTrace(const std::filesystem::path& dir, PendingOutputs& pending, RunObservers& run) {
+  run.trace_file.open(pending.Add(TempPathFor(dir / "trace.csv"), dir / "trace.csv"), std::ios::binary);
+  if (!run.trace_file) throw RunFailure("cannot write '" + (dir / "trace.csv").string() + "'");
+  run.trace = std::make_unique<TraceWriter>(run.trace_file);
+}
+
+// The PNG frames (into a temporary folder) and the video, on the renderer's worker threads.
+std::unique_ptr<render::FrameWriter> MakeFrameWriter(const Scenario& scenario, const RunOptions& options,
+                                                     const render::FrameStyle& style,
+                                                     const std::optional<std::filesystem::path>& video_target,
+                                                     bool write_frames, PendingOutputs& pending) {
+  const std::filesystem::path& dir = options.out_dir;
+  render::FrameWriterOptions frame_options;
+  if (write_frames) frame_options.folder = pending.Add(TempPathFor(dir / "frames"), dir / "frames");
+  frame_options.every = static_cast<int>(std::min<std::int64_t>(scenario.render.every, 1'000'000'000));
+  frame_options.style = style;
+  frame_options.threads = std::max(1, options.render_threads);
+  if (video_target) {
+    render::VideoOptions video;
+    video.output = *video_target;
+    video.fps = scenario.render.fps;
+    frame_options.video = video;
+  }
+  const bool quiet = options.quiet;
+  frame_options.on_message = [quiet](const std::string& note) {
+    if (!quiet) std::fputs(("bristle: " + note + "\n").c_str(), stderr);
+  };
+  try {
+    return std::make_unique<render::FrameWriter>(std::move(frame_options));
+  } catch (const render::RenderError& error) {
+    throw RunFailure(std::string("renderer: ") + error.what());
+  }
+}
+
+// viewer.html's recorder, in the frames' colours, told the world's layout before round 0.
+std::unique_ptr<ViewerRecorder> MakeViewer(const Scenario& scenario, const RunOptions& options,
+                                           const render::FrameStyle& style, World& world) {
+  ViewerOptions viewer_options;
+  viewer_options.readings = options.viewer_detail;
+  viewer_options.messages = options.viewer_detail;
+  viewer_options.title = fmt::format("{} (seed {})", scenario.name, scenario.world.seed);
+  viewer_options.colors = ViewerColorsOf(style.palette);
+  auto viewer = std::make_unique<ViewerRecorder>(std::move(viewer_options));
+  viewer->Prepare(world);
+  return viewer;
+}
+
+// Every observer the scenario and options ask for, after the evaluator and the caller's own.
+void AddObservers(const Scenario& scenario, const RunOptions& options, const render::FrameStyle& style, World& world,
+                  Evaluator& evaluator, PendingOutputs& pending, RunObservers& run) {
+  const std::filesystem::path& dir = options.out_dir;
+  const std::optional<std::filesystem::path> video_target = VideoTarget(scenario, dir);
+  run.order.push_back(&evaluator);
+  run.order.insert(run.order.end(), options.observers.begin(), options.observers.end());
+  if (scenario.output.trace) {
+    OpenTrace(dir, pending, run);
+    run.order.push_back(run.trace.get());
+  }
+  // Without ffmpeg a requested video falls back to PNG frames, so the animation is never lost.
+  run.write_frames = scenario.output.frames || (video_target && !render::FindFfmpeg());
+  if (run.write_frames || video_target) {
+    run.frames = MakeFrameWriter(scenario, options, style, video_target, run.write_frames, pending);
+    run.order.push_back(run.frames.get());
+  }
   // Always, for summary.json's panels; the scenes are kept only for figure.png. After the
   // evaluator, so an event is seen the round the evaluator detects it.
-  PanelRecorder panels(scenario, *evaluator, scenario.output.figure);
-  observers.push_back(&panels);
-
-  std::unique_ptr<ViewerRecorder> viewer;
+  run.order.push_back(&run.panels.emplace(scenario, evaluator, scenario.output.figure));
   if (options.viewer) {
-    ViewerOptions viewer_options;
-    viewer_options.readings = options.viewer_detail;
-    viewer_options.messages = options.viewer_detail;
-    viewer_options.title = fmt::format("{} (seed {})", scenario.name, scenario.world.seed);
-    viewer_options.colors = ViewerColorsOf(style.palette);
-    viewer = std::make_unique<ViewerRecorder>(std::move(viewer_options));
-    viewer->Prepare(*world);
-    observers.push_back(viewer.get());
+    run.viewer = MakeViewer(scenario, options, style, world);
+    run.order.push_back(run.viewer.get());
   }
-
-  std::optional<LeaderPathRecorder> leader_path;
-  if (scenario.output.contacts) observers.push_back(&leader_path.emplace());
-
-  ProgressBar progress(options.label.empty() ? scenario.name : options.label, scenario.rounds, options.progress);
-  observers.push_back(&progress);
+  if (scenario.output.contacts) run.order.push_back(&run.leader_path.emplace());
+  run.order.push_back(
+      &run.progress.emplace(options.label.empty() ? scenario.name : options.label, scenario.rounds, options.progress));
   // Last, so a Ctrl-C ends the run after a whole round; unwinding then removes the temporaries.
-  InterruptObserver interrupt;
-  observers.push_back(&interrupt);
+  run.order.push_back(&run.interrupt);
+}
 
-  const auto start = std::chrono::steady_clock::now();
+// The rounds, with a broken controller contract or a renderer failure turned into a RunFailure.
+void RunAllRounds(World& world, std::int64_t rounds, std::span<Observer* const> observers) {
   try {
-    RunRounds(*world, scenario.rounds, observers);
+    RunRounds(world, rounds, observers);
   } catch (const ControllerError& error) {
     throw RunFailure(fmt::format("robot {} broke the controller contract in round {}: {}", error.Robot(), error.Round(),
                                  error.what()));
   } catch (const render::RenderError& error) {
     throw RunFailure(std::string("renderer: ") + error.what());
   }
+}
 
-  RunReport report;
-  report.rounds = world->Round();
-  report.outcome = evaluator->Result();
+// contacts.csv, robots.csv and contacts.png (the heat map with the leader's path), each to its temporary.
+void WriteContactOutputs(const World& world, const render::FrameStyle& style, const LeaderPathRecorder& leader_path,
+                         const std::filesystem::path& dir, PendingOutputs& pending) {
+  std::ofstream out(pending.Add(TempPathFor(dir / "contacts.csv"), dir / "contacts.csv"), std::ios::binary);
+  WriteContactsCsv(world.Contacts(), out);
+  out.flush();
+  if (!out) throw RunFailure("cannot write '" + (dir / "contacts.csv").string() + "'");
+  std::ofstream robots(pending.Add(TempPathFor(dir / "robots.csv"), dir / "robots.csv"), std::ios::binary);
+  WriteRobotsCsv(world, robots);
+  robots.flush();
+  if (!robots) throw RunFailure("cannot write '" + (dir / "robots.csv").string() + "'");
+  try {
+    render::HeatMapStyle heat;
+    heat.width = style.width;
+    heat.height = style.height;
+    heat.background = style.palette.background;
+    heat.wall = style.palette.wall;
+    render::WritePng(
+        pending.Add(TempPathFor(dir / "contacts.png"), dir / "contacts.png"),
+        render::ContactHeatMap(world.Def().room_size, world.Contacts().Events(), leader_path.Stretches(), heat),
+        style.png_compression);
+  } catch (const render::RenderError& error) {
+    throw RunFailure(std::string("contacts.png: ") + error.what());
+  }
+}
 
-  if (trace) {
-    trace_file.flush();
-    if (!trace_file) throw RunFailure("cannot write '" + (dir / "trace.csv").string() + "'");
-    trace_file.close();
+// Everything written after the last round: trace closed, contact files, figure.png, viewer.html.
+void WriteOutputsAfterRun(const Scenario& scenario, const World& world, const render::FrameStyle& style,
+                          const std::filesystem::path& dir, PendingOutputs& pending, RunObservers& run,
+                          RunReport& report) {
+  if (run.trace) {
+    run.trace_file.flush();
+    if (!run.trace_file) throw RunFailure("cannot write '" + (dir / "trace.csv").string() + "'");
+    run.trace_file.close();
   }
-  if (scenario.output.contacts) {
-    std::ofstream out(pending.Add(TempPathFor(dir / "contacts.csv"), dir / "contacts.csv"), std::ios::binary);
-    WriteContactsCsv(world->Contacts(), out);
-    out.flush();
-    if (!out) throw RunFailure("cannot write '" + (dir / "contacts.csv").string() + "'");
-    std::ofstream robots(pending.Add(TempPathFor(dir / "robots.csv"), dir / "robots.csv"), std::ios::binary);
-    WriteRobotsCsv(*world, robots);
-    robots.flush();
-    if (!robots) throw RunFailure("cannot write '" + (dir / "robots.csv").string() + "'");
-    try {
-      render::HeatMapStyle heat;
-      heat.width = style.width;
-      heat.height = style.height;
-      heat.background = style.palette.background;
-      heat.wall = style.palette.wall;
-      render::WritePng(
-          pending.Add(TempPathFor(dir / "contacts.png"), dir / "contacts.png"),
-          render::ContactHeatMap(world->Def().room_size, world->Contacts().Events(), leader_path->Stretches(), heat),
-          style.png_compression);
-    } catch (const render::RenderError& error) {
-      throw RunFailure(std::string("contacts.png: ") + error.what());
-    }
-  }
+  if (scenario.output.contacts) WriteContactOutputs(world, style, *run.leader_path, dir, pending);
   if (scenario.output.figure) {
     try {
       render::FrameStyle figure_style = style;
       // The caption under each panel names its round; a corner label would repeat it (and can hide a robot).
       figure_style.show_round = false;
-      render::WritePng(dir / "figure.png", panels.Compose(figure_style));
+      render::WritePng(dir / "figure.png", run.panels->Compose(figure_style));
     } catch (const render::RenderError& error) {
       throw RunFailure(std::string("figure: ") + error.what());
     }
     report.figure = dir / "figure.png";
   }
-  if (viewer) {
+  if (run.viewer) {
     try {
-      viewer->WriteViewer(pending.Add(TempPathFor(dir / "viewer.html"), dir / "viewer.html"));
+      run.viewer->WriteViewer(pending.Add(TempPathFor(dir / "viewer.html"), dir / "viewer.html"));
     } catch (const std::exception& error) {
       throw RunFailure(std::string("viewer: ") + error.what());
     }
     report.viewer = dir / "viewer.html";
   }
-  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  ThrowIfInterrupted();  // a stop asked for while the outputs were finished: keep none of them
-  pending.Commit();
-  if (write_frames) report.frames = dir / "frames";
-  if (video_target && std::filesystem::exists(*video_target) && frames && frames->VideoActive()) report.video = *video_target;
+}
 
-  const ContactLog& contacts = world->Contacts();
-  const double robot_rounds = static_cast<double>(scenario.robots) * static_cast<double>(report.rounds);
+// summary.json's "files": what the run wrote, relative to its folder.
+nlohmann::json FilesJson(const Scenario& scenario, const RunReport& report, bool trace,
+                         const std::filesystem::path& dir) {
   nlohmann::json files = nlohmann::json::array();
   if (trace) files.push_back("trace.csv");
   if (scenario.output.contacts) {
@@ -277,7 +304,15 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
   if (report.figure) files.push_back("figure.png");
   if (report.viewer) files.push_back("viewer.html");
   if (report.video) files.push_back(std::filesystem::relative(*report.video, dir).string());
-  report.summary = {
+  return files;
+}
+
+// summary.json of a finished run.
+nlohmann::json SummaryJson(const Scenario& scenario, const RunOptions& options, const World& world,
+                           const PanelRecorder& panels, const RunReport& report, nlohmann::json files) {
+  const ContactLog& contacts = world.Contacts();
+  const double robot_rounds = static_cast<double>(scenario.robots) * static_cast<double>(report.rounds);
+  nlohmann::json summary = {
       {"scenario", scenario.name},
       {"behavior", scenario.behavior},
       {"robots", scenario.robots},
@@ -286,23 +321,59 @@ RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
       {"rounds", report.rounds},
       {"round_limit", scenario.rounds},
       {"success", report.outcome.has_criterion ? nlohmann::json(report.outcome.success) : nlohmann::json()},
-      {"success_round", report.outcome.success_round ? nlohmann::json(*report.outcome.success_round) : nlohmann::json()},
+      {"success_round",
+       report.outcome.success_round ? nlohmann::json(*report.outcome.success_round) : nlohmann::json()},
       {"metrics", MetricsJson(report.outcome.metrics)},
       {"panels", PanelsJson(panels.Results())},
       {"contacts",
-       {{"robot_robot", contacts.RobotRobot()}, {"robot_wall", contacts.RobotWall()}, {"jam_rounds", contacts.JamRounds()}}},
-      {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world->BytesSent()) / robot_rounds : 0.0},
+       {{"robot_robot", contacts.RobotRobot()},
+        {"robot_wall", contacts.RobotWall()},
+        {"jam_rounds", contacts.JamRounds()}}},
+      {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world.BytesSent()) / robot_rounds : 0.0},
       {"wall_seconds", report.wall_seconds},
-      {"files", files},
+      {"files", std::move(files)},
       {"resolved", nlohmann::json::parse(ResolvedJson(scenario))},
       {"version", kVersion},
   };
   // A run whose controllers were not the behavior's own says so (the behavior still judged it).
-  if (options.controllers) report.summary["controller"] = options.controller_name;
+  if (options.controllers) summary["controller"] = options.controller_name;
+  return summary;
+}
+
+RunReport ExecuteRunIn(const Scenario& scenario, const RunOptions& options) {
+  // Everything that can reject the input happens before the output folder is touched.
+  std::unique_ptr<World> world = options.controllers ? BuildWorld(scenario, options.controllers) : BuildWorld(scenario);
+  std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
+  const render::FrameStyle style = FrameStyleOf(scenario);
+  const std::filesystem::path& dir = options.out_dir;
+  const std::optional<std::filesystem::path> video_target = VideoTarget(scenario, dir);
+  PrepareOutputDir(dir);
+  if (video_target) PrepareOutputDir(video_target->parent_path());
+
+  PendingOutputs pending;
+  RunObservers run;
+  AddObservers(scenario, options, style, *world, *evaluator, pending, run);
+
+  const auto start = std::chrono::steady_clock::now();
+  RunAllRounds(*world, scenario.rounds, run.order);
+  RunReport report;
+  report.rounds = world->Round();
+  report.outcome = evaluator->Result();
+  WriteOutputsAfterRun(scenario, *world, style, dir, pending, run, report);
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ThrowIfInterrupted();  // a stop asked for while the outputs were finished: keep none of them
+  pending.Commit();
+  if (run.write_frames) report.frames = dir / "frames";
+  if (video_target && std::filesystem::exists(*video_target) && run.frames && run.frames->VideoActive()) {
+    report.video = *video_target;
+  }
+  report.summary = SummaryJson(scenario, options, *world, *run.panels, report,
+                               FilesJson(scenario, report, run.trace != nullptr, dir));
   // Last, so that a summary.json on disk means every other output of the run is complete.
   WriteFileAtomic(dir / "summary.json", report.summary.dump(2) + "\n");
   return report;
 }
+
 }  // namespace
 
 RunReport ExecuteRun(const Scenario& scenario, const RunOptions& options) {
@@ -312,7 +383,8 @@ RunReport ExecuteRun(const Scenario& scenario, const RunOptions& options) {
     return ExecuteRunIn(scenario, options);
   } catch (...) {
     // A failed run leaves nothing behind: not even the folder, when this run made it and it is empty.
-    if (!existed && std::filesystem::is_directory(options.out_dir, error) && std::filesystem::is_empty(options.out_dir, error)) {
+    if (!existed && std::filesystem::is_directory(options.out_dir, error) &&
+        std::filesystem::is_empty(options.out_dir, error)) {
       std::filesystem::remove(options.out_dir, error);
     }
     throw;

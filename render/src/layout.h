@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bristle/render/render.h"
+#include "bristle/render/scene.h"
+#include "bristle/render/style.h"
 
 namespace bristle::render::detail {
 

@@ -1,179 +1,26 @@
 // SPDX-License-Identifier: MIT
 // Off-screen rendering of a room of robots, drawn as arrows like the paper's figures:
 // OSMesa (no display, no GPU) draws a plain-data Scene, libpng writes it, ffmpeg makes video.
+// The frame style is in style.h, the scene and image in scene.h (both included here), and the
+// CPU-only triangle mesh the renderer draws in mesh.h.
 #pragma once
 
-#include <array>
-#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <span>
-#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "bristle/api/controller.h"
 #include "bristle/engine/observer.h"
 #include "bristle/engine/world.h"
+#include "bristle/render/scene.h"
+#include "bristle/render/style.h"
 
 namespace bristle::render {
-
-/// Anything the renderer cannot do (no GL context, unwritable file, missing font): says what and where.
-class RenderError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// An 8-bit-per-channel colour, straight (not premultiplied) alpha.
-struct Rgba {
-  std::uint8_t r = 0;    ///< red (0 .. 255)
-  std::uint8_t g = 0;    ///< green (0 .. 255)
-  std::uint8_t b = 0;    ///< blue (0 .. 255)
-  std::uint8_t a = 255;  ///< opacity (0 transparent .. 255 opaque)
-  /// Channel-wise equality.
-  friend bool operator==(const Rgba&, const Rgba&) = default;
-};
-
-/// Colour for "#rrggbb" or "#rrggbbaa"; nullopt when the text is not such a colour.
-std::optional<Rgba> ParseColor(std::string_view text);
-
-/// Colours of everything drawn. The defaults are the paper's palette (Figs. 1-4).
-struct Palette {
-  /// Arrow colour per display status, indexed by static_cast<int>(Status).
-  std::array<Rgba, kStatusCount> status = {
-      Rgba{0, 0, 0, 255},        // Searching: black
-      Rgba{220, 30, 30, 255},    // Leader: red
-      Rgba{20, 160, 40, 255},    // Close: green
-      Rgba{20, 160, 40, 255},    // OnCircle: green
-      Rgba{30, 70, 220, 255},    // Aware: blue
-      Rgba{220, 30, 30, 255},    // Unaware: red
-      Rgba{128, 128, 128, 255},  // Stopped: grey
-      Rgba{150, 60, 170, 255},   // Scripted: purple
-  };
-  Rgba background{255, 255, 255, 255};  ///< floor of the room and the margin around it
-  Rgba wall{60, 60, 60, 255};           ///< the four walls
-  Rgba beacon{200, 120, 0, 255};        ///< beacon marker, such as the potential field P
-  Rgba ring{120, 120, 200, 160};        ///< target circle around a beacon (drawn faintly)
-  Rgba band{120, 120, 200, 40};         ///< band either side of the target circle (drawn very faintly)
-  Rgba trail{150, 150, 150, 255};       ///< trail of past positions (faded towards the oldest)
-  Rgba text{0, 0, 0, 255};              ///< round number and panel labels
-
-  /// Arrow colour for a status.
-  const Rgba& For(Status s) const { return status[static_cast<std::size_t>(s)]; }
-  /// Arrow colour for a status, to change it.
-  Rgba& For(Status s) { return status[static_cast<std::size_t>(s)]; }
-};
-
-/// How edges are anti-aliased (docs/rendering.md has the measurements behind the default).
-enum class AntialiasMethod : std::uint8_t {
-  Coverage,  ///< edges ramp from opaque to clear over one pixel at the frame's size (9, 16: also 3x3, 4x4 supersampled)
-  Supersample,  ///< draw at sqrt(samples) times the size on each side, then average blocks on the CPU
-  Multisample,  ///< GL multisample framebuffer, resolved by glBlitFramebuffer (llvmpipe offers at most 4)
-};
-
-/// How a frame looks. The room fills the image, square, centred, inside a small margin.
-struct FrameStyle {
-  int width = 800;                 ///< image width (pixels, 16 .. 8192)
-  int height = 800;                ///< image height (pixels, 16 .. 8192)
-  Palette palette;                 ///< colours; palette.background is the background
-  int trail_length = 0;            ///< rounds of past positions drawn behind each robot (0 = no trails)
-  int antialias = 4;  ///< anti-aliasing (1 = off, 4 = default, 9 = 3x3, 16 = 4x4 samples; clamped to GL's limits)
-  AntialiasMethod antialias_method = AntialiasMethod::Coverage;  ///< how edges are anti-aliased
-  bool show_round = true;          ///< draw "round N" in the top-left corner
-  int png_compression = 1;         ///< zlib level for PNG files (0 none .. 9 smallest; 1 is fast and good for flat frames)
-  double wall_thickness = 0.0;     ///< wall line width (room units; 0 = 0.6% of the image side, at least 2 pixels)
-  std::filesystem::path font_path; ///< TrueType font for text (empty = DejaVu Sans from fonts-dejavu-core)
-  bool contact_rings = false;  ///< draw a small ring at each of Scene::contacts (off: frames as before, bit for bit)
-  Rgba contact_ring{0, 180, 220, 255};  ///< colour of the contact rings (cyan: unlike every status colour)
-};
-
-/// The palette entry for a lower-case name: a status word ("searching", "leader", "close", "on_circle",
-/// "aware", "unaware", "stopped", "scripted") or "background", "wall", "beacon", "ring", "band", "trail",
-/// "text"; nullptr for any other name (for scenario tables and command-line overrides).
-Rgba* PaletteColor(Palette& palette, std::string_view name);
-
-/// The names PaletteColor accepts, in a stable order (for error messages listing allowed values).
-std::vector<std::string> PaletteColorNames();
-
-/// Throws RenderError naming the field when a value of `style` is out of range.
-void Validate(const FrameStyle& style);
-
-/// A position in the room (room units).
-struct Point {
-  double x = 0.0;  ///< room units
-  double y = 0.0;  ///< room units
-};
-
-/// A robot as drawn.
-struct SceneRobot {
-  double x = 0.0;                     ///< centre (room units)
-  double y = 0.0;                     ///< centre (room units)
-  double heading = 0.0;               ///< direction of travel (radians, counterclockwise from +x)
-  Status status = Status::Searching;  ///< picks the arrow colour
-};
-
-/// A beacon as drawn, with its optional target circle and band.
-struct SceneBeacon {
-  std::string name = "P";    ///< label drawn beside the marker
-  double x = 5.0;            ///< position (room units)
-  double y = 5.0;            ///< position (room units)
-  double ring_radius = 0.0;  ///< target circle radius (room units; 0 = no circle)
-  double ring_band = 0.0;    ///< width of the band centred on the circle (room units; 0 = no band)
-};
-
-/// Everything one frame shows: plain data, so a test or a replay can build it by hand.
-struct Scene {
-  double room_size = 10.0;                ///< side of the square room (room units); walls at 0 and room_size
-  double robot_diameter = 0.25;           ///< body diameter (room units)
-  std::vector<SceneRobot> robots;         ///< robots, in UID order
-  std::vector<SceneBeacon> beacons;       ///< beacons
-  std::vector<std::vector<Point>> trails; ///< per robot (same order as robots), past centres oldest first; may be empty
-  std::int64_t round = 0;                 ///< round shown (0 = initial placement)
-  std::vector<Point> contacts;            ///< where bodies touch now (room units); drawn when FrameStyle::contact_rings
-};
-
-/// Remembers the last `length` positions of every robot, for trails.
-class TrailBuffer {
- public:
-  /// Keeps `length` positions per robot (0 keeps none).
-  explicit TrailBuffer(int length = 0);
-  /// Appends the current position of every robot (call once per round, round 0 included).
-  void Record(std::span<const RobotState> robots);
-  /// Past positions per robot, oldest first (at most `length` each).
-  std::vector<std::vector<Point>> Trails() const;
-  /// Positions kept per robot.
-  int Length() const { return m_length; }
-
- private:
-  int m_length;
-  std::size_t m_next = 0;                   // ring index of the next write
-  std::size_t m_filled = 0;                 // entries in use (<= m_length)
-  std::vector<std::vector<Point>> m_ring;   // [robot][slot]
-};
-
-/// The scene of `world` now: room, robots, beacons (with rings), round; trails from `trails` when given;
-/// with `contacts`, the points where bodies touch now (midway between two robots, or on the wall).
-Scene SceneFromWorld(const World& world, const TrailBuffer* trails = nullptr, bool contacts = false);
-
-/// An RGBA image, rows top to bottom, 4 bytes per pixel, no padding.
-struct Image {
-  int width = 0;                     ///< pixels
-  int height = 0;                    ///< pixels
-  std::vector<std::uint8_t> pixels;  ///< width * height * 4 bytes, row 0 at the top
-
-  /// Image of the given size filled with one colour.
-  static Image Filled(int width, int height, Rgba color);
-  /// Colour of pixel (x, y), (0, 0) at the top left; x < width, y < height.
-  Rgba At(int x, int y) const;
-  /// Sets pixel (x, y), (0, 0) at the top left.
-  void Set(int x, int y, Rgba color);
-};
-
-/// Where room point (x, y) lands in an image of `style`'s size (pixels, (0, 0) at the top left, y down).
-Point RoomToPixel(const Scene& scene, const FrameStyle& style, Point room);
 
 /// Draws scenes with OpenGL into an OSMesa off-screen buffer. No display, X server or GPU is used.
 /// Each thread gets its own GL context, created on first use and reused for every later frame;
