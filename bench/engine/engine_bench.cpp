@@ -11,15 +11,19 @@
 //                                      alone: the same Box2D bodies driven by the commands that
 //                                      World run issued, and nothing else
 // <sensing> is "allpairs" (every robot reads and hears every other; room 10 for n <= 20, else
-// 0.4 robots per square unit) or "range" (sensing and radio range 1.0 in a room grown to the
-// paper's density, 15 robots per 100 square units). items_per_second is robot-rounds per
-// second; bench/engine/report.py turns the JSON output into ratios and log-log slopes.
+// 0.4 robots per square unit), "range" (sensing and radio range 1.0 in a room grown to the
+// paper's density, 15 robots per 100 square units) or "d<density>" (range 1.0 in a room of
+// <density> robots per square unit: d0.4, d1.0, d2.0; issue 18's density target).
+// items_per_second is robot-rounds per second; bench/engine/report.py turns the JSON output
+// into ratios, ns per (robot, other robot) pair above the physics, and log-log slopes.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,8 +61,60 @@ constexpr double kPaperDensity = 15.0 / 100.0;
 constexpr double kAllPairsDensity = 0.4;
 constexpr int kWarmupRounds = 5;
 
-// Timed rounds per episode: about the same work per iteration at every n.
-int TimedRounds(int n) {
+// How robots sense: every other robot, range 1.0 at the paper's density, or range 1.0 at a given density.
+struct Sensing {
+  bool ranged = false;
+  double density = 0.0;  // robots per square unit; 0 = the mode's own (all-pairs 0.4, range the paper's)
+  double sigma = 0.0;    // distance noise (room units)
+  std::string Name() const {
+    char name[32];
+    if (density > 0.0) {
+      std::snprintf(name, sizeof name, "d%.1f", density);
+    } else {
+      std::snprintf(name, sizeof name, "%s", ranged ? "range" : "allpairs");
+    }
+    std::string text = name;
+    if (sigma > 0.0) {
+      std::snprintf(name, sizeof name, "-sigma%g", sigma);
+      text += name;
+    }
+    return text;
+  }
+};
+
+// "read_all": a robot that reads the distance to every other robot each round and wanders (the
+// scripted robots' circles), sending nothing: the cost of the sensing alone (issue 18, target 2).
+class ReadAllController final : public bristle::Controller {
+ public:
+  std::optional<bristle::Message> Communicate(const bristle::Perception& perception) override {
+    (void)perception;
+    return std::nullopt;
+  }
+  bristle::Decision Decide(const bristle::Perception& perception) override {
+    const int n = perception.RobotCount();
+    for (int uid = 1; uid <= n; ++uid) {
+      if (const auto d = perception.Distance(static_cast<bristle::Uid>(uid))) m_sum += *d;
+    }
+    return {{0.05, 0.07}, bristle::Status::Searching};
+  }
+  double Sum() const { return m_sum; }
+
+ private:
+  double m_sum = 0.0;  // kept so the readings cannot be optimised away
+};
+
+const bristle::BehaviorInfo& ReadAllInfo() {
+  static const bristle::BehaviorInfo info{
+      "read_all", "reads every distance each round", {}, [](const bristle::ControllerContext&, const bristle::Params&) {
+        return std::make_unique<ReadAllController>();
+      }};
+  return info;
+}
+
+// Timed rounds per episode: about the same work per iteration at every n; the density series
+// times 20 rounds at every n (a dense room's cost changes as robots meet and cluster).
+int TimedRounds(int n, const Sensing& sensing) {
+  if (sensing.density > 0.0) return 20;
   if (n <= 20) return 200;
   if (n <= 300) return 40;
   if (n <= 1000) return 20;
@@ -73,22 +129,23 @@ struct Scene {
   bristle::Params params;
 
   std::unique_ptr<bristle::World> Build() const {
-    return std::make_unique<bristle::World>(def, poses, [this](const bristle::ControllerContext& context) {
-      return info->make(context, params);
-    });
+    return std::make_unique<bristle::World>(
+        def, poses, [this](const bristle::ControllerContext& context) { return info->make(context, params); });
   }
 };
 
-Scene MakeScene(const std::string& behavior, int n, bool ranged) {
+Scene MakeScene(const std::string& behavior, int n, const Sensing& sensing) {
   Scene scene;
-  const double room = ranged ? std::max(10.0, std::sqrt(n / kPaperDensity))
-                             : (n <= 20 ? 10.0 : std::sqrt(n / kAllPairsDensity));
-  const double range = ranged ? 1.0 : 0.0;
+  const double room = sensing.density > 0.0 ? std::sqrt(n / sensing.density)
+                      : sensing.ranged      ? std::max(10.0, std::sqrt(n / kPaperDensity))
+                                            : (n <= 20 ? 10.0 : std::sqrt(n / kAllPairsDensity));
+  const double range = sensing.ranged ? 1.0 : 0.0;
   scene.def.room_size = room;
   scene.def.sensing.range = range;
   scene.def.radio.range = range;
+  scene.def.sensing.sigma = sensing.sigma;
   scene.def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
-  scene.info = bristle::FindBehavior(behavior);
+  scene.info = behavior == "read_all" ? &ReadAllInfo() : bristle::FindBehavior(behavior);
   if (scene.info == nullptr) return scene;
   std::map<std::string, bristle::ParamValue, std::less<>> given;
   if (behavior == "scripted") given["turn_deg"] = 4.0;  // wandering circles that meet each other
@@ -102,14 +159,14 @@ void SetCounters(benchmark::State& state, int n, int rounds) {
   state.counters["rounds_per_s"] = benchmark::Counter(rounds, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void FullRound(benchmark::State& state, const std::string& behavior, bool ranged) {
+void FullRound(benchmark::State& state, const std::string& behavior, const Sensing& sensing) {
   const int n = static_cast<int>(state.range(0));
-  const Scene scene = MakeScene(behavior, n, ranged);
+  const Scene scene = MakeScene(behavior, n, sensing);
   if (scene.info == nullptr) {
     state.SkipWithError("behavior not registered");
     return;
   }
-  const int rounds = TimedRounds(n);
+  const int rounds = TimedRounds(n, sensing);
   std::unique_ptr<bristle::World> world;
   for (auto _ : state) {
     state.PauseTiming();
@@ -121,14 +178,14 @@ void FullRound(benchmark::State& state, const std::string& behavior, bool ranged
   SetCounters(state, n, rounds);
 }
 
-void PhysicsRound(benchmark::State& state, const std::string& behavior, bool ranged) {
+void PhysicsRound(benchmark::State& state, const std::string& behavior, const Sensing& sensing) {
   const int n = static_cast<int>(state.range(0));
-  const Scene scene = MakeScene(behavior, n, ranged);
+  const Scene scene = MakeScene(behavior, n, sensing);
   if (scene.info == nullptr) {
     state.SkipWithError("behavior not registered");
     return;
   }
-  const int rounds = TimedRounds(n);
+  const int rounds = TimedRounds(n, sensing);
   // The episode's commands, from one World run. Replayed, they must bring the bare room to
   // exactly where World ended (no commands issued under faults, and nothing but the
   // contact listener added to the physics); otherwise this is not the same physics.
@@ -155,12 +212,12 @@ void PhysicsRound(benchmark::State& state, const std::string& behavior, bool ran
 }
 
 // Registers the Full and Physics pair of one behavior, sensing mode and set of sizes.
-void RegisterPair(const std::string& behavior, bool ranged, const std::vector<int>& sizes) {
-  const std::string suffix = behavior + (ranged ? "/range" : "/allpairs");
+void RegisterPair(const std::string& behavior, const Sensing& sensing, const std::vector<int>& sizes) {
+  const std::string suffix = behavior + "/" + sensing.Name();
   for (const int n : sizes) {
     const auto unit = n <= 20 ? benchmark::kMicrosecond : benchmark::kMillisecond;
-    benchmark::RegisterBenchmark(("Full/" + suffix).c_str(), FullRound, behavior, ranged)->Arg(n)->Unit(unit);
-    benchmark::RegisterBenchmark(("Physics/" + suffix).c_str(), PhysicsRound, behavior, ranged)->Arg(n)->Unit(unit);
+    benchmark::RegisterBenchmark(("Full/" + suffix).c_str(), FullRound, behavior, sensing)->Arg(n)->Unit(unit);
+    benchmark::RegisterBenchmark(("Physics/" + suffix).c_str(), PhysicsRound, behavior, sensing)->Arg(n)->Unit(unit);
   }
 }
 
@@ -170,16 +227,26 @@ int main(int argc, char** argv) {
   const std::vector<std::string> behaviors = {"scripted", "rendezvous_leader", "follow_leader", "circle",
                                               "com_rendezvous"};
   // The paper's sizes and n = 1,000, all-pairs, every behavior.
-  for (const auto& behavior : behaviors) RegisterPair(behavior, false, {8, 15, 20, 1000});
+  const Sensing all_pairs{false, 0.0};
+  const Sensing paper_range{true, 0.0};
+  for (const auto& behavior : behaviors) RegisterPair(behavior, all_pairs, {8, 15, 20, 1000});
   // All-pairs scaling (scripted robots read nothing; rendezvous_leader reads a few robots;
   // follow_leader parses every inbox message).
-  RegisterPair("scripted", false, {100, 300, 3000, 10000});
-  RegisterPair("rendezvous_leader", false, {100, 300, 3000, 10000});
-  RegisterPair("follow_leader", false, {100, 300, 3000});
+  RegisterPair("scripted", all_pairs, {100, 300, 3000, 10000});
+  RegisterPair("rendezvous_leader", all_pairs, {100, 300, 3000, 10000});
+  RegisterPair("follow_leader", all_pairs, {100, 300, 3000});
   // Range 1.0 at the paper's density: scaling of scripted robots, and n = 1,000 and 10,000 for every behavior.
-  RegisterPair("scripted", true, {100, 300, 1000, 3000, 10000});
+  RegisterPair("scripted", paper_range, {100, 300, 1000, 3000, 10000});
   for (const auto& behavior : behaviors) {
-    if (behavior != "scripted") RegisterPair(behavior, true, {1000, 10000});
+    if (behavior != "scripted") RegisterPair(behavior, paper_range, {1000, 10000});
+  }
+  // The sensing alone: every robot reads every other robot's distance, noise-free and with noise.
+  RegisterPair("read_all", all_pairs, {1000});
+  RegisterPair("read_all", Sensing{false, 0.0, 0.1}, {1000});
+  // Range 1.0 at densities 0.4, 1.0 and 2.0 robots per square unit, every behavior, n = 1,000 and
+  // 10,000 (issue 18: engine cost above the physics must not grow with density).
+  for (const double density : {0.4, 1.0, 2.0}) {
+    for (const auto& behavior : behaviors) RegisterPair(behavior, Sensing{true, density}, {1000, 10000});
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -11,8 +11,9 @@ Uses the median of the repetitions (or the single run when there are none); with
 without --benchmark_report_aggregates_only). On a shared machine noise only ever adds time, so
 the minimum is the steadier estimate of the undisturbed cost. The ratio is
 Full/<behavior>/<sensing>/<n> over Physics/<behavior>/<sensing>/<n> in CPU time per round,
-both from the same file, i.e. the same binary and run. Slopes are least-squares fits of
-log(CPU time per round) against log(n).
+both from the same file, i.e. the same binary and run; "ns / pair above physics" is
+(full - physics) / (n (n - 1)), the engine's cost per (robot, other robot) pair per round
+(all-pairs rows). Slopes are least-squares fits of log(CPU time per round) against log(n).
 """
 import json
 import math
@@ -74,15 +75,17 @@ def main():
         sys.exit("usage: report.py BENCH_ENGINE_JSON [--stat median|min]")
     runs = load(args[0], stat)
     keys = sorted({(b, s, n) for (_, b, s, n) in runs})
-    print("| behavior | sensing | n | full (ms/round) | physics (ms/round) | full robot-rounds/s | ratio full / physics |")
-    print("|---|---|---|---|---|---|---|")
+    print("| behavior | sensing | n | full (ms/round) | physics (ms/round) | full rounds/s | full robot-rounds/s "
+          "| ratio full / physics | ns / pair above physics |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for behavior, sensing, n in keys:
         full = runs.get(("Full", behavior, sensing, n))
         physics = runs.get(("Physics", behavior, sensing, n))
         if full is None or physics is None:
             continue
-        print(f"| {behavior} | {sensing} | {n:,} | {full * 1e3:.3f} | {physics * 1e3:.3f} | "
-              f"{n / full / 1e3:.1f}k | {full / physics:.2f} |")
+        per_pair = f"{(full - physics) / (n * (n - 1)) * 1e9:.2f}" if sensing.startswith("allpairs") and n > 1 else ""
+        print(f"| {behavior} | {sensing} | {n:,} | {full * 1e3:.3f} | {physics * 1e3:.3f} | {1.0 / full:.1f} | "
+              f"{n / full / 1e3:.1f}k | {full / physics:.2f} | {per_pair} |")
     print()
     print("| series | sizes | slope |")
     print("|---|---|---|")
@@ -91,7 +94,7 @@ def main():
             # From n = 100 up: the paper's sizes run in a fixed 10 x 10 room, not at the series' density.
             points = sorted((n, t) for (k, b, s, n), t in runs.items()
                             if (k, b, s) == (side, behavior, sensing) and n >= 100)
-            if len(points) < 3:
+            if len(points) < 2:
                 continue
             print(f"| {side} {behavior} {sensing} | {points[0][0]:,} .. {points[-1][0]:,} | {slope(points):.2f} |")
             upper = [(n, t) for n, t in points if n >= 1000]

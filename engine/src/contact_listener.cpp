@@ -10,6 +10,15 @@ namespace bristle {
 using detail::kMetersPerUnit;
 using detail::kWallTag;
 
+namespace {
+
+// The key of a contact among its lower robot's open contacts: the other robot, or the wall.
+std::uintptr_t PartnerOf(const ContactEvent& event) {
+  return event.kind == ContactKind::Robot ? event.b : (kWallTag | static_cast<std::uintptr_t>(event.wall));
+}
+
+}  // namespace
+
 bool World::Impl::Classify(std::uintptr_t tag_a, std::uintptr_t tag_b, ContactEvent& event) {
   const bool wall_a = (tag_a & kWallTag) != 0;
   const bool wall_b = (tag_b & kWallTag) != 0;
@@ -44,15 +53,22 @@ void World::Impl::BeginContact(b2Contact* contact) {
       contact->GetFixtureA()->GetBody()->GetLinearVelocity() - contact->GetFixtureB()->GetBody()->GetLinearVelocity();
   event.approach_speed = b2Dot(closing, manifold.normal) / kMetersPerUnit;
   Touched(event);
-  open_contacts[contact] = contacts.Begin(event);
+  const std::size_t index = contacts.Begin(event);
+  open_contacts[event.a - 1].push_back({PartnerOf(event), index, 0.0});
 }
 
 void World::Impl::EndContact(b2Contact* contact) {
-  const auto it = open_contacts.find(contact);
-  if (it == open_contacts.end()) return;
-  contacts.End(it->second, round);
-  Touched(contacts.Events()[it->second]);
-  open_contacts.erase(it);
+  ContactEvent event;
+  if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer, event)) {
+    return;
+  }
+  OpenContact* open = FindOpen(event);
+  if (open == nullptr) return;
+  contacts.End(open->event, round);
+  Touched(contacts.Events()[open->event]);
+  std::vector<OpenContact>& list = open_contacts[event.a - 1];
+  *open = list.back();
+  list.pop_back();
 }
 
 // Marks the robots of `event` as touched this round (a contact that begins and ends within one round counts).
@@ -62,11 +78,29 @@ void World::Impl::Touched(const ContactEvent& event) {
 }
 
 void World::Impl::PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) {
-  const auto it = open_contacts.find(contact);
-  if (it == open_contacts.end()) return;
+  ContactEvent event;
+  if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer, event)) {
+    return;
+  }
+  OpenContact* open = FindOpen(event);
+  if (open == nullptr) return;
   float total = 0.0F;
   for (int k = 0; k < impulse->count; ++k) total += impulse->normalImpulses[k];
-  contacts.Impulse(it->second, total / kMetersPerUnit);  // mass 1, round = 1 s: impulse in room units / round
+  const double value = total / kMetersPerUnit;  // mass 1, round = 1 s: impulse in room units / round
+  // The log keeps the maximum, so only a new peak needs writing (ContactLog::Impulse takes the max too).
+  if (value > open->peak) {
+    open->peak = value;
+    contacts.Impulse(open->event, value);
+  }
+}
+
+World::Impl::OpenContact* World::Impl::FindOpen(const ContactEvent& event) {
+  if (event.a < 1 || event.a > count) return nullptr;
+  const std::uintptr_t partner = PartnerOf(event);
+  for (OpenContact& open : open_contacts[event.a - 1]) {
+    if (open.partner == partner) return &open;
+  }
+  return nullptr;
 }
 
 }  // namespace bristle

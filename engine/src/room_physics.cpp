@@ -23,6 +23,8 @@
 // 0.02 shove limits; the commanded arc is met to 0.1% of a step at every setting.
 #include "room_physics.h"
 
+#include <box2d/b2_timer.h>
+
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -182,3 +184,18 @@ std::uint64_t RoomPhysics::StateHash() const {
 }
 
 }  // namespace bristle::detail
+
+// Box2D 2.4 times every phase of every step, and of every island's solve, with gettimeofday
+// for b2World::GetProfile, which Bristle never reads. Every lone robot is an island, so at
+// n = 1,000 that is tens of thousands of clock reads a round: 10% of a dense com_rendezvous run
+// in perf (vdso and b2Timer). libbox2d calls its timer through the PLT, so these definitions
+// take the place of its own in any program linking the engine: the profile reads 0 and nothing
+// else changes (the timers feed only the profile; bench_digest identical).
+#if defined(__linux__)
+b2Timer::b2Timer() { Reset(); }
+void b2Timer::Reset() {
+  m_start_sec = 0;
+  m_start_usec = 0;
+}
+float b2Timer::GetMilliseconds() const { return 0.0F; }
+#endif

@@ -99,6 +99,7 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   impl.bytes_sent.assign(impl.count, 0);
   impl.contacts.Reset(impl.count);
   impl.last_touch.assign(impl.count, -1);
+  impl.open_contacts.resize(impl.count);
   impl.path_length.assign(impl.count, 0.0);
   if (def.sensing.range > 0.0) impl.sense_grid.Reset(def.room_size, def.sensing.range);
   impl.DrawActuationBiases();

@@ -16,7 +16,6 @@
 #include <optional>
 #include <span>
 #include <string_view>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -38,9 +37,18 @@ struct World::Impl final : b2ContactListener {
   std::vector<Command> actuated;  // commands as the motors realize them this round (faults applied)
   std::vector<std::unique_ptr<Controller>> controllers;
   ContactLog contacts;
-  std::unordered_map<const b2Contact*, std::size_t> open_contacts;
-  std::vector<std::int64_t> last_touch;  // per robot: the last round a contact of it began or ended
-  std::vector<double> path_length;       // per robot: distance travelled so far (room units)
+  // A touching contact: the partner of its lower robot (the other robot's UID, or kWallTag | side),
+  // its ContactLog event and the largest impulse reported so far (so the log is written only when
+  // the peak rises). Listed by the lower robot: a robot has a handful, so a scan beats a hash map
+  // keyed by contact (its lookup was the listener's main cost in dense rooms).
+  struct OpenContact {
+    std::uintptr_t partner = 0;
+    std::size_t event = 0;
+    double peak = 0.0;
+  };
+  std::vector<std::vector<OpenContact>> open_contacts;  // by the lower robot's index
+  std::vector<std::int64_t> last_touch;                 // per robot: the last round a contact of it began or ended
+  std::vector<double> path_length;                      // per robot: distance travelled so far (room units)
 
   // ---- per-round sensing and radio
   std::vector<double> xs, ys;   // positions at the start of the round (radio)
@@ -149,6 +157,7 @@ struct World::Impl final : b2ContactListener {
   void BeginContact(b2Contact* contact) override;
   void EndContact(b2Contact* contact) override;
   void Touched(const ContactEvent& event);
+  OpenContact* FindOpen(const ContactEvent& event);
   void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override;
 };
 

@@ -527,6 +527,72 @@ constexpr double kHeadingInDeg = 30.0;
 // "leader_stop": the leader moved less than this in the round (room units).
 constexpr double kStillDistance = 1e-9;
 
+// Sizes of the clusters of points linked by centre distances <= link (union-find). Only pairs in
+// neighbouring cells of a grid `link` wide can link, so a round costs O(n) instead of the O(n^2)
+// of all pairs (at n = 10,000 that was 50 million distances a round, most of a com_rendezvous
+// run); the components, and so the largest one, are those of all pairs.
+class ClusterFinder {
+ public:
+  std::size_t Largest(const std::vector<Eigen::Vector2d>& points, double link) {
+    const std::size_t n = points.size();
+    if (n == 0) return 0;
+    Bucket(points, link);
+    m_parent.resize(n);
+    std::iota(m_parent.begin(), m_parent.end(), std::size_t{0});
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t cx = m_cellX[i];
+      const std::size_t cy = m_cellY[i];
+      for (std::size_t y = cy == 0 ? 0 : cy - 1; y <= std::min(cy + 1, m_side - 1); ++y) {
+        for (std::size_t x = cx == 0 ? 0 : cx - 1; x <= std::min(cx + 1, m_side - 1); ++x) {
+          const std::size_t cell = y * m_side + x;
+          for (std::size_t k = m_start[cell]; k < m_start[cell + 1]; ++k) {
+            const std::size_t j = m_items[k];
+            if (j > i && (points[i] - points[j]).norm() <= link) m_parent[Find(i)] = Find(j);
+          }
+        }
+      }
+    }
+    m_size.assign(n, 0);
+    std::size_t largest = 0;
+    for (std::size_t i = 0; i < n; ++i) largest = std::max(largest, ++m_size[Find(i)]);
+    return largest;
+  }
+
+ private:
+  // Counting sort of the points into square cells at least `link` wide (at most 2048 a side).
+  void Bucket(const std::vector<Eigen::Vector2d>& points, double link) {
+    Eigen::Vector2d low = points.front();
+    Eigen::Vector2d high = points.front();
+    for (const auto& p : points) {
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+    }
+    const double extent = std::max(high.x() - low.x(), high.y() - low.y());
+    const double cell = std::max({link, extent / 2048.0, 1e-12});
+    m_side = static_cast<std::size_t>(extent / cell) + 1;
+    const std::size_t n = points.size();
+    m_cellX.resize(n);
+    m_cellY.resize(n);
+    m_start.assign(m_side * m_side + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      m_cellX[i] = std::min(m_side - 1, static_cast<std::size_t>((points[i].x() - low.x()) / cell));
+      m_cellY[i] = std::min(m_side - 1, static_cast<std::size_t>((points[i].y() - low.y()) / cell));
+      ++m_start[m_cellY[i] * m_side + m_cellX[i] + 1];
+    }
+    for (std::size_t c = 1; c < m_start.size(); ++c) m_start[c] += m_start[c - 1];
+    m_fill.assign(m_start.begin(), m_start.end() - 1);
+    m_items.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m_items[m_fill[m_cellY[i] * m_side + m_cellX[i]]++] = i;
+  }
+  std::size_t Find(std::size_t i) {
+    while (m_parent[i] != i) i = m_parent[i] = m_parent[m_parent[i]];
+    return i;
+  }
+
+  std::size_t m_side = 1;
+  std::vector<std::size_t> m_cellX, m_cellY, m_start, m_fill, m_items, m_parent, m_size;
+};
+
 class ComEvaluator final : public BaseEvaluator {
  public:
   static std::vector<FigureEvent> FigureEvents() {
@@ -579,21 +645,8 @@ class ComEvaluator final : public BaseEvaluator {
       if (std::abs(off) < kHeadingInDeg * std::numbers::pi / 180.0) ++headingIn;
     }
     if (2 * headingIn > robots.size()) Reached("heading_in", world.Round());
-    std::vector<std::size_t> parent(m_last.size());
-    std::iota(parent.begin(), parent.end(), std::size_t{0});
-    auto find = [&parent](std::size_t i) {
-      while (parent[i] != i) i = parent[i] = parent[parent[i]];
-      return i;
-    };
-    for (std::size_t i = 0; i < m_last.size(); ++i) {
-      for (std::size_t j = i + 1; j < m_last.size(); ++j) {
-        if ((m_last[i] - m_last[j]).norm() <= m_diameter + kClusterGap) parent[find(i)] = find(j);
-      }
-    }
-    std::vector<std::size_t> size(m_last.size(), 0);
-    std::size_t largest = 0;
-    for (std::size_t i = 0; i < m_last.size(); ++i) largest = std::max(largest, ++size[find(i)]);
-    m_cluster = static_cast<double>(largest) / static_cast<double>(m_last.size());
+    m_cluster = static_cast<double>(m_clusters.Largest(m_last, m_diameter + kClusterGap)) /
+                static_cast<double>(m_last.size());
     bool all = true;
     for (const RobotState& robot : robots) all = all && IsStopped(robot);
     m_allStopped = all;
@@ -625,6 +678,7 @@ class ComEvaluator final : public BaseEvaluator {
     return robot.command.speed == 0.0 && (robot.status == Status::Close || robot.status == Status::Leader);
   }
   double m_diameter;
+  ClusterFinder m_clusters;
   std::vector<Eigen::Vector2d> m_last;
   std::vector<bool> m_stoppedOnce;
   std::vector<double> m_afterStop;
