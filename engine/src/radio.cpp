@@ -40,12 +40,20 @@ void World::Impl::Communicate() {
 // Fills the CSR of delivered messages: within radio range (grid), not lost, to live radios.
 void World::Impl::BuildInboxes() {
   const double range = def.radio.range;
-  if (range > 0.0) {
+  // With the sensing range equal to the radio's, no neighbour cap and the snapshot taken this
+  // round, a robot's neighbour list holds exactly the robots within radio range (the same
+  // positions and the same test, in ascending UID), so delivery walks it instead of querying a
+  // second grid and sorting: the radio grid was a third of the engine's round in dense rooms.
+  const bool from_neighbors = range > 0.0 && neighbor_lists && def.sensing.range == range &&
+                              def.sensing.max_neighbors == 0 && snap_round == round;
+  message_sender.clear();
+  for (const Message& m : messages) message_sender.push_back(m.sender - 1);
+  if (range > 0.0 && !from_neighbors) {
     message_x.clear();
     message_y.clear();
-    for (const Message& m : messages) {
-      message_x.push_back(xs[m.sender - 1]);
-      message_y.push_back(ys[m.sender - 1]);
+    for (const std::uint32_t sender : message_sender) {
+      message_x.push_back(xs[sender]);
+      message_y.push_back(ys[sender]);
     }
     radio_grid.Build(message_x, message_y);
   }
@@ -56,7 +64,7 @@ void World::Impl::BuildInboxes() {
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t first = items.size();
       auto deliver = [&](std::uint32_t k) {
-        const std::size_t sender = messages[k].sender - 1;
+        const std::size_t sender = message_sender[k];
         if (sender == i) return;
         if (range > 0.0) {
           const double dx = xs[sender] - xs[i];
@@ -71,14 +79,20 @@ void World::Impl::BuildInboxes() {
         items.push_back(k);
       };
       if (!RadioDead(i)) {
-        if (range > 0.0) {
+        if (from_neighbors) {
+          // Ascending UIDs give ascending message indices: no sort needed.
+          for (std::uint32_t n = neighbor_start[i]; n < neighbor_start[i + 1]; ++n) {
+            const std::int32_t k = message_of[neighbor_uids[n] - 1];
+            if (k >= 0) deliver(static_cast<std::uint32_t>(k));
+          }
+        } else if (range > 0.0) {
           radio_grid.ForEachNear(xs[i], ys[i], range, deliver);
+          // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
+          std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
         } else {
           for (std::uint32_t k = 0; k < messages.size(); ++k) deliver(k);
         }
       }
-      // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
-      std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
       counts[i] = static_cast<std::uint32_t>(items.size() - first);
     }
   });

@@ -69,6 +69,7 @@ struct World::Impl final : b2ContactListener {
   std::vector<std::vector<std::pair<double, std::uint32_t>>> part_candidates;
   std::vector<std::uint32_t> csr_counts;
   std::vector<double> message_x, message_y;
+  std::vector<std::uint32_t> message_sender;  // robot index of each message's sender
   // ---- faults (FaultDef), per robot
   std::vector<std::uint8_t> sensor_dead, radio_dead, motor_stuck;
   std::vector<double> speed_factor, turn_offset;
