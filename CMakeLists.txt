@@ -53,7 +53,7 @@ if(BRISTLE_BUILD_APP)
     message(FATAL_ERROR "BRISTLE_MPI is ON but no MPI was found: install libopenmpi-dev, or configure with -DBRISTLE_MPI=OFF")
   endif()
   # Each of these folders is optional until its issue lands.
-  foreach(_dir render render/viewer scenarios app mcu)
+  foreach(_dir render render/viewer scenarios studies app mcu)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
       add_subdirectory(${_dir})
     endif()

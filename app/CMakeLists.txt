@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # bristle_cli (bristle::cli): the command line as a library (run, figures, validate, list, sweep,
-# merge, budget, reproduce), thin over scenarios/, the registry, the engine and the renderer;
+# merge, budget, reproduce), thin over scenarios/, studies/, the registry, the engine and the renderer;
 # <bristle/cli/main.h> declares bristle::cli::Main. The bristle program (main.cpp, one line) and the
 # Python module (python/) share it; src/ headers are for the Python module inside this build only.
 add_library(bristle_cli STATIC
@@ -13,9 +13,7 @@ add_library(bristle_cli STATIC
   src/panels.cpp
   src/figures.cpp
   src/sweep_command.cpp
-  src/sweep_plot.cpp
-  src/reproduce.cpp
-  src/reproduce_crowd.cpp)
+  src/reproduce_command.cpp)
 add_library(bristle::cli ALIAS bristle_cli)
 set_target_properties(bristle_cli PROPERTIES EXPORT_NAME cli)
 target_include_directories(bristle_cli PUBLIC
@@ -23,7 +21,7 @@ target_include_directories(bristle_cli PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bristle_cli PUBLIC
-  bristle_registry bristle_scenarios bristle_sweep bristle_budget bristle_metrics bristle_render bristle_viewer
+  bristle_registry bristle_scenarios bristle_studies bristle_metrics bristle_render bristle_viewer
   bristle_behaviors bristle_engine bristle_api CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(bristle_cli PUBLIC BRISTLE_VERSION="${PROJECT_VERSION}")
 bristle_warnings(bristle_cli)
@@ -36,11 +34,5 @@ set_target_properties(bristle PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 bristle_warnings(bristle)
 install(TARGETS bristle RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Distributed and sharded sweeps (docs/cluster.md); MPI only with BRISTLE_MPI, the rest always.
-target_sources(bristle_cli PRIVATE src/sweep_mpi.cpp src/sweep_mpi_run.cpp)
-target_link_libraries(bristle_cli PUBLIC bristle_shard)
-if(BRISTLE_MPI)
-  target_link_libraries(bristle_cli PUBLIC MPI::MPI_C)
-  # Only MPI's C interface is used: keep the deprecated C++ bindings out.
-  target_compile_definitions(bristle_cli PUBLIC BRISTLE_MPI_ENABLED=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
-endif()
+# Distributed and sharded sweeps (docs/cluster.md): the command glue; the MPI work is in bristle_studies.
+target_sources(bristle_cli PRIVATE src/sweep_mpi_run.cpp)

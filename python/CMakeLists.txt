@@ -26,7 +26,7 @@ set_target_properties(bristle_python PROPERTIES
 target_include_directories(bristle_python PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 target_compile_definitions(bristle_python PRIVATE BRISTLE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bristle_python PRIVATE
-  bristle_cli bristle_scenarios bristle_sweep bristle_render bristle_behaviors bristle_engine
+  bristle_cli bristle_scenarios bristle_studies bristle_render bristle_behaviors bristle_engine
   nlohmann_json::nlohmann_json fmt::fmt Python3::NumPy)
 bristle_warnings(bristle_python)
 

@@ -20,30 +20,3 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 bristle_warnings(bristle_scenarios)
 install(TARGETS bristle_scenarios EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
-# bristle_sweep: sweep plans, runs.jsonl, table.csv/sigma50.csv and their statistics (docs/sweeps.md).
-find_package(Threads REQUIRED)
-add_library(bristle_sweep STATIC src/sweep.cpp src/sweep_stats.cpp src/sweep_tables.cpp)
-add_library(bristle::sweep ALIAS bristle_sweep)
-target_link_libraries(bristle_sweep PUBLIC bristle_scenarios nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt Threads::Threads)
-set_target_properties(bristle_sweep PROPERTIES EXPORT_NAME sweep)
-bristle_warnings(bristle_sweep)
-install(TARGETS bristle_sweep EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-
-# bristle_budget: hardware budgets (docs/budgets.md): a run with every controller probed for
-# readings, bytes, state and metered work.
-add_library(bristle_budget STATIC src/budget.cpp)
-add_library(bristle::budget ALIAS bristle_budget)
-target_link_libraries(bristle_budget PUBLIC bristle_scenarios nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt)
-set_target_properties(bristle_budget PROPERTIES EXPORT_NAME budget)
-bristle_warnings(bristle_budget)
-install(TARGETS bristle_budget EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-
-# bristle_shard: --shard K/N slices of a sweep and `bristle merge` (docs/cluster.md).
-add_library(bristle_shard STATIC src/shard.cpp)
-add_library(bristle::shard ALIAS bristle_shard)
-target_link_libraries(bristle_shard PUBLIC bristle_sweep PRIVATE fmt::fmt)
-set_target_properties(bristle_shard PROPERTIES EXPORT_NAME shard)
-bristle_warnings(bristle_shard)
-install(TARGETS bristle_shard EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

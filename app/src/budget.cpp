@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// `bristle budget SCENARIO`: one measured run; the numbers come from bristle/scenarios/budget.h.
+// `bristle budget SCENARIO`: one measured run; the numbers come from bristle/studies/budget.h.
 #include "budget.h"
 
 #include <fmt/format.h>
@@ -39,7 +39,7 @@
 #endif
 
 #include "bristle/engine/world.h"
-#include "bristle/scenarios/budget.h"
+#include "bristle/studies/budget.h"
 #include "bristle/scenarios/scenario.h"
 #include "files.h"
 

@@ -21,7 +21,7 @@
 #include "files.h"
 #include "interrupt.h"
 #include "progress.h"
-#include "reproduce.h"
+#include "reproduce_command.h"
 #include "run.h"
 #include "sweep_command.h"
 #include "sweep_mpi_run.h"

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "files.h"
 
-#include <unistd.h>
-
 #include <fstream>
 
 namespace bristle::app {
@@ -20,35 +18,6 @@ void PrepareOutputDir(const std::filesystem::path& dir) {
     if (!out) throw UsageError("output folder '" + dir.string() + "' is not writable");
   }
   std::filesystem::remove(probe, error);
-}
-
-std::filesystem::path TempPathFor(const std::filesystem::path& target) {
-  // Built by appending: GCC 12 raises a false -Wrestrict on "." + std::string at -O3.
-  std::string name(1, '.');
-  name.append(target.filename().string());
-  name.append(".partial-");
-  name.append(std::to_string(::getpid()));
-  return target.parent_path() / name;
-}
-
-void WriteFileAtomic(const std::filesystem::path& target, std::string_view text) {
-  const std::filesystem::path temp = TempPathFor(target);
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      throw RunFailure("cannot write '" + target.string() + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temp, target, error);
-  if (error) {
-    std::filesystem::remove(temp, error);
-    throw RunFailure("cannot rename the finished file to '" + target.string() + "'");
-  }
 }
 
 PendingOutputs::~PendingOutputs() {

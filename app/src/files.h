@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Output files that are either whole or absent: written under a temporary name, then renamed.
+// The command line's error kinds, its output folders and the temporaries of one run (whole or absent:
+// written under TempPathFor names, <bristle/studies/files.h>, then renamed).
 #pragma once
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "bristle/scenarios/scenario.h"
+#include "bristle/studies/files.h"
 
 namespace bristle::app {
 
@@ -26,12 +28,6 @@ class RunFailure : public std::runtime_error {
 
 /// Creates `dir` (and parents) and checks a file can be written there; throws UsageError saying why not.
 void PrepareOutputDir(const std::filesystem::path& dir);
-
-/// A name beside `target` for writing it before the rename (hidden, with the process id).
-std::filesystem::path TempPathFor(const std::filesystem::path& target);
-
-/// Writes `text` to `target` through a temporary file and a rename; throws RunFailure.
-void WriteFileAtomic(const std::filesystem::path& target, std::string_view text);
 
 /// Temporary outputs of one run: removed on destruction unless committed (renamed to their targets).
 class PendingOutputs {

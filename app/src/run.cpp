@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -16,6 +15,7 @@
 #include "bristle/render/heatmap.h"
 #include "bristle/render/render.h"
 #include "bristle/scenarios/setup.h"
+#include "bristle/studies/summary.h"
 #include "bristle/viewer/viewer.h"
 #include "files.h"
 #include "interrupt.h"
@@ -104,14 +104,6 @@ class LeaderPathRecorder : public Observer {
   std::vector<std::vector<render::Point>> m_stretches;
   Uid m_last = 0;
 };
-
-nlohmann::json MetricsJson(const MetricList& metrics) {
-  nlohmann::json object = nlohmann::json::object();
-  // NaN (a metric with no data, such as a mean over no robots) becomes null: JSON has no NaN.
-  for (const auto& [name, value] : metrics)
-    object[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
-  return object;
-}
 
 }  // namespace
 
@@ -307,34 +299,14 @@ nlohmann::json FilesJson(const Scenario& scenario, const RunReport& report, bool
   return files;
 }
 
-// summary.json of a finished run.
+// summary.json of a finished run: the fields a sweep's record shares (RunSummary), then the run's own.
 nlohmann::json SummaryJson(const Scenario& scenario, const RunOptions& options, const World& world,
                            const PanelRecorder& panels, const RunReport& report, nlohmann::json files) {
-  const ContactLog& contacts = world.Contacts();
-  const double robot_rounds = static_cast<double>(scenario.robots) * static_cast<double>(report.rounds);
-  nlohmann::json summary = {
-      {"scenario", scenario.name},
-      {"behavior", scenario.behavior},
-      {"robots", scenario.robots},
-      {"seed", scenario.world.seed},
-      {"noise", scenario.world.sensing.sigma},
-      {"rounds", report.rounds},
-      {"round_limit", scenario.rounds},
-      {"success", report.outcome.has_criterion ? nlohmann::json(report.outcome.success) : nlohmann::json()},
-      {"success_round",
-       report.outcome.success_round ? nlohmann::json(*report.outcome.success_round) : nlohmann::json()},
-      {"metrics", MetricsJson(report.outcome.metrics)},
-      {"panels", PanelsJson(panels.Results())},
-      {"contacts",
-       {{"robot_robot", contacts.RobotRobot()},
-        {"robot_wall", contacts.RobotWall()},
-        {"jam_rounds", contacts.JamRounds()}}},
-      {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world.BytesSent()) / robot_rounds : 0.0},
-      {"wall_seconds", report.wall_seconds},
-      {"files", std::move(files)},
-      {"resolved", nlohmann::json::parse(ResolvedJson(scenario))},
-      {"version", kVersion},
-  };
+  nlohmann::json summary = RunSummary(scenario, world, report.outcome, report.wall_seconds);
+  summary["panels"] = PanelsJson(panels.Results());
+  summary["files"] = std::move(files);
+  summary["resolved"] = nlohmann::json::parse(ResolvedJson(scenario));
+  summary["version"] = kVersion;
   // A run whose controllers were not the behavior's own says so (the behavior still judged it).
   if (options.controllers) summary["controller"] = options.controller_name;
   return summary;

@@ -11,7 +11,7 @@
 #include "files.h"
 #include "interrupt.h"
 #include "progress.h"
-#include "sweep_plot.h"
+#include "bristle/studies/sweep_plot.h"
 
 namespace bristle::app {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 
 namespace bristle::app {
 

@@ -14,8 +14,8 @@
 #include "interrupt.h"
 #include "progress.h"
 #include "sweep_command.h"
-#include "sweep_mpi.h"
-#include "sweep_plot.h"
+#include "bristle/studies/sweep_mpi.h"
+#include "bristle/studies/sweep_plot.h"
 
 namespace bristle::app {
 namespace {
@@ -149,6 +149,11 @@ int RunDistributedSweep(const std::function<SweepSpec()>& make_spec, const std::
   work.todo = resume.todo;
   work.threads = options.threads;
   work.compute = [&](std::size_t index) { return RunOne(*plan, index).dump(); };
+  work.stop = [] {
+    const int signal_number = InterruptSignal();
+    return signal_number != 0 ? RankProblem{InterruptExitCode(signal_number), Interrupted(signal_number).what()}
+                              : RankProblem{};
+  };
   work.deliver = [&](std::size_t index, const std::string& text) {
     nlohmann::json record = nlohmann::json::parse(text);
     runs->Append(record);

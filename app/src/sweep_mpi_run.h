@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `bristle sweep` over MPI ranks (mpirun -n N) and/or restricted to one shard (--shard K/N), and
-// `bristle merge` (docs/cluster.md). The plain local sweep is RunSweep (scenarios/sweep.h); this
+// `bristle merge` (docs/cluster.md). The plain local sweep is RunSweep (<bristle/studies/sweep.h>); this
 // writes the same runs.jsonl records, resumes the same way, and rank 0 writes the same tables.
 #pragma once
 
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "bristle/scenarios/shard.h"
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/shard.h"
+#include "bristle/studies/sweep.h"
 #include "sweep_command.h"
 
 namespace bristle::app {

@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "bristle/scenarios/budget.h"
+#include "bristle/studies/budget.h"
 #include "bristle/scenarios/scenario.h"
 
 namespace {

@@ -18,14 +18,14 @@
 
 #include "bristle/registry/registry.h"
 #include "bristle/scenarios/scenario.h"
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 #include "files.h"
 #include "progress.h"
 #include "python_controller.h"
 #include "recorder.h"
 #include "run.h"
 #include "sweep_command.h"
-#include "sweep_plot.h"
+#include "bristle/studies/sweep_plot.h"
 
 namespace py = pybind11;
 
@@ -206,7 +206,7 @@ std::string Sweep(const std::string& scenario_file, const std::vector<OverrideTu
   }
   if (!plots) return "";
   py::gil_scoped_release release;
-  return app::WriteSweepPlots(out, plan.Name()).note;
+  return WriteSweepPlots(out, plan.Name()).note;
 }
 
 py::list BehaviorList() {

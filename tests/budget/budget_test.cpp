@@ -13,7 +13,7 @@
 
 #include "bristle/behaviors/com_rendezvous.h"
 #include "bristle/behaviors/rendezvous_leader.h"
-#include "bristle/scenarios/budget.h"
+#include "bristle/studies/budget.h"
 #include "bristle/scenarios/scenario.h"
 #include "bristle/scenarios/setup.h"
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Shards (always) and MPI sweeps (with BRISTLE_MPI and an mpirun) through the built bristle binary.
-bristle_add_test(shard_test SOURCES shard_test.cpp LIBS bristle_shard)
+bristle_add_test(shard_test SOURCES shard_test.cpp LIBS bristle_studies)
 
 set(_bristle_test_mpi 0)
 if(BRISTLE_MPI AND MPIEXEC_EXECUTABLE)

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <set>
 
-#include "bristle/scenarios/shard.h"
+#include "bristle/studies/shard.h"
 
 namespace bristle {
 namespace {

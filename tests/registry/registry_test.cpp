@@ -10,7 +10,7 @@
 
 #include "bristle/scenarios/scenario.h"
 #include "bristle/scenarios/setup.h"
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 
 namespace bristle {
 namespace {

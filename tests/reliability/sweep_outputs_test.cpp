@@ -88,13 +88,13 @@ void ExpectWholeTableOrAbsent(const fs::path& table, const fs::path& reference) 
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), commas) << table << ": " << line;
 }
 
-// Hidden temporaries of the sweep's atomic writes (".table.csv.tmpPID") in `dir`.
+// Hidden temporaries of the sweep's atomic writes (".table.csv.partial-PID", TempPathFor) in `dir`.
 std::vector<std::string> SweepTemporaries(const fs::path& dir) {
   std::vector<std::string> found;
   std::error_code error;
   for (const auto& entry : fs::directory_iterator(dir, error)) {
     const std::string name = entry.path().filename().string();
-    if (name.starts_with(".") && name.find(".tmp") != std::string::npos) found.push_back(name);
+    if (name.starts_with(".") && name.find(".partial-") != std::string::npos) found.push_back(name);
   }
   return found;
 }

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 #include "support/files.h"
 
 namespace bristle {
@@ -236,7 +236,7 @@ TEST(Sweep, ResumeAndThreadsGiveTheSameTables) {
   for (const auto& dir : {whole, resumed, threaded}) std::filesystem::remove_all(dir);
 }
 
-// A SIGKILL between writing a table's temporary and renaming it leaves ".table.csv.tmpPID"; the
+// A SIGKILL between writing a table's temporary and renaming it leaves ".table.csv.partial-PID"; the
 // next sweep in the folder removes those of dead processes and keeps a live process's.
 TEST(Sweep, StaleTemporariesOfDeadProcessesAreRemoved) {
   const SweepPlan plan = SweepPlan::Expand(SmallSpec());
@@ -249,9 +249,9 @@ TEST(Sweep, StaleTemporariesOfDeadProcessesAreRemoved) {
   ASSERT_GE(child, 0);
   if (child == 0) ::_exit(0);
   ASSERT_EQ(::waitpid(child, nullptr, 0), child);  // now a PID of no process
-  const auto dead = dir / (".table.csv.tmp" + std::to_string(child));
-  const auto live = dir / (".sigma50.csv.tmp" + std::to_string(::getppid()));
-  const auto other = dir / ".notes.tmpx";
+  const auto dead = dir / (".table.csv.partial-" + std::to_string(child));
+  const auto live = dir / (".sigma50.csv.partial-" + std::to_string(::getppid()));
+  const auto other = dir / ".notes.partial-x";
   for (const auto& file : {dead, live, other}) std::ofstream(file) << "partial";
   options.run_limit.reset();
   EXPECT_TRUE(RunSweep(plan, dir, options).complete);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <map>
 
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 
 namespace bristle {
 namespace {

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
 // Sweep plans, single runs, runs.jsonl and the worker pool.
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 
 #include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
-#include <fmt/format.h>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -25,6 +24,8 @@
 #include "bristle/engine/observer.h"
 #include "bristle/registry/registry.h"
 #include "bristle/scenarios/setup.h"
+#include "bristle/studies/files.h"
+#include "bristle/studies/summary.h"
 
 namespace bristle {
 namespace {
@@ -47,58 +48,6 @@ std::string HexHash(std::string_view text) {
 
 // The shortest text that reads back as the same double, so "0.050" and "0.05" make one key.
 std::string CanonicalNumber(double value) { return fmt::format("{}", value); }
-
-std::string ReadWhole(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// WriteWholeAtomic's temporaries are ".NAME" + kTempMark + PID (RemoveStaleTemporaries reads them).
-constexpr std::string_view kTempMark = ".tmp";
-
-void WriteWholeAtomic(const std::filesystem::path& target, std::string_view text) {
-  const std::filesystem::path temp =
-      target.parent_path() / fmt::format(".{}{}{}", target.filename().string(), kTempMark, ::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      throw SweepError("cannot write '" + target.string() + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temp, target, error);
-  if (error) {
-    std::filesystem::remove(temp, error);
-    throw SweepError("cannot write '" + target.string() + "': " + error.message());
-  }
-}
-
-// Removes the temporaries WriteWholeAtomic leaves behind when a sweep is killed between writing
-// and renaming (".table.csv.tmp1234"): only those of processes that no longer exist, so a sweep
-// running in the same folder keeps its own.
-void RemoveStaleTemporaries(const std::filesystem::path& dir) {
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
-    const std::string name = entry.path().filename().string();
-    const std::size_t mark = name.rfind(kTempMark);
-    if (name[0] != '.' || mark == std::string::npos || mark + kTempMark.size() == name.size()) continue;
-    const std::string_view digits = std::string_view(name).substr(mark + kTempMark.size());
-    if (!std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; })) continue;
-    long pid = 0;
-    if (std::from_chars(digits.data(), digits.data() + digits.size(), pid).ec != std::errc() || pid <= 0) continue;
-    if (pid == ::getpid()) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) {
-      std::error_code ignored;
-      std::filesystem::remove(entry.path(), ignored);
-    }
-  }
-}
 
 }  // namespace
 
@@ -130,9 +79,10 @@ std::vector<std::string> ParseSweepList(std::string_view text, std::string_view 
   values.push_back(Trim(current));
   for (const std::string& value : values) {
     if (value.empty()) {
-      throw SweepError(fmt::format("{} '{}': an empty value in the list (expected values separated by commas, such as "
-                                   "0,0.05,0.1)",
-                                   what, text));
+      throw SweepError(
+          fmt::format("{} '{}': an empty value in the list (expected values separated by commas, such as "
+                      "0,0.05,0.1)",
+                      what, text));
     }
   }
   return values;
@@ -149,10 +99,11 @@ std::pair<std::uint64_t, std::uint64_t> ParseSeedRange(std::string_view text) {
     }
     return value;
   };
-  const std::uint64_t first = parse(dots == std::string::npos ? std::string_view(given)
-                                                               : std::string_view(given).substr(0, dots));
+  const std::uint64_t first =
+      parse(dots == std::string::npos ? std::string_view(given) : std::string_view(given).substr(0, dots));
   const std::uint64_t last = dots == std::string::npos ? first : parse(std::string_view(given).substr(dots + 2));
-  if (last < first) throw SweepError(fmt::format("--seeds {}: the last seed is below the first (expected A <= B)", given));
+  if (last < first)
+    throw SweepError(fmt::format("--seeds {}: the last seed is below the first (expected A <= B)", given));
   if (last - first >= 10'000'000) throw SweepError(fmt::format("--seeds {}: more than 10,000,000 seeds", given));
   return {first, last};
 }
@@ -217,7 +168,8 @@ SweepPlan SweepPlan::Expand(const SweepSpec& spec) {
         cell.noise_text = CanonicalNumber(cell.noise);
         std::string key = fmt::format("noise={} robots={}", cell.noise_text, cell.robots);
         for (std::size_t a = 0; a < spec.axes.size(); ++a) key += " " + spec.axes[a].key + "=" + cell.axis_values[a];
-        if (!cell_keys.insert(key).second) throw SweepError("the grid lists the cell '" + key + "' twice (a repeated value)");
+        if (!cell_keys.insert(key).second)
+          throw SweepError("the grid lists the cell '" + key + "' twice (a repeated value)");
         const std::size_t index = plan.m_cells.size();
         plan.m_cells.push_back(std::move(cell));
         for (std::uint64_t seed = spec.seed_first;; ++seed) {
@@ -254,7 +206,8 @@ std::optional<std::size_t> SweepPlan::IndexOf(std::string_view key) const {
   for (std::size_t cell = 0; cell < m_cells.size(); ++cell) {
     const std::size_t index = cell * per_cell + static_cast<std::size_t>(seed - m_spec.seed_first);
     const std::string& run_key = m_runs[index].key;
-    if (run_key.size() == key.size() && run_key.compare(0, cell_key.size(), cell_key) == 0 && run_key == key) return index;
+    if (run_key.size() == key.size() && run_key.compare(0, cell_key.size(), cell_key) == 0 && run_key == key)
+      return index;
   }
   return std::nullopt;
 }
@@ -288,7 +241,8 @@ class StopObserver final : public Observer {
 }  // namespace
 
 nlohmann::json RunScenarioRecord(const Scenario& scenario, const StopRequest& stop) {
-  // The same steps as `bristle run` (app/src/run.cpp): build the world, attach the evaluator, run the rounds.
+  // The same steps as `bristle run` (app/src/run.cpp): build the world, attach the evaluator, run the rounds;
+  // the same RunSummary.
   std::unique_ptr<World> world = BuildWorld(scenario);
   std::unique_ptr<Evaluator> evaluator = MakeEvaluator(scenario.behavior, scenario.params, scenario.world);
   std::vector<Observer*> observers{evaluator.get()};
@@ -302,41 +256,18 @@ nlohmann::json RunScenarioRecord(const Scenario& scenario, const StopRequest& st
                                  scenario.world.seed, error.Robot(), error.Round(), error.what()));
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const Outcome outcome = evaluator->Result();
+  nlohmann::json record = RunSummary(scenario, *world, evaluator->Result(), seconds);
+  // A sweep also records contact time: a contact open at the end counts until the last round.
   const std::int64_t rounds = world->Round();
-
-  nlohmann::json metrics = nlohmann::json::object();
-  for (const auto& [name, value] : outcome.metrics) metrics[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
-
-  // Contact time: a contact open at the end counts until the last round.
-  const ContactLog& contacts = world->Contacts();
   std::int64_t rr_rounds = 0;
   std::int64_t rw_rounds = 0;
-  for (const ContactEvent& event : contacts.Events()) {
+  for (const ContactEvent& event : world->Contacts().Events()) {
     const std::int64_t end = event.end_round < 0 ? rounds : event.end_round;
     (event.kind == ContactKind::Robot ? rr_rounds : rw_rounds) += end - event.begin_round;
   }
-  const double robot_rounds = static_cast<double>(scenario.robots) * static_cast<double>(rounds);
-  return {
-      {"scenario", scenario.name},
-      {"behavior", scenario.behavior},
-      {"robots", scenario.robots},
-      {"noise", scenario.world.sensing.sigma},
-      {"seed", scenario.world.seed},
-      {"rounds", rounds},
-      {"round_limit", scenario.rounds},
-      {"success", outcome.has_criterion ? nlohmann::json(outcome.success) : nlohmann::json()},
-      {"success_round", outcome.success_round ? nlohmann::json(*outcome.success_round) : nlohmann::json()},
-      {"metrics", metrics},
-      {"contacts",
-       {{"robot_robot", contacts.RobotRobot()},
-        {"robot_wall", contacts.RobotWall()},
-        {"robot_robot_rounds", rr_rounds},
-        {"robot_wall_rounds", rw_rounds},
-        {"jam_rounds", contacts.JamRounds()}}},
-      {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world->BytesSent()) / robot_rounds : 0.0},
-      {"wall_seconds", seconds},
-  };
+  record["contacts"]["robot_robot_rounds"] = rr_rounds;
+  record["contacts"]["robot_wall_rounds"] = rw_rounds;
+  return record;
 }
 
 nlohmann::json RunOne(const SweepPlan& plan, std::size_t index, const StopRequest& stop) {
@@ -361,7 +292,7 @@ void ClaimSweepDir(const SweepPlan& plan, const std::filesystem::path& dir) {
   if (std::filesystem::exists(claim)) {
     nlohmann::json existing;
     try {
-      existing = nlohmann::json::parse(ReadWhole(claim));
+      existing = nlohmann::json::parse(ReadWholeFile(claim));
     } catch (const nlohmann::json::exception&) {
       throw SweepError("'" + claim.string() + "' is not a sweep description (not JSON): use a new --out");
     }
@@ -375,14 +306,15 @@ void ClaimSweepDir(const SweepPlan& plan, const std::filesystem::path& dir) {
     return;
   }
   if (std::filesystem::exists(dir / "runs.jsonl") && std::filesystem::file_size(dir / "runs.jsonl", error) > 0) {
-    throw SweepError("'" + dir.string() + "' holds a runs.jsonl but no sweep.json, so its scenario is unknown: use a new --out");
+    throw SweepError("'" + dir.string() +
+                     "' holds a runs.jsonl but no sweep.json, so its scenario is unknown: use a new --out");
   }
   const nlohmann::json description = {
       {"fingerprint", plan.Fingerprint()},
       {"scenario", plan.Name()},
       {"scenario_file", plan.Spec().scenario_file.string()},
   };
-  WriteWholeAtomic(claim, description.dump(2) + "\n");
+  WriteFileAtomic(claim, description.dump(2) + "\n");
 }
 
 RunsFile::RunsFile(const std::filesystem::path& path) : m_path(path) {
@@ -390,7 +322,7 @@ RunsFile::RunsFile(const std::filesystem::path& path) : m_path(path) {
   // else cut it off, so that the next line starts clean.
   std::error_code error;
   if (std::filesystem::exists(path, error)) {
-    const std::string text = ReadWhole(path);
+    const std::string text = ReadWholeFile(path);
     if (!text.empty() && text.back() != '\n') {
       const std::size_t last = text.rfind('\n');
       const std::size_t begin = last == std::string::npos ? 0 : last + 1;
@@ -435,7 +367,7 @@ std::vector<nlohmann::json> LoadRecords(const std::filesystem::path& path) {
   std::vector<nlohmann::json> records;
   std::error_code error;
   if (!std::filesystem::exists(path, error)) return records;
-  const std::string text = ReadWhole(path);
+  const std::string text = ReadWholeFile(path);
   std::size_t begin = 0;
   int line = 0;
   while (begin < text.size()) {
@@ -458,7 +390,8 @@ std::vector<nlohmann::json> LoadRecords(const std::filesystem::path& path) {
   return records;
 }
 
-std::vector<std::optional<nlohmann::json>> MatchRecords(const SweepPlan& plan, std::span<const nlohmann::json> records) {
+std::vector<std::optional<nlohmann::json>> MatchRecords(const SweepPlan& plan,
+                                                        std::span<const nlohmann::json> records) {
   std::vector<std::optional<nlohmann::json>> matched(plan.Runs().size());
   for (const nlohmann::json& record : records) {
     if (record.value("fingerprint", plan.Fingerprint()) != plan.Fingerprint()) {
@@ -543,8 +476,8 @@ void WriteTables(const SweepPlan& plan, std::span<const std::optional<nlohmann::
   // Both texts are made before either file is replaced, so a failure leaves the older pair in place.
   const std::string table = TableCsv(plan, records);
   const std::string sigma50 = Sigma50Csv(plan, records);
-  WriteWholeAtomic(dir / "table.csv", table);
-  WriteWholeAtomic(dir / "sigma50.csv", sigma50);
+  WriteFileAtomic(dir / "table.csv", table);
+  WriteFileAtomic(dir / "sigma50.csv", sigma50);
 }
 
 }  // namespace bristle

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 
 namespace bristle {
 

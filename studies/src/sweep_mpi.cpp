@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-#include "sweep_mpi.h"
+#include "bristle/studies/sweep_mpi.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -8,23 +9,21 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <limits>
 #include <deque>
 #include <exception>
-#include <fmt/format.h>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
 
-#include "files.h"
-#include "interrupt.h"
+#include "bristle/studies/sweep.h"
 
 #if BRISTLE_MPI_ENABLED
 #include <mpi.h>
 #endif
 
-namespace bristle::app {
+namespace bristle {
 namespace {
 
 // Worker -> rank 0: a report, which is also the request for the next run of that compute slot.
@@ -117,7 +116,7 @@ std::string Encode(const Report& report) {
 }
 
 Report Decode(const std::string& bytes) {
-  if (bytes.size() < kHeaderBytes) throw RunFailure("MPI: a truncated report from a worker rank");
+  if (bytes.size() < kHeaderBytes) throw std::runtime_error("MPI: a truncated report from a worker rank");
   Report report;
   report.kind = static_cast<ReportKind>(bytes[0]);
   std::memcpy(&report.index, bytes.data() + 1, sizeof(report.index));
@@ -126,12 +125,12 @@ Report Decode(const std::string& bytes) {
 }
 
 void Check(int code, const char* what) {
-  if (code != MPI_SUCCESS) throw RunFailure(fmt::format("MPI: {} failed (error {})", what, code));
+  if (code != MPI_SUCCESS) throw std::runtime_error(fmt::format("MPI: {} failed (error {})", what, code));
 }
 
 int CountOf(std::size_t bytes) {
   if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throw RunFailure("MPI: a message over 2 GB");
+    throw std::runtime_error("MPI: a message over 2 GB");
   }
   return static_cast<int>(bytes);
 }
@@ -257,8 +256,8 @@ RankProblem Coordinate(const MpiSession* session, const DistributedWork& work, i
   int remote_live = remote_slots;
   while (remote_live > 0 || local_running.load() > 0) {
     for (const Report& report : outbox.TakeAll()) handle(report, 0);
-    if (const int signal_number = InterruptSignal(); signal_number != 0) {
-      fail(InterruptExitCode(signal_number), Interrupted(signal_number).what());
+    if (work.stop) {
+      if (RankProblem stop = work.stop(); stop.code != 0) fail(stop.code, std::move(stop.message));
     }
 #if BRISTLE_MPI_ENABLED
     int arrived = 0;
@@ -292,7 +291,7 @@ bool StartedByMpiLauncher() {
 bool MpiBuilt() { return false; }
 
 MpiSession::MpiSession() {
-  throw UsageError(
+  throw SweepError(
       "this bristle was built without MPI (configure with -DBRISTLE_MPI=ON and libopenmpi-dev installed); "
       "use --shard K/N and `bristle merge` to split a sweep without MPI");
 }
@@ -311,7 +310,7 @@ std::string BroadcastText(const MpiSession& session, const std::string& text) {
 
 RankProblem DistributeRuns(const MpiSession* session, const DistributedWork& work) {
   (void)session;
-  if (work.threads < 1) throw UsageError("a sweep needs at least one worker thread");
+  if (work.threads < 1) throw SweepError("a sweep needs at least one worker thread");
   return Coordinate(nullptr, work, 0);
 }
 
@@ -324,7 +323,7 @@ MpiSession::MpiSession() {
   Check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
   if (provided < MPI_THREAD_FUNNELED) {
     MPI_Finalize();
-    throw RunFailure("MPI: this MPI library does not allow threads (MPI_THREAD_FUNNELED)");
+    throw std::runtime_error("MPI: this MPI library does not allow threads (MPI_THREAD_FUNNELED)");
   }
   Check(MPI_Comm_rank(MPI_COMM_WORLD, &m_rank), "MPI_Comm_rank");
   Check(MPI_Comm_size(MPI_COMM_WORLD, &m_size), "MPI_Comm_size");
@@ -383,7 +382,7 @@ RankProblem AgreeOnProblems(const MpiSession& session, const RankProblem& mine) 
 }
 
 RankProblem DistributeRuns(const MpiSession* session, const DistributedWork& work) {
-  if (work.threads < 1) throw UsageError("a sweep needs at least one worker thread");
+  if (work.threads < 1) throw SweepError("a sweep needs at least one worker thread");
   if (session == nullptr) return Coordinate(nullptr, work, 0);
   const int remote = session->Rank() == 0 ? 0 : work.threads;
   int remote_slots = 0;
@@ -395,4 +394,4 @@ RankProblem DistributeRuns(const MpiSession* session, const DistributedWork& wor
 
 #endif
 
-}  // namespace bristle::app
+}  // namespace bristle

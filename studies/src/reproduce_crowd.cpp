@@ -10,12 +10,12 @@
 #include <optional>
 #include <vector>
 
-#include "bristle/scenarios/sweep.h"
-#include "files.h"
-#include "interrupt.h"
-#include "sweep_command.h"
+#include "bristle/studies/files.h"
+#include "bristle/studies/sweep.h"
+#include "reproduce_plan.h"
+#include "reproduce_stats.h"
 
-namespace bristle::app {
+namespace bristle::reproduce {
 namespace {
 
 constexpr const char* kId = "B-crowd";
@@ -83,16 +83,6 @@ struct Summary {
   double Lag() const { return lag_runs > 0 ? lag / lag_runs : NAN; }
 };
 
-std::string Num(double value, int digits = 3) {
-  return std::isfinite(value) ? fmt::format("{:.{}g}", value, digits) : std::string("n/a");
-}
-
-std::string Join(const std::vector<std::string>& values) {
-  std::string text;
-  for (std::size_t i = 0; i < values.size(); ++i) text += (i > 0 ? "," : "") + values[i];
-  return text;
-}
-
 bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 // OUT/plots/B-crowd-contacts.png: a panel per sigma, one line per rule; "" when it could not be drawn.
@@ -139,36 +129,27 @@ std::string DrawPlot(const std::filesystem::path& out, const std::vector<std::st
 
 }  // namespace
 
-CrowdReport RunCrowdClaim(const std::filesystem::path& out, bool quick, int threads, bool progress_bar) {
+CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
+  const std::filesystem::path& out = options.out;
+  const bool quick = options.quick;
   const std::vector<std::string> robots =
       quick ? std::vector<std::string>{"8", "24", "48"} : std::vector<std::string>{"8", "16", "24", "32", "48"};
   const std::vector<std::string> noise{"0", "0.02"};
   const std::uint64_t seeds = quick ? 2 : 10;
-  SweepSpec spec;
-  const auto file = FindScenarioFile(kScenario);
-  if (!file) throw RunFailure(std::string("shipped scenario '") + kScenario + "' is missing");
-  spec.scenario_file = *file;
+  SweepSpec spec = ShippedSpec(kScenario, seeds);
   spec.noise = noise;
   spec.robots = robots;
-  spec.seed_first = 1;
-  spec.seed_last = seeds;
   AddSetOption(spec, std::string(kRuleKey) + "=" + kRules[0].value + "," + kRules[1].value);
   const SweepPlan plan = SweepPlan::Expand(spec);
-  SweepOptions options;
-  options.jobs = threads;
-  options.progress = RunsProgressBar(kId, progress_bar);
-  options.stop = [] { return InterruptSignal() != 0; };
   const auto start = std::chrono::steady_clock::now();
-  const SweepResult result = RunSweep(plan, out / "sweeps" / kId, options);
-  EndRunsProgressBar(progress_bar);
-  ThrowIfInterrupted();
+  const SweepResult result = RunJobSweep(plan, out / "sweeps" / kId, kId, options);
 
   CrowdReport report;
   report.runs = result.total;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.command =
-      fmt::format("bristle sweep {} --noise {} --robots {} --seeds 1..{} --set {}={},{} --out sweeps/{}", kScenario,
-                  Join(noise), Join(robots), seeds, kRuleKey, kRules[0].value, kRules[1].value, kId);
+  report.command = fmt::format("bristle sweep {} --noise {} --robots {} --seeds 1..{} --set {}={},{} --out sweeps/{}",
+                               kScenario, fmt::join(noise, ","), fmt::join(robots, ","), seeds, kRuleKey,
+                               kRules[0].value, kRules[1].value, kId);
 
   // Cells by "n|rule|sigma" and "n|rule|all"; runs by (n, sigma, seed) for the paired test.
   std::map<std::string, Summary> cells;
@@ -296,4 +277,4 @@ CrowdReport RunCrowdClaim(const std::filesystem::path& out, bool quick, int thre
   return report;
 }
 
-}  // namespace bristle::app
+}  // namespace bristle::reproduce

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Hardware budgets: a run of a scenario with every controller wrapped in a probe, and an
 // observer that tallies readings and messages after every round.
-#include "bristle/scenarios/budget.h"
+#include "bristle/studies/budget.h"
 
 #include <fmt/format.h>
 
@@ -113,7 +113,8 @@ std::uint64_t Ticks() {
   return __rdtsc();
 #else
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
 #endif
 }
 
@@ -123,7 +124,10 @@ std::uint64_t Ticks() {
 class CallClock final : public WorkMeter {
  public:
   explicit CallClock(WorkMeter* inner)
-      : m_inner(inner), m_overhead(TickOverhead()), m_wallStart(std::chrono::steady_clock::now()), m_tickStart(Ticks()) {}
+      : m_inner(inner),
+        m_overhead(TickOverhead()),
+        m_wallStart(std::chrono::steady_clock::now()),
+        m_tickStart(Ticks()) {}
 
   void BeginCall() override {
     if (m_inner != nullptr) m_inner->BeginCall();
@@ -261,7 +265,8 @@ class BudgetObserver final : public Observer {
   }
 
   void Fill(BudgetReport& report) const {
-    const double robot_rounds = static_cast<double>(m_robots) * static_cast<double>(std::max<std::int64_t>(m_rounds, 1));
+    const double robot_rounds =
+        static_cast<double>(m_robots) * static_cast<double>(std::max<std::int64_t>(m_rounds, 1));
     const double rounds = static_cast<double>(std::max<std::int64_t>(m_rounds, 1));
     report.readings_mean = static_cast<double>(m_readings) / robot_rounds;
     report.readings_max = m_readingsMax;
@@ -319,9 +324,10 @@ nlohmann::json OptionalJson(const std::optional<std::size_t>& value) {
 }  // namespace
 
 ControllerFactory MakeProbedFactory(ControllerFactory factory, ProbeStats& stats, WorkMeter* meter) {
-  return [factory = std::move(factory), &stats, meter](const ControllerContext& context) -> std::unique_ptr<Controller> {
-    return std::make_unique<ProbedController>(factory(context), stats, meter);
-  };
+  return
+      [factory = std::move(factory), &stats, meter](const ControllerContext& context) -> std::unique_ptr<Controller> {
+        return std::make_unique<ProbedController>(factory(context), stats, meter);
+      };
 }
 
 BudgetReport MeasureBudget(const Scenario& scenario, WorkMeter* meter) {
@@ -380,15 +386,13 @@ nlohmann::json BudgetJson(const BudgetReport& report) {
                      {"other_readings_max", report.other_readings_max},
                      {"requests_per_robot_round", report.requests_mean},
                      {"targets", report.targets}};
-  json["radio"] = {{"bytes_per_robot_round", report.bytes_mean},
-                   {"bytes_peak", report.bytes_peak},
-                   {"messages_per_round", report.messages_per_round},
-                   {"messages_peak", report.messages_peak},
-                   {"channel_bytes_per_round", report.channel_bytes_mean},
-                   {"channel_bytes_peak", report.channel_bytes_peak}};
+  json["radio"] = {
+      {"bytes_per_robot_round", report.bytes_mean},           {"bytes_peak", report.bytes_peak},
+      {"messages_per_round", report.messages_per_round},      {"messages_peak", report.messages_peak},
+      {"channel_bytes_per_round", report.channel_bytes_mean}, {"channel_bytes_peak", report.channel_bytes_peak}};
   const ProbeStats& probe = report.probe;
-  json["memory"] = {{"state_bytes_first_round_max", probe.state_reported ? nlohmann::json(probe.state_bytes_first_max)
-                                                                          : nlohmann::json()},
+  json["memory"] = {{"state_bytes_first_round_max",
+                     probe.state_reported ? nlohmann::json(probe.state_bytes_first_max) : nlohmann::json()},
                     {"state_bytes_min", probe.state_reported ? OptionalJson(probe.state_bytes_min) : nlohmann::json()},
                     {"state_bytes_max", probe.state_reported ? OptionalJson(probe.state_bytes_max) : nlohmann::json()}};
   json["calls"] = {{"communicate", probe.communicate_calls}, {"decide", probe.decide_calls}};
@@ -404,21 +408,24 @@ nlohmann::json BudgetJson(const BudgetReport& report) {
       {"clock_overhead_ns", compute.clock_overhead_ns},
       {"instructions_per_robot_round",
        compute.instructions_per_robot_round ? nlohmann::json(*compute.instructions_per_robot_round) : nlohmann::json()},
-      {"instructions_counter", compute.instructions_counter.empty() ? nlohmann::json() : nlohmann::json(compute.instructions_counter)}};
+      {"instructions_counter",
+       compute.instructions_counter.empty() ? nlohmann::json() : nlohmann::json(compute.instructions_counter)}};
   return json;
 }
 
 std::string BudgetText(const BudgetReport& report) {
   const ProbeStats& probe = report.probe;
-  const std::string state = probe.state_reported && probe.state_bytes_max
-                                ? fmt::format("{} .. {} bytes per robot", *probe.state_bytes_min, *probe.state_bytes_max)
-                                : std::string("not reported by the behavior");
-  std::string text = fmt::format("{} ({}, n = {}, sigma = {}, seed {}): {} after {} rounds\n", report.scenario,
-                                 report.behavior, report.robots, report.sigma, report.seed,
-                                 !report.has_criterion ? std::string("no criterion")
-                                 : report.success      ? fmt::format("success at round {}", report.success_round.value_or(-1))
-                                                       : std::string("no success"),
-                                 report.rounds);
+  const std::string state =
+      probe.state_reported && probe.state_bytes_max
+          ? fmt::format("{} .. {} bytes per robot", *probe.state_bytes_min, *probe.state_bytes_max)
+          : std::string("not reported by the behavior");
+  std::string text =
+      fmt::format("{} ({}, n = {}, sigma = {}, seed {}): {} after {} rounds\n", report.scenario, report.behavior,
+                  report.robots, report.sigma, report.seed,
+                  !report.has_criterion ? std::string("no criterion")
+                  : report.success      ? fmt::format("success at round {}", report.success_round.value_or(-1))
+                                        : std::string("no success"),
+                  report.rounds);
   text += fmt::format("  sensing   {:.3f} readings per robot per round (max {}); targets: {}\n", report.readings_mean,
                       report.readings_max, report.targets);
   text += fmt::format("            leader {:.3f}, beacon {:.3f}, other robots {:.3f} (max {}); {:.3f} requests\n",
@@ -431,14 +438,16 @@ std::string BudgetText(const BudgetReport& report) {
   text += fmt::format("  memory    {}\n", state);
   const ComputeStats& compute = report.compute;
   text += fmt::format(
-      "  compute   {:.1f} ns per Decide (median over {} rounds of the round's mean, one thread; 10-90% {:.1f} .. {:.1f} ns)\n",
+      "  compute   {:.1f} ns per Decide (median over {} rounds of the round's mean, one thread; 10-90% {:.1f} .. "
+      "{:.1f} ns)\n",
       compute.decide_ns_median, compute.decide_rounds, compute.decide_ns_p10, compute.decide_ns_p90);
-  text += fmt::format("            {:.1f} ns per robot per round (median; Communicate + Decide, sensor calls excluded); {}\n",
-                      compute.ns_per_robot_round,
-                      compute.instructions_per_robot_round
-                          ? fmt::format("{:.0f} instructions per robot-round ({})", *compute.instructions_per_robot_round,
-                                        compute.instructions_counter)
-                          : std::string("instructions not counted (needs valgrind)"));
+  text += fmt::format(
+      "            {:.1f} ns per robot per round (median; Communicate + Decide, sensor calls excluded); {}\n",
+      compute.ns_per_robot_round,
+      compute.instructions_per_robot_round
+          ? fmt::format("{:.0f} instructions per robot-round ({})", *compute.instructions_per_robot_round,
+                        compute.instructions_counter)
+          : std::string("instructions not counted (needs valgrind)"));
   return text;
 }
 

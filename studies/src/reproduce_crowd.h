@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <string>
 
-namespace bristle::app {
+#include "bristle/studies/reproduce.h"
+
+namespace bristle::reproduce {
 
 /// What the crowd sweep found, ready for reproduction.md.
 struct CrowdReport {
@@ -20,10 +22,10 @@ struct CrowdReport {
   double seconds = 0.0;  ///< wall time of the sweep
 };
 
-/// Runs (or resumes) the crowd sweep in OUT/sweeps/B-crowd/ on `threads` workers: fig2_follow_leader with
+/// Runs (or resumes) the crowd sweep in OUT/sweeps/B-crowd/ as `options` say: fig2_follow_leader with
 /// n in {8, 16, 24, 32, 48} (quick: {8, 24, 48}) x behavior.params.max_hops in {0 (transitive), 1 (direct)} x
 /// sigma in {0, 0.02}, paired seeds 1..10 (quick: 1..2); draws OUT/plots/B-crowd-contacts.png (contacts per
-/// robot-round against n, one line per rule, a panel per sigma) when gnuplot is there. Throws on a Ctrl-C.
-CrowdReport RunCrowdClaim(const std::filesystem::path& out, bool quick, int threads, bool progress_bar);
+/// robot-round against n, one line per rule, a panel per sigma) when gnuplot is there. Throws SweepStopped on a stop.
+CrowdReport RunCrowdClaim(const ReproduceOptions& options);
 
-}  // namespace bristle::app
+}  // namespace bristle::reproduce

@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-namespace bristle::app {
+namespace bristle {
 
 /// What WriteSweepPlots made.
 struct PlotResult {
   std::vector<std::filesystem::path> images;  ///< PNG files written (under dir/plots/)
-  std::string note;                            ///< why plots are missing, when some are ("" when all were drawn)
+  std::string note;                           ///< why plots are missing, when some are ("" when all were drawn)
 };
 
 /// Reads dir/table.csv and draws into dir/plots/: rate.png (success rate with Wilson bars against sigma, one line
@@ -20,4 +20,4 @@ struct PlotResult {
 /// images (plots.gp, *.dat) so a plot can be restyled by hand. Without gnuplot, returns a note and no images.
 PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& title);
 
-}  // namespace bristle::app
+}  // namespace bristle

@@ -56,19 +56,19 @@ void AddSetOption(SweepSpec& spec, std::string_view text);
 
 /// One cell of the grid: every run in it differs only by seed.
 struct SweepCell {
-  std::string behavior;                 ///< behavior.name of the cell's scenario
-  int robots = 0;                       ///< swarm size n
-  double noise = 0.0;                   ///< sensing.sigma (room units)
-  std::string noise_text;               ///< noise as given (for keys and tables)
-  std::vector<std::string> axis_values; ///< one value per SweepPlan::Axes() entry, as given
-  std::vector<Override> overrides;      ///< overrides that make this cell from the base scenario (no seed)
+  std::string behavior;                  ///< behavior.name of the cell's scenario
+  int robots = 0;                        ///< swarm size n
+  double noise = 0.0;                    ///< sensing.sigma (room units)
+  std::string noise_text;                ///< noise as given (for keys and tables)
+  std::vector<std::string> axis_values;  ///< one value per SweepPlan::Axes() entry, as given
+  std::vector<Override> overrides;       ///< overrides that make this cell from the base scenario (no seed)
 };
 
 /// One run of the plan.
 struct SweepRun {
-  std::size_t cell = 0;     ///< index into SweepPlan::Cells()
-  std::uint64_t seed = 0;   ///< world seed (placement and noise)
-  std::string key;          ///< stable key: "noise=0.05 robots=15 behavior.params.variant=literal seed=3"
+  std::size_t cell = 0;    ///< index into SweepPlan::Cells()
+  std::uint64_t seed = 0;  ///< world seed (placement and noise)
+  std::string key;         ///< stable key: "noise=0.05 robots=15 behavior.params.variant=literal seed=3"
 };
 
 /// The expanded grid, in a fixed order: cells (noise outermost, then robots, then each axis), seeds innermost.
@@ -159,19 +159,19 @@ using SweepProgress = std::function<void(std::size_t done, std::size_t total, st
 
 /// How RunSweep works.
 struct SweepOptions {
-  int jobs = 1;                           ///< worker threads (each runs whole runs)
-  std::optional<std::size_t> run_limit;   ///< stop after this many new runs (tests interrupt a sweep with it)
-  SweepProgress progress;                 ///< called after every finished run (from the finishing thread, serialised)
-  StopRequest stop;                       ///< when it turns true, runs in flight are dropped and no new one starts
+  int jobs = 1;                          ///< worker threads (each runs whole runs)
+  std::optional<std::size_t> run_limit;  ///< stop after this many new runs (tests interrupt a sweep with it)
+  SweepProgress progress;                ///< called after every finished run (from the finishing thread, serialised)
+  StopRequest stop;                      ///< when it turns true, runs in flight are dropped and no new one starts
 };
 
 /// What RunSweep did.
 struct SweepResult {
-  std::size_t total = 0;      ///< runs in the plan
-  std::size_t skipped = 0;    ///< runs found already in runs.jsonl
-  std::size_t ran = 0;        ///< runs done by this call
-  bool complete = false;      ///< every run of the plan is recorded
-  bool stopped = false;       ///< SweepOptions::stop ended the sweep early (finished runs are kept)
+  std::size_t total = 0;    ///< runs in the plan
+  std::size_t skipped = 0;  ///< runs found already in runs.jsonl
+  std::size_t ran = 0;      ///< runs done by this call
+  bool complete = false;    ///< every run of the plan is recorded
+  bool stopped = false;     ///< SweepOptions::stop ended the sweep early (finished runs are kept)
   std::vector<std::optional<nlohmann::json>> records;  ///< per run index (nullopt where not run)
 };
 
@@ -224,7 +224,7 @@ LogisticFit FitLogistic(std::span<const double> x, std::span<const std::int64_t>
 struct Sigma50 {
   std::optional<double> value;  ///< X50 of the fit; nullopt when it is not defined (see note)
   std::optional<Interval> ci;   ///< 2.5-97.5% percentiles of a stratified bootstrap
-  std::string note;             ///< "fit", "above range" (>= 50% everywhere), "below range" (< 50% everywhere), "no fall"
+  std::string note;  ///< "fit", "above range" (>= 50% everywhere), "below range" (< 50% everywhere), "no fall"
 };
 
 /// Sigma50 of grouped outcomes with a stratified bootstrap (resamples runs within each x) of `replicates`

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sweep_plot.h"
+#include "bristle/studies/sweep_plot.h"
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -9,10 +9,10 @@
 #include <set>
 #include <sstream>
 
-#include "bristle/scenarios/sweep.h"
-#include "files.h"
+#include "bristle/studies/files.h"
+#include "bristle/studies/sweep.h"
 
-namespace bristle::app {
+namespace bristle {
 namespace {
 
 std::vector<std::string> SplitCsvLine(const std::string& line) {
@@ -264,4 +264,4 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
   return result;
 }
 
-}  // namespace bristle::app
+}  // namespace bristle

@@ -5,7 +5,7 @@
 #include <numeric>
 
 #include "bristle/registry/registry.h"
-#include "bristle/scenarios/sweep.h"
+#include "bristle/studies/sweep.h"
 
 namespace bristle {
 namespace {

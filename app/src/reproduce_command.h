@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `bristle reproduce`: the sweeps that test each claim of the paper's Results paragraphs, and the report
-// (reproduction.md, plots, sigma50.csv) that says whether each claim holds (docs/reproduction.md is its output).
+// `bristle reproduce`: the command-line options of the reproduction report (RunReproduction,
+// <bristle/studies/reproduce.h>), with the terminal's progress bars and Ctrl-C.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,17 +10,17 @@ namespace bristle::app {
 
 /// The options of `bristle reproduce`.
 struct ReproduceArgs {
-  bool quick = false;   ///< fewer seeds and noise levels (under a minute; run in CI)
-  std::string out;      ///< output folder
-  int jobs = 0;         ///< worker threads; 0 = all cores
-  bool quiet = false;   ///< no progress bars
+  bool quick = false;  ///< fewer seeds and noise levels (under a minute; run in CI)
+  std::string out;     ///< output folder
+  int jobs = 0;        ///< worker threads; 0 = all cores
+  bool quiet = false;  ///< no progress bars
 };
 
 /// Adds the `reproduce` subcommand to `app`, filling `args`; returns it.
 CLI::App* AddReproduceCommand(CLI::App& app, ReproduceArgs& args);
 
 /// Runs the sweeps (resumable: each lives in OUT/sweeps/<id>/) and writes OUT/reproduction.md, OUT/sigma50.csv
-/// and OUT/plots/; returns the exit code.
+/// and OUT/plots/; returns the exit code (a Ctrl-C throws Interrupted, finished runs kept).
 int CommandReproduce(const ReproduceArgs& args);
 
 }  // namespace bristle::app

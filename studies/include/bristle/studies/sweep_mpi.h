@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace bristle::app {
+namespace bristle {
 
 /// True when an MPI launcher started this process: Open MPI's mpirun/mpiexec (OMPI_COMM_WORLD_SIZE)
 /// or a PMIx launcher such as `srun --mpi=pmix` (PMIX_RANK).
@@ -19,7 +19,7 @@ bool StartedByMpiLauncher();
 bool MpiBuilt();
 
 /// MPI_Init_thread (funneled: only the main thread calls MPI) for the life of the object, then MPI_Finalize.
-/// Throws UsageError when bristle was built without MPI.
+/// Throws SweepError when bristle was built without MPI.
 class MpiSession {
  public:
   MpiSession();
@@ -56,12 +56,15 @@ struct DistributedWork {
   int threads = 1;                ///< compute threads in this rank (each asks rank 0 for its own runs)
   std::function<std::string(std::size_t)> compute;               ///< every rank: one run's record, from its index
   std::function<void(std::size_t, const std::string&)> deliver;  ///< rank 0's main thread: a finished run
+  /// Rank 0's main thread, between reports: a problem (code != 0, such as 128 + a signal) stops handing out runs.
+  std::function<RankProblem()> stop;
 };
 
 /// Collective (with a session; without one, this process alone on its own threads): runs every index of
-/// `work.todo` once, somewhere, and delivers each record on rank 0 as it arrives. After a failure (a run throws, delivery throws, or a signal arrives) no new run is handed
-/// out, but runs already under way are still delivered. Returns the first problem on rank 0 (code 1,
-/// or 128 + signal), and code 0 on the other ranks; pass it to AgreeOnProblems.
+/// `work.todo` once, somewhere, and delivers each record on rank 0 as it arrives. After a failure (a run throws,
+/// delivery throws, or `work.stop` reports a problem) no new run is handed out, but runs already under way are still
+/// delivered. Returns the first problem on rank 0 (code 1, or work.stop's code), and code 0 on the other ranks; pass it
+/// to AgreeOnProblems.
 RankProblem DistributeRuns(const MpiSession* session, const DistributedWork& work);
 
-}  // namespace bristle::app
+}  // namespace bristle

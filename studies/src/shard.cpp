@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: MIT
-#include "bristle/scenarios/shard.h"
+#include "bristle/studies/shard.h"
 
-#include <unistd.h>
-
+#include <fmt/format.h>
 #include <algorithm>
 #include <charconv>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <system_error>
+
+#include "bristle/studies/files.h"
 
 namespace bristle {
 namespace {
@@ -26,46 +26,18 @@ int ParsePositive(std::string_view text, std::string_view whole) {
   return value;
 }
 
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Whole or absent: a temporary beside the target, then a rename.
-void WriteAtomic(const std::filesystem::path& target, std::string_view text) {
-  const std::filesystem::path temp =
-      target.parent_path() / fmt::format(".{}.tmp{}", target.filename().string(), ::getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      throw SweepError("cannot write '" + target.string() + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temp, target, error);
-  if (error) {
-    std::filesystem::remove(temp, error);
-    throw SweepError("cannot write '" + target.string() + "': " + error.message());
-  }
-}
-
 nlohmann::json OverridesToJson(const std::vector<Override>& overrides) {
   nlohmann::json list = nlohmann::json::array();
-  for (const Override& item : overrides) list.push_back({{"key", item.key}, {"value", item.value}, {"origin", item.origin}});
+  for (const Override& item : overrides)
+    list.push_back({{"key", item.key}, {"value", item.value}, {"origin", item.origin}});
   return list;
 }
 
 std::vector<Override> OverridesFromJson(const nlohmann::json& list) {
   std::vector<Override> overrides;
   for (const nlohmann::json& item : list) {
-    overrides.push_back({item.at("key").get<std::string>(), item.at("value").get<std::string>(),
-                         item.at("origin").get<std::string>()});
+    overrides.push_back(
+        {item.at("key").get<std::string>(), item.at("value").get<std::string>(), item.at("origin").get<std::string>()});
   }
   return overrides;
 }
@@ -83,12 +55,13 @@ ShardClaim ReadShardClaim(const std::filesystem::path& dir) {
   const std::filesystem::path file = dir / kShardFile;
   std::error_code error;
   if (!std::filesystem::exists(file, error)) {
-    throw SweepError(fmt::format("'{}' is not a shard folder (no {}): make one with `bristle sweep ... --shard K/N "
-                                 "--out {}`",
-                                 dir.string(), kShardFile, dir.string()));
+    throw SweepError(
+        fmt::format("'{}' is not a shard folder (no {}): make one with `bristle sweep ... --shard K/N "
+                    "--out {}`",
+                    dir.string(), kShardFile, dir.string()));
   }
   try {
-    const nlohmann::json json = nlohmann::json::parse(ReadText(file));
+    const nlohmann::json json = nlohmann::json::parse(ReadWholeFile(file));
     ShardClaim claim;
     claim.dir = dir;
     claim.shard = {json.at("index").get<int>(), json.at("count").get<int>()};
@@ -98,8 +71,8 @@ ShardClaim ReadShardClaim(const std::filesystem::path& dir) {
     if (claim.shard.index < 1 || claim.shard.index > claim.shard.count) throw SweepError("");
     return claim;
   } catch (const std::exception&) {
-    throw SweepError(fmt::format("'{}' is not a shard description (expected index, count, fingerprint, runs, spec)",
-                                 file.string()));
+    throw SweepError(
+        fmt::format("'{}' is not a shard description (expected index, count, fingerprint, runs, spec)", file.string()));
   }
 }
 
@@ -135,7 +108,8 @@ bool InShard(std::size_t index, const Shard& shard) {
 
 std::vector<std::size_t> ShardIndices(std::size_t total, const Shard& shard) {
   std::vector<std::size_t> indices;
-  for (std::size_t i = static_cast<std::size_t>(shard.index - 1); i < total; i += static_cast<std::size_t>(shard.count)) {
+  for (std::size_t i = static_cast<std::size_t>(shard.index - 1); i < total;
+       i += static_cast<std::size_t>(shard.count)) {
     indices.push_back(i);
   }
   return indices;
@@ -184,22 +158,27 @@ void ClaimShardDir(const SweepPlan& plan, const Shard& shard, const std::filesys
                                    dir.string(), ShardName(claim.shard), ShardName(shard)));
     }
     if (claim.spec != spec) {
-      throw SweepError(fmt::format("'{}' holds shard {} of a different grid (other lists, seeds or scenario file): "
-                                   "use a new --out",
-                                   dir.string(), ShardName(shard)));
+      throw SweepError(
+          fmt::format("'{}' holds shard {} of a different grid (other lists, seeds or scenario file): "
+                      "use a new --out",
+                      dir.string(), ShardName(shard)));
     }
   } else if (std::filesystem::exists(dir / "sweep.json", error)) {
-    throw SweepError(fmt::format("'{}' holds a sweep that was not sharded: use a new --out for shard {}",
-                                 dir.string(), ShardName(shard)));
+    throw SweepError(fmt::format("'{}' holds a sweep that was not sharded: use a new --out for shard {}", dir.string(),
+                                 ShardName(shard)));
   }
   ClaimSweepDir(plan, dir);
   if (std::filesystem::exists(file, error)) return;
   const nlohmann::json description = {
-      {"shard", ShardName(shard)},  {"index", shard.index}, {"count", shard.count},
-      {"fingerprint", plan.Fingerprint()}, {"scenario", plan.Name()}, {"runs", plan.Runs().size()},
+      {"shard", ShardName(shard)},
+      {"index", shard.index},
+      {"count", shard.count},
+      {"fingerprint", plan.Fingerprint()},
+      {"scenario", plan.Name()},
+      {"runs", plan.Runs().size()},
       {"spec", spec},
   };
-  WriteAtomic(file, description.dump(2) + "\n");
+  WriteFileAtomic(file, description.dump(2) + "\n");
 }
 
 MergeReport MergeShards(std::span<const std::filesystem::path> shard_dirs, const std::filesystem::path& out) {
@@ -208,8 +187,8 @@ MergeReport MergeShards(std::span<const std::filesystem::path> shard_dirs, const
   for (const std::filesystem::path& dir : shard_dirs) {
     std::error_code error;
     if (std::filesystem::exists(out, error) && std::filesystem::equivalent(dir, out, error)) {
-      throw SweepError(fmt::format("merge: --out {} is one of the shard folders; merge into a new folder",
-                                   out.string()));
+      throw SweepError(
+          fmt::format("merge: --out {} is one of the shard folders; merge into a new folder", out.string()));
     }
     claims.push_back(ReadShardClaim(dir));
   }
@@ -218,15 +197,16 @@ MergeReport MergeShards(std::span<const std::filesystem::path> shard_dirs, const
   const ShardClaim& first = claims.front();
   for (const ShardClaim& claim : claims) {
     if (claim.fingerprint != first.fingerprint || claim.spec != first.spec || claim.runs != first.runs) {
-      throw SweepError(fmt::format("merge: '{}' and '{}' are shards of different sweeps (scenario, lists or seeds "
-                                   "differ)",
-                                   first.dir.string(), claim.dir.string()));
+      throw SweepError(
+          fmt::format("merge: '{}' and '{}' are shards of different sweeps (scenario, lists or seeds "
+                      "differ)",
+                      first.dir.string(), claim.dir.string()));
     }
     if (claim.shard.count != first.shard.count) {
-      throw SweepError(fmt::format("merge: '{}' is shard {} but '{}' is shard {}: all shards must be cut K/N with "
-                                   "the same N",
-                                   first.dir.string(), ShardName(first.shard), claim.dir.string(),
-                                   ShardName(claim.shard)));
+      throw SweepError(
+          fmt::format("merge: '{}' is shard {} but '{}' is shard {}: all shards must be cut K/N with "
+                      "the same N",
+                      first.dir.string(), ShardName(first.shard), claim.dir.string(), ShardName(claim.shard)));
     }
   }
   const int count = first.shard.count;
@@ -263,8 +243,8 @@ MergeReport MergeShards(std::span<const std::filesystem::path> shard_dirs, const
       const std::string key = record.value("key", "");
       const std::optional<std::size_t> run = plan.IndexOf(key);
       if (!run) {
-        throw SweepError(fmt::format("merge: '{}' holds run '{}', which is not part of this sweep",
-                                     claim->dir.string(), key));
+        throw SweepError(
+            fmt::format("merge: '{}' holds run '{}', which is not part of this sweep", claim->dir.string(), key));
       }
       if (!InShard(*run, shard)) {
         throw SweepError(fmt::format("merge: '{}' (shard {}) holds run '{}', which belongs to shard {}",
@@ -283,17 +263,17 @@ MergeReport MergeShards(std::span<const std::filesystem::path> shard_dirs, const
       }
     }
     if (absent > 0) {
-      throw SweepError(fmt::format("merge: shard {} in '{}' is incomplete: {} of its {} runs missing (such as '{}'); "
-                                   "rerun its command to finish it",
-                                   ShardName(shard), claim->dir.string(), absent,
-                                   ShardIndices(plan.Runs().size(), shard).size(), example));
+      throw SweepError(fmt::format(
+          "merge: shard {} in '{}' is incomplete: {} of its {} runs missing (such as '{}'); "
+          "rerun its command to finish it",
+          ShardName(shard), claim->dir.string(), absent, ShardIndices(plan.Runs().size(), shard).size(), example));
     }
   }
 
   std::string lines;
   for (const std::optional<nlohmann::json>& record : merged) lines += record->dump() + "\n";
   ClaimSweepDir(plan, out);
-  WriteAtomic(out / "runs.jsonl", lines);
+  WriteFileAtomic(out / "runs.jsonl", lines);
   WriteTables(plan, merged, out);
   return {plan.Runs().size(), count, plan.Name()};
 }

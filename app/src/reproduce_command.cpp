@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+#include "reproduce_command.h"
+
+#include <fmt/format.h>
+#include <chrono>
+
+#include "bristle/studies/reproduce.h"
+#include "files.h"
+#include "interrupt.h"
+#include "progress.h"
+#include "sweep_command.h"
+
+namespace bristle::app {
+
+CLI::App* AddReproduceCommand(CLI::App& app, ReproduceArgs& args) {
+  CLI::App* command = app.add_subcommand("reproduce",
+                                         "run the sweeps that test each claim of the paper's Results and write "
+                                         "reproduction.md, plots and sigma50.csv");
+  command->add_flag("--quick", args.quick, "fewer seeds and noise levels: under a minute (CI)");
+  command->add_option("--out", args.out, "output folder (resumable)")->required();
+  command->add_option("-j,--jobs", args.jobs, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  command->add_flag("--quiet", args.quiet, "no progress bars");
+  return command;
+}
+
+int CommandReproduce(const ReproduceArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  ReproduceOptions options;
+  options.out = args.out;
+  PrepareOutputDir(options.out);
+  options.quick = args.quick;
+  options.threads = args.jobs > 0 ? args.jobs : DefaultJobs();
+  const bool bar = !args.quiet && StderrIsTerminal();
+  options.stop = [] { return InterruptSignal() != 0; };
+  options.progress = [bar](const std::string& label) { return RunsProgressBar(label, bar); };
+  options.progress_done = [bar] { EndRunsProgressBar(bar); };
+  if (!args.quiet) options.note = [](const std::string& line) { fmt::print(stderr, "bristle: {}\n", line); };
+  ReproduceResult result;
+  try {
+    result = RunReproduction(options);
+  } catch (const SweepStopped&) {
+    ThrowIfInterrupted();  // a Ctrl-C: every finished run is in its sweep's runs.jsonl
+    throw;
+  }
+  fmt::print("reproduce: {} sweeps in {:.0f} s; wrote {}, {} and {}\n", result.sweeps,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), result.report.string(),
+             result.sigma50.string(), result.plots.string());
+  return 0;
+}
+
+}  // namespace bristle::app

@@ -1,0 +1,180 @@
+// SPDX-License-Identifier: MIT
+#include "reproduce_plan.h"
+
+#include <fmt/format.h>
+
+#include "bristle/behaviors/registry.h"
+
+namespace bristle::reproduce {
+
+std::vector<BehaviorSetup> Setups(bool quick) {
+  // Grids centre on each claim's noise range; the ablation sigma is where robust and literal differ most
+  // in the behaviors' own measurements (docs/behaviors.md).
+  const std::vector<std::string> a_noise = quick ? std::vector<std::string>{"0", "0.1", "0.3"}
+                                                 : std::vector<std::string>{"0", "0.05", "0.1", "0.125", "0.2", "0.3"};
+  const std::vector<std::string> b_noise =
+      quick ? std::vector<std::string>{"0", "0.05"} : std::vector<std::string>{"0", "0.01", "0.02", "0.05", "0.1"};
+  const std::vector<std::string> c_noise = quick ? std::vector<std::string>{"0", "0.05"}
+                                                 : std::vector<std::string>{"0", "0.01", "0.03", "0.05", "0.1", "0.2"};
+  const std::vector<std::string> d_noise =
+      quick ? std::vector<std::string>{"0", "0.2"} : std::vector<std::string>{"0", "0.1", "0.2", "0.25", "0.3"};
+  return {
+      {"A",
+       "rendezvous_leader",
+       "fig1_rendezvous_leader",
+       "15",
+       a_noise,
+       "0.1",
+       {{"min_depth", "0", "deep-minimum test off (accept any minimum)"},
+        {"restart_on_no_progress", "false", "restart only on a rising derivative"},
+        {"touch_stop", "false", "no stop on touching a stopped robot"},
+        {"confirm_rounds", "1", "stop on one reading"},
+        {"touch_goal_factor", "100", "touches count at any distance from the leader"},
+        // The blocked stop only acts at sigma 0, where nothing breaks a robot's loop at the crowd's edge.
+        {"blocked_touch_factor", "0", "no stop after two blocked runs at the crowd's edge", "0"}}},
+      {"B",
+       "follow_leader",
+       "fig2_follow_leader",
+       "8",
+       b_noise,
+       "0.02",
+       {{"min_depth", "0", "deep-minimum test off"},
+        {"restart_on_no_progress", "false", "restart only on a rising derivative"},
+        // The join test acts in a crowd (docs/behaviors.md, "B in a crowd"): at n = 8 few robots join through a chain.
+        {"join_angle_deg", "0", "chain joins at any heading (the paper's rule)", "0", "24", "60"},
+        {"join_min_closing", "0", "chain joins from blocked or sideways straight runs", "0", "24", "0.03"}}},
+      // C at 0.01: at 0.05 robust C already fails (docs/behaviors.md), which would hide every change's effect.
+      {"C",
+       "circle",
+       "fig3_circle",
+       "15",
+       c_noise,
+       quick ? "0" : "0.01",
+       {{"wide_band", "0", "the paper's narrow band"},
+        {"edge_debounce_rounds", "1", "zone changes on one reading"},
+        {"outer_approach_rate", "0", "no straight approach from far outside"},
+        {"sanity_check", "false", "neighbour links trusted as found"},
+        {"geometry_check_rounds", "0", "links kept while the readings contradict them"},
+        // The noise-aware changes act where the fixed rules fail: at sigma 0.05 (docs/behaviors.md).
+        {"noise_estimate_rounds", "0", "no noise estimate: one-round approach test, no edge hysteresis", "0.05"},
+        {"approach_noise_margin", "0", "one-round approach test whatever the noise", "0.05"},
+        {"edge_noise_margin", "0", "no hysteresis at the band edges", "0.05"},
+        {"hold_entry_turn", "false", "entry turns swallowed by spacing stops", "0.05"},
+        {"graze_rounds", "0", "the hard entry turn after a noisy graze of a band edge too", "0.05"}}},
+      {"D",
+       "com_rendezvous",
+       "fig4_com_rendezvous",
+       "20",
+       d_noise,
+       "0.1",
+       {{"stop_scale", "0", "constant stop threshold"},
+        {"min_depth_per_robot", "0", "deep-minimum test off"},
+        {"restart_on_no_progress", "false", "restart only on a rising derivative"},
+        {"touch_goal_factor", "0", "touches count at any distance"},
+        {"single_nucleus", "false", "several stopped nuclei allowed"},
+        {"restart_factor", "1", "restart at the threshold itself"},
+        {"touch_window", "1", "'directly next to' judged on one reading"}}},
+  };
+}
+
+const ParamSpec* FindParam(const std::string& behavior, const std::string& param) {
+  const BehaviorInfo* info = FindBehavior(behavior);
+  if (info == nullptr) return nullptr;
+  for (const ParamSpec& spec : info->params) {
+    if (spec.name == param) return &spec;
+  }
+  return nullptr;
+}
+
+// The paper (III.C Results): "if both noise and number of robots per size of circle became high, it became
+// near impossible to determine the neighbors". Same circle (r = 3), n crossed with sigma.
+Job CircleNeighbourJob(bool quick) {
+  return {"C-n-noise",
+          "fig3_circle",
+          quick ? std::vector<std::string>{"0", "0.05"} : std::vector<std::string>{"0", "0.01", "0.03", "0.05"},
+          quick ? std::vector<std::string>{"10", "30"} : std::vector<std::string>{"10", "15", "20", "30"},
+          quick ? std::uint64_t{2} : std::uint64_t{20},
+          {}};
+}
+
+std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick) {
+  const std::uint64_t seeds = quick ? 4 : 20;
+  const std::uint64_t ablation_seeds = quick ? 4 : 20;
+  std::vector<Job> jobs;
+  for (const BehaviorSetup& setup : setups) {
+    jobs.push_back(
+        {setup.letter, setup.scenario, setup.noise, {setup.robots}, seeds, {"behavior.params.variant=robust,literal"}});
+    for (const Ablation& ablation : setup.ablations) {
+      if (FindParam(setup.behavior, ablation.param) == nullptr) continue;
+      const bool own_n = !ablation.robots.empty();
+      jobs.push_back({setup.letter + "-no-" + ablation.param,
+                      setup.scenario,
+                      {ablation.noise.empty() ? setup.ablation_noise : ablation.noise},
+                      {own_n ? ablation.robots : setup.robots},
+                      ablation_seeds,
+                      {"behavior.params." + ablation.param + "=" + (own_n ? ablation.on + "," : "") + ablation.off}});
+    }
+    // The paper's future work: distance filters, when the behavior offers them.
+    if (const ParamSpec* filter = FindParam(setup.behavior, "filter");
+        filter != nullptr && filter->choices.size() > 1) {
+      // A's filters push sigma50 past the main grid: two more levels let the fit find it rather than say "above".
+      std::vector<std::string> filter_noise = setup.noise;
+      if (setup.letter == "A" && !quick) filter_noise.insert(filter_noise.end(), {"0.4", "0.5"});
+      jobs.push_back({setup.letter + "-filters",
+                      setup.scenario,
+                      filter_noise,
+                      {setup.robots},
+                      seeds,
+                      {fmt::format("behavior.params.filter={}", fmt::join(filter->choices, ","))}});
+    }
+  }
+  // D gets more resistant as n grows; follow the leader's crowding grows with n.
+  jobs.push_back(
+      {"D-n",
+       "fig4_com_rendezvous",
+       quick ? std::vector<std::string>{"0.2", "0.3"} : std::vector<std::string>{"0.1", "0.2", "0.3", "0.4", "0.5"},
+       quick ? std::vector<std::string>{"10", "40"} : std::vector<std::string>{"10", "20", "40"},
+       seeds,
+       {}});
+  jobs.push_back(CircleNeighbourJob(quick));
+  jobs.push_back({"B-crowding",
+                  "fig2_follow_leader",
+                  {"0"},
+                  quick ? std::vector<std::string>{"4", "12"} : std::vector<std::string>{"4", "8", "16", "24"},
+                  quick ? std::uint64_t{2} : std::uint64_t{5},
+                  {}});
+  return jobs;
+}
+
+std::string CommandLine(const Job& job, const std::filesystem::path& dir) {
+  std::string line = fmt::format("bristle sweep {} --noise {}", job.scenario, fmt::join(job.noise, ","));
+  if (!job.robots.empty()) line += fmt::format(" --robots {}", fmt::join(job.robots, ","));
+  line += fmt::format(" --seeds 1..{}", job.seeds);
+  for (const std::string& set : job.sets) line += " --set " + set;
+  return line + " --out " + dir.string();
+}
+
+SweepSpec ShippedSpec(const std::string& scenario, std::uint64_t seeds) {
+  const auto file = FindScenarioFile(scenario);
+  if (!file) throw SweepError("shipped scenario '" + scenario + "' is missing");
+  SweepSpec spec;
+  spec.scenario_file = *file;
+  spec.seed_first = 1;
+  spec.seed_last = seeds;
+  return spec;
+}
+
+SweepResult RunJobSweep(const SweepPlan& plan, const std::filesystem::path& dir, const std::string& label,
+                        const ReproduceOptions& options) {
+  SweepOptions sweep;
+  sweep.jobs = options.threads;
+  if (options.progress) sweep.progress = options.progress(label);
+  sweep.stop = options.stop;
+  SweepResult result = RunSweep(plan, dir, sweep);
+  if (options.progress_done) options.progress_done();
+  // A stop: every finished run is in the sweep's runs.jsonl; no report over a partial set.
+  if (result.stopped || (options.stop && options.stop())) throw SweepStopped("stopped during sweep " + label);
+  return result;
+}
+
+}  // namespace bristle::reproduce

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// The plan of `bristle reproduce`: which shipped scenario each claim is tested on, over which grid, with
+// which robust change switched off; and how one of its sweeps is run.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bristle/registry/registry.h"
+#include "bristle/studies/reproduce.h"
+#include "bristle/studies/sweep.h"
+
+namespace bristle::reproduce {
+
+/// One sweep of the reproduction: a shipped scenario, its grid and why it is run.
+struct Job {
+  std::string id;                   ///< folder name under sweeps/
+  std::string scenario;             ///< shipped scenario
+  std::vector<std::string> noise;   ///< sigma grid (room units)
+  std::vector<std::string> robots;  ///< n grid (empty = the scenario's)
+  std::uint64_t seeds = 10;         ///< seeds 1..seeds
+  std::vector<std::string> sets;    ///< --set key=LIST
+};
+
+/// A robust change switched off alone: the parameter and the value that undoes it.
+struct Ablation {
+  std::string param;        ///< behavior parameter
+  std::string off;          ///< the value that undoes the change
+  std::string what;         ///< what switching it off means, for the table
+  std::string noise = {};   ///< sigma where the change matters, when not the behavior's ablation sigma
+  std::string robots = {};  ///< n where the change matters, when not the paper's n: the job runs `on` and `off` there
+  std::string on = {};      ///< the robust default, for a job at its own n
+};
+
+/// One of the paper's four algorithms as the reproduction tests it.
+struct BehaviorSetup {
+  std::string letter;               ///< the paper's section letter
+  std::string behavior;             ///< registered behavior name
+  std::string scenario;             ///< shipped scenario of its figure
+  std::string robots;               ///< the paper's n
+  std::vector<std::string> noise;   ///< sigma grid (room units)
+  std::string ablation_noise;       ///< sigma of the ablation table
+  std::vector<Ablation> ablations;  ///< the robust changes switched off one at a time
+};
+
+/// The four algorithms' setups (quick: coarser grids).
+std::vector<BehaviorSetup> Setups(bool quick);
+
+/// The parameter `param` of `behavior`, or nullptr when either is not registered.
+const ParamSpec* FindParam(const std::string& behavior, const std::string& param);
+
+/// C crossed with n and sigma on one circle (the neighbour-determination claim).
+Job CircleNeighbourJob(bool quick);
+
+/// Every sweep of the reproduction, in report order (the crowd claim's sweep is reproduce_crowd.cpp's).
+std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick);
+
+/// The `bristle sweep` command line that makes `job`'s sweep in `dir`.
+std::string CommandLine(const Job& job, const std::filesystem::path& dir);
+
+/// The spec of a sweep of the shipped `scenario` with seeds 1..seeds; throws SweepError when it is not shipped.
+SweepSpec ShippedSpec(const std::string& scenario, std::uint64_t seeds);
+
+/// Runs (or resumes) `plan` into `dir` on options.threads workers with the progress of `label`; throws
+/// SweepStopped when options.stop turned true (finished runs stay in dir/runs.jsonl).
+SweepResult RunJobSweep(const SweepPlan& plan, const std::filesystem::path& dir, const std::string& label,
+                        const ReproduceOptions& options);
+
+}  // namespace bristle::reproduce
