@@ -2,11 +2,11 @@
 // bristle::cli::Main (bristle/cli/main.h): run a scenario, render the paper's figures, validate a
 // file, list what is available, sweep, merge, budget, for the shipped and any added behaviors.
 // Exit codes: 0 success, 2 bad usage or bad input (with the message), 1 any other failure.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <exception>
-#include <fmt/format.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -37,13 +37,15 @@ struct RunArgs {
   std::string seed, noise, robots, rounds, every, size, video, out, background, antialias;
   std::vector<std::string> sets;
   bool contact_rings = false;
-  bool frames = false, trace = false, contacts = false, figure = false, quiet = false, viewer = false, viewer_detail = false;
+  bool frames = false, trace = false, contacts = false, figure = false, quiet = false, viewer = false,
+       viewer_detail = false;
 };
 
 std::filesystem::path ResolveScenarioPath(const std::string& given) {
   if (const auto file = FindScenarioFile(given)) return *file;
-  throw UsageError(fmt::format("scenario '{}' not found: not a file, and not a shipped scenario in {} (see `bristle list`)",
-                               given, ShippedScenarioDir().string()));
+  throw UsageError(
+      fmt::format("scenario '{}' not found: not a file, and not a shipped scenario in {} (see `bristle list`)", given,
+                  ShippedScenarioDir().string()));
 }
 
 std::vector<Override> SetOverrides(const std::vector<std::string>& sets) {
@@ -125,7 +127,8 @@ std::string ParamDefault(const ParamValue& value) {
           std::string text = "[";
           for (std::size_t r = 0; r < typed.size(); ++r) {
             text += (r > 0 ? ", [" : "[");
-            for (std::size_t c = 0; c < typed[r].size(); ++c) text += (c > 0 ? ", " : "") + fmt::format("{}", typed[r][c]);
+            for (std::size_t c = 0; c < typed[r].size(); ++c)
+              text += (c > 0 ? ", " : "") + fmt::format("{}", typed[r][c]);
             text += "]";
           }
           return text + "]";
@@ -152,7 +155,8 @@ int CommandList() {
     std::cout << fmt::format("\n  {}: {}\n", behavior.name, behavior.summary);
     for (const ParamSpec& spec : behavior.params) {
       std::string range;
-      if (spec.type == ParamType::Int || spec.type == ParamType::Real) range = fmt::format(" in [{}, {}]", spec.min, spec.max);
+      if (spec.type == ParamType::Int || spec.type == ParamType::Real)
+        range = fmt::format(" in [{}, {}]", spec.min, spec.max);
       if (!spec.choices.empty()) {
         range = " one of";
         for (const std::string& choice : spec.choices) range += " " + choice;
@@ -174,8 +178,8 @@ int CommandList() {
   for (const auto& file : files) {
     try {
       const Scenario scenario = LoadScenarioFile(file);
-      std::cout << fmt::format("  {:<28} {} (n = {}, {})\n", file.stem().string(), scenario.description, scenario.robots,
-                               scenario.behavior);
+      std::cout << fmt::format("  {:<28} {} (n = {}, {})\n", file.stem().string(), scenario.description,
+                               scenario.robots, scenario.behavior);
     } catch (const ScenarioError& problem) {
       std::cout << fmt::format("  {:<28} INVALID: {}\n", file.stem().string(), problem.what());
     }
@@ -184,45 +188,54 @@ int CommandList() {
   return 0;
 }
 
+// `bristle run` and its options into `args`.
+CLI::App* AddRunCommand(CLI::App& app, RunArgs& args) {
+  CLI::App* run = app.add_subcommand("run", "run a scenario and write summary.json (and more on request)");
+  run->add_option("scenario", args.scenario, "scenario file, or the name of a shipped scenario")->required();
+  run->add_option("--seed", args.seed, "seed of noise and placement (sets seed)");
+  run->add_option("--noise", args.noise, "distance noise standard deviation, room units (sets sensing.sigma)");
+  run->add_option("--robots", args.robots, "number of robots (sets robots)");
+  run->add_option("--rounds", args.rounds, "round limit (sets rounds)");
+  run->add_option("--set", args.sets, "set any scenario key: --set key.path=value (repeatable)");
+  run->add_option("--out", args.out, "output folder (default out/<scenario>/seed-<seed>/)");
+  run->add_flag("--frames", args.frames, "write frames/frame_NNNNNN.png");
+  run->add_flag("--contact-rings", args.contact_rings,
+                "mark touching points in frames and figures with a small ring (sets render.contact_rings)");
+  run->add_option("--every", args.every, "a frame every K rounds (sets render.every)");
+  run->add_option("--size", args.size, "frame size WIDTHxHEIGHT in pixels (sets render.width, render.height)");
+  run->add_option("--background", args.background,
+                  "background colour #rrggbb or #rrggbbaa (sets render.background; other colours: --set "
+                  "render.palette.NAME=#rrggbb)");
+  run->add_option(
+      "--antialias", args.antialias,
+      "anti-aliasing: 1 (off), 4 (edge coverage), 9 or 16 (and 3 x 3 or 4 x 4 supersampling) (sets render.antialias)");
+  run->add_option("--video", args.video, "write a video (.mp4 or .gif; needs ffmpeg)");
+  run->add_flag("--figure", args.figure, "write figure.png with the panels of render.panels");
+  run->add_flag("--trace", args.trace, "write trace.csv (round,uid,x,y,heading,status)");
+  run->add_flag("--contacts", args.contacts, "write contacts.csv, robots.csv and contacts.png (docs/contacts.md)");
+  run->add_flag("--viewer", args.viewer, "write viewer.html, a self-contained browser replay (docs/viewer.md)");
+  run->add_flag("--viewer-detail", args.viewer_detail,
+                "--viewer, also recording every reading and message (larger file)");
+  run->add_flag("--quiet", args.quiet, "no progress bar or notes on standard error");
+  return run;
+}
+
 int RunCommandLine(int argc, char** argv) {
   CLI::App app{"bristle: a headless Box2D sandbox for swarms of distance-only bristle bots"};
   app.set_version_flag("--version", std::string("bristle ") + kVersion);
   app.require_subcommand(1);
 
   RunArgs run_args;
-  CLI::App* run = app.add_subcommand("run", "run a scenario and write summary.json (and more on request)");
-  run->add_option("scenario", run_args.scenario, "scenario file, or the name of a shipped scenario")->required();
-  run->add_option("--seed", run_args.seed, "seed of noise and placement (sets seed)");
-  run->add_option("--noise", run_args.noise, "distance noise standard deviation, room units (sets sensing.sigma)");
-  run->add_option("--robots", run_args.robots, "number of robots (sets robots)");
-  run->add_option("--rounds", run_args.rounds, "round limit (sets rounds)");
-  run->add_option("--set", run_args.sets, "set any scenario key: --set key.path=value (repeatable)");
-  run->add_option("--out", run_args.out, "output folder (default out/<scenario>/seed-<seed>/)");
-  run->add_flag("--frames", run_args.frames, "write frames/frame_NNNNNN.png");
-  run->add_flag("--contact-rings", run_args.contact_rings,
-                "mark touching points in frames and figures with a small ring (sets render.contact_rings)");
-  run->add_option("--every", run_args.every, "a frame every K rounds (sets render.every)");
-  run->add_option("--size", run_args.size, "frame size WIDTHxHEIGHT in pixels (sets render.width, render.height)");
-  run->add_option("--background", run_args.background,
-                  "background colour #rrggbb or #rrggbbaa (sets render.background; other colours: --set render.palette.NAME=#rrggbb)");
-  run->add_option(
-      "--antialias", run_args.antialias,
-      "anti-aliasing: 1 (off), 4 (edge coverage), 9 or 16 (and 3 x 3 or 4 x 4 supersampling) (sets render.antialias)");
-  run->add_option("--video", run_args.video, "write a video (.mp4 or .gif; needs ffmpeg)");
-  run->add_flag("--figure", run_args.figure, "write figure.png with the panels of render.panels");
-  run->add_flag("--trace", run_args.trace, "write trace.csv (round,uid,x,y,heading,status)");
-  run->add_flag("--contacts", run_args.contacts, "write contacts.csv, robots.csv and contacts.png (docs/contacts.md)");
-  run->add_flag("--viewer", run_args.viewer, "write viewer.html, a self-contained browser replay (docs/viewer.md)");
-  run->add_flag("--viewer-detail", run_args.viewer_detail, "--viewer, also recording every reading and message (larger file)");
-  run->add_flag("--quiet", run_args.quiet, "no progress bar or notes on standard error");
+  CLI::App* run = AddRunCommand(app, run_args);
 
   FiguresOptions figures_options;
   CLI::App* figures = app.add_subcommand(
       "figures", "render the paper's Figs. 1-4 and a crowding figure beyond the paper, animations, index.html");
   std::string figures_out = figures_options.out_dir.string();
   figures->add_option("--out", figures_out, "output folder")->capture_default_str();
-  figures->add_option("--jobs", figures_options.jobs, "figures run at the same time")->capture_default_str()->check(
-      CLI::Range(1, 16));
+  figures->add_option("--jobs", figures_options.jobs, "figures run at the same time")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
   figures->add_flag("--quiet", figures_options.quiet, "no progress lines on standard error");
 
   std::string validate_file;

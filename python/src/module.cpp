@@ -236,15 +236,9 @@ py::list BehaviorList() {
   return out;
 }
 
-}  // namespace
-}  // namespace bristle::python
-
-PYBIND11_MODULE(_bristle, m) {
-  using namespace bristle;
-  using namespace bristle::python;
-  m.doc() = "bristle's extension module; use `import bristle` (docs/python.md)";
-  PYBIND11_NUMPY_DTYPE(TraceRow, round, uid, x, y, heading, status);
-
+// ScenarioError (a ValueError with file, line, column, key, problem, allowed, suggestion) for bad
+// input; a failed run is a RuntimeError.
+void RegisterErrors(py::module_& m) {
   static py::exception<ScenarioError> scenario_error(m, "ScenarioError", PyExc_ValueError);
   scenario_error.attr("__module__") = "bristle";
   scenario_error.attr("__doc__") =
@@ -281,13 +275,19 @@ PYBIND11_MODULE(_bristle, m) {
       PyErr_SetString(PyExc_RuntimeError, error.what());
     }
   });
+}
 
+// STATUS_NAMES, VERSION and MAX_PAYLOAD_BYTES.
+void AddConstants(py::module_& m) {
   py::list names;
   for (int s = 0; s < kStatusCount; ++s) names.append(std::string(StatusName(static_cast<Status>(s))));
   m.attr("STATUS_NAMES") = py::tuple(names);
   m.attr("VERSION") = app::kVersion;
   m.attr("MAX_PAYLOAD_BYTES") = kMaxPayloadBytes;
+}
 
+// What a Python controller is given and returns: Decision, Limits, Perception.
+void BindControllerApi(py::module_& m) {
   py::class_<PyDecision>(m, "Decision", "What decide() returns: this round's motion and display status.")
       .def(py::init([](double speed, double turn, const py::object& status) {
              return PyDecision{speed, turn, StatusFromPython(status)};
@@ -354,7 +354,10 @@ PYBIND11_MODULE(_bristle, m) {
             return messages;
           },
           "this round's messages as (sender, bytes), ascending sender; empty during communicate()");
+}
 
+// Scenarios: loading, parsing, overrides, the resolved forms, the behaviors.
+void BindScenarios(py::module_& m) {
   py::class_<Scenario>(m, "_Scenario")
       .def_readonly("name", &Scenario::name)
       .def_readonly("description", &Scenario::description)
@@ -380,7 +383,10 @@ PYBIND11_MODULE(_bristle, m) {
   });
   m.def("_stderr_is_terminal", &app::StderrIsTerminal);
   m.def("_behaviors", &BehaviorList);
+}
 
+// Runs and sweeps.
+void BindRuns(py::module_& m) {
   py::class_<RunResult>(m, "_RunResult")
       .def_readonly("summary_json", &RunResult::summary_json)
       .def_property_readonly("contacts_csv", [](const RunResult& r) { return r.recorder->ContactsCsv(); })
@@ -391,4 +397,19 @@ PYBIND11_MODULE(_bristle, m) {
         py::arg("trace"), py::arg("progress"));
   m.def("_sweep", &Sweep, py::arg("scenario_file"), py::arg("fixed"), py::arg("noise"), py::arg("robots"),
         py::arg("seeds"), py::arg("sets"), py::arg("jobs"), py::arg("out"), py::arg("progress"), py::arg("plots"));
+}
+
+}  // namespace
+}  // namespace bristle::python
+
+PYBIND11_MODULE(_bristle, m) {
+  using namespace bristle;
+  using namespace bristle::python;
+  m.doc() = "bristle's extension module; use `import bristle` (docs/python.md)";
+  PYBIND11_NUMPY_DTYPE(TraceRow, round, uid, x, y, heading, status);
+  RegisterErrors(m);
+  AddConstants(m);
+  BindControllerApi(m);
+  BindScenarios(m);
+  BindRuns(m);
 }
