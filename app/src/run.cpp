@@ -305,7 +305,7 @@ nlohmann::json SummaryJson(const Scenario& scenario, const RunOptions& options, 
   nlohmann::json summary = RunSummary(scenario, world, report.outcome, report.wall_seconds);
   summary["panels"] = PanelsJson(panels.Results());
   summary["files"] = std::move(files);
-  summary["resolved"] = nlohmann::json::parse(ResolvedJson(scenario));
+  summary["resolved"] = ResolvedJson(scenario);
   summary["version"] = kVersion;
   // A run whose controllers were not the behavior's own says so (the behavior still judged it).
   if (options.controllers) summary["controller"] = options.controller_name;

@@ -371,7 +371,7 @@ void BindScenarios(py::module_& m) {
       .def_property_readonly("given", [](const Scenario& s) { return s.sources.count("name") != 0; })
       .def("rename", [](Scenario& s, const std::string& name) { s.name = name; })
       .def("resolved_toml", [](const Scenario& s) { return ResolvedToml(s); })
-      .def("resolved_json", [](const Scenario& s) { return ResolvedJson(s); });
+      .def("resolved_json", [](const Scenario& s) { return ResolvedJson(s).dump(); });
 
   m.def("_load", [](const std::string& path, const std::vector<OverrideTuple>& overrides) {
     const std::vector<Override> given = ToOverrides(overrides);

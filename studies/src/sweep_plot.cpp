@@ -195,11 +195,7 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
       metric_names.insert(metric);
     }
   }
-  auto join = [](const std::vector<std::string>& parts) {
-    std::string text;
-    for (std::size_t i = 0; i < parts.size(); ++i) text += (i > 0 ? ", \\\n     " : "") + parts[i];
-    return text;
-  };
+  auto join = [](const std::vector<std::string>& parts) { return fmt::format("{}", fmt::join(parts, ", \\\n     ")); };
   std::vector<std::string> images;
   if (noises.size() > 1) {
     script << "set output 'rate.png'\nset title "
@@ -208,8 +204,7 @@ PlotResult WriteSweepPlots(const std::filesystem::path& dir, const std::string& 
            << "plot " << join(rate_plots) << "\n";
     images.emplace_back("rate.png");
     if (!metric_plots.empty()) {
-      std::string names;
-      for (const auto& name : metric_names) names += (names.empty() ? "" : ", ") + name;
+      const std::string names = fmt::format("{}", fmt::join(metric_names, ", "));
       script << "set output 'metric.png'\nset title "
              << GnuplotString(title + ": " + names + " (mean over runs)" + subtitle) << "\n"
              << "set ylabel " << GnuplotString(names + " (room units or fraction)") << "\nset autoscale y\n"

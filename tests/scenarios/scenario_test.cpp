@@ -227,7 +227,7 @@ TEST(ScenarioTest, ResolvedTomlLoadsBackToTheSameScenario) {
   EXPECT_EQ(ResolvedToml(second), text);
   EXPECT_EQ(second.name, "first");
   EXPECT_EQ(second.params.Table("table").at(0).at(2), 5.0);
-  EXPECT_NE(ResolvedJson(first).find("\"sigma\""), std::string::npos);
+  EXPECT_EQ(ResolvedJson(first)["sensing"]["sigma"], 0.05);
 }
 
 TEST(ScenarioTest, SetOptionNeedsAnEqualsSign) {

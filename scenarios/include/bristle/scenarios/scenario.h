@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -168,7 +169,7 @@ Scenario ParseScenario(std::string_view text, std::string_view file_name, std::s
 std::string ResolvedToml(const Scenario& scenario);
 
 /// The resolved scenario as a JSON object (the `resolved` field of summary.json).
-std::string ResolvedJson(const Scenario& scenario);
+nlohmann::json ResolvedJson(const Scenario& scenario);
 
 /// The folder of the scenarios shipped with Bristle: $BRISTLE_SCENARIOS when set; else, for an installed
 /// program (<prefix>/bin/NAME), <prefix>/share/bristle/scenarios; for a program in Bristle's build tree,

@@ -1,0 +1,241 @@
+// SPDX-License-Identifier: MIT
+// The key table (`bristle list --keys`, docs/scenarios.md) and the names a scenario may use.
+#include "bristle/scenarios/scenario.h"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "bristle/api/controller.h"
+#include "bristle/registry/registry.h"
+
+#include "scenario_internal.h"
+
+namespace bristle {
+namespace {
+
+// ---- colours --------------------------------------------------------------------------------
+
+// The names of render.palette.NAME. The renderer (which this library does not link) has the same
+// list as bristle::render::PaletteColorNames(); tests/scenarios checks that they are equal.
+std::vector<std::string> MakePaletteNames() {
+  std::vector<std::string> names;
+  for (int i = 0; i < kStatusCount; ++i) names.emplace_back(StatusName(static_cast<Status>(i)));
+  for (const char* name : {"background", "wall", "beacon", "ring", "band", "trail", "text"}) names.emplace_back(name);
+  return names;
+}
+
+// ---- the key table -------------------------------------------------------------------------
+
+// Defaults of world keys are read from WorldDef, so the table never disagrees with the engine.
+std::vector<KeySpec> MakeKeys() {
+  const WorldDef d;
+  const auto N = [](double value) { return FormatNumber(value); };
+  return {
+      {"name", KeyType::Text, "the file name without .toml", "any text", "",
+       "scenario name: output folder and summary"},
+      {"description", KeyType::Text, "\"\"", "any text", "", "one line shown by `bristle list`"},
+      {"robots", KeyType::Int, "15", "1 .. 1000000 (and they must fit in the room)", "robots",
+       "swarm size n; with [[placement.robots]] it defaults to the number listed"},
+      {"rounds", KeyType::Int, "3000", "1 .. 1000000000", "rounds",
+       "round limit (a run may end earlier when its criterion holds)"},
+      {"seed", KeyType::Int, "1", "0 .. 9223372036854775807", "",
+       "seeds the distance noise and (by default) the placement"},
+      {"behavior.name", KeyType::Text, "\"rendezvous_leader\"", "a registered behavior (`bristle list`)", "",
+       "the controller every robot runs"},
+      {"room.size", KeyType::Real, N(d.room_size), "> 0 .. 10000", "room units",
+       "side of the square walled room (paper: 10)"},
+      {"robot.diameter", KeyType::Real, N(d.robot.diameter), "> 0 .. room.size / 2", "room units",
+       "body diameter (paper: 0.25)"},
+      {"robot.max_step", KeyType::Real, N(d.robot.max_step), "0 .. 4 x robot.diameter", "room units per round",
+       "largest forward distance in a round (paper: 0.10)"},
+      {"robot.max_turn_deg", KeyType::Real, N(d.robot.max_turn * kDegreesPerRadian), "0 .. 180", "degrees per round",
+       "largest heading change in a round (paper: 10)"},
+      {"sensing.noise", KeyType::Text, "\"gaussian\"", "\"gaussian\", \"lognormal\", \"outlier\"", "",
+       "distance error: gaussian = true + N(0, sigma^2) (paper II.B); lognormal = true x exp(N(0, sigma^2)) "
+       "(RSSI-like); "
+       "outlier = gaussian with a share outlier_fraction replaced by uniform values; all clamped at 0"},
+      {"sensing.sigma", KeyType::Real, N(d.sensing.sigma), "0 .. 1e9", "room units",
+       "standard deviation of each distance reading's error"},
+      {"sensing.range", KeyType::Real, N(d.sensing.range), "0 .. 1e9 (0 = unlimited)", "room units",
+       "robots farther than this (centre to centre) cannot be read"},
+      {"radio.range", KeyType::Real, N(d.radio.range), "0 .. 1e9 (0 = unlimited)", "room units",
+       "broadcasts reach only robots within this distance"},
+      {"sensing.outlier_fraction", KeyType::Real, N(d.sensing.outlier_fraction), "0 .. 1", "",
+       "noise outlier: share of readings replaced by a uniform value in [0, outlier_max]"},
+      {"sensing.outlier_max", KeyType::Real, N(d.sensing.outlier_max), "0 .. 1e9 (0 = the full scale)", "room units",
+       "noise outlier: top of the uniform outlier value; 0 = sensing.range, or the room's diagonal when unlimited"},
+      {"sensing.bits", KeyType::Int, N(d.sensing.bits), "0 .. 32 (0 = exact)", "bits",
+       "quantize readings to 2^bits levels over [0, sensing.range or the room's diagonal] (8 = RSSI-like)"},
+      {"sensing.period", KeyType::Int, N(d.sensing.period), "1 .. 1000000", "rounds",
+       "a fresh reading every k rounds; in between the robot sees its last reading again"},
+      {"sensing.max_neighbors", KeyType::Int, N(d.sensing.max_neighbors), "0 .. 10000000 (0 = all)", "robots",
+       "only the nearest k robots are readable in a round"},
+      {"sensing.dropout", KeyType::Real, N(d.sensing.dropout), "0 .. 1", "",
+       "probability that one reading is missing in a round"},
+      {"radio.max_bytes", KeyType::Int, N(static_cast<double>(d.radio.max_bytes)), "0 .. 64", "bytes",
+       "payload cap of one broadcast"},
+      {"radio.loss", KeyType::Real, N(d.radio.loss), "0 .. 1", "",
+       "probability that one delivery (sender to one receiver) is lost"},
+      {"faults.dead_sensors", KeyType::List, "[]", "UIDs 1 .. n", "", "robots whose distance sensor gives nothing"},
+      {"faults.dead_sensor_round", KeyType::Int, "1", "1 .. 1000000000", "round",
+       "first round the dead sensors are dead"},
+      {"faults.dead_radios", KeyType::List, "[]", "UIDs 1 .. n", "", "robots whose radio neither sends nor receives"},
+      {"faults.dead_radio_round", KeyType::Int, "1", "1 .. 1000000000", "round",
+       "first round the dead radios are dead"},
+      {"faults.stuck", KeyType::List, "[]", "UIDs 1 .. n", "",
+       "robots whose motors stop (they stand still whatever they command)"},
+      {"faults.stuck_round", KeyType::Int, "1", "1 .. 1000000000", "round", "first round the stuck robots stop"},
+      {"faults.speed_bias", KeyType::Real, "0", "0 .. 10", "",
+       "sd of a per-robot speed factor drawn once: speed x (1 + N(0, sd^2))"},
+      {"faults.turn_bias_deg", KeyType::Real, "0", "0 .. 180", "degrees per round",
+       "sd of a per-robot turn offset drawn once"},
+      {"faults.speed_noise", KeyType::Real, "0", "0 .. 10", "", "sd of per-round multiplicative speed noise"},
+      {"faults.turn_noise_deg", KeyType::Real, "0", "0 .. 180", "degrees per round",
+       "sd of per-round additive turn noise"},
+      {"threads", KeyType::Int, N(d.threads), "1 .. 256", "threads",
+       "threads for the per-robot phases (used from 128 robots on); any value gives the same bits"},
+      {"physics.substeps", KeyType::Int, N(d.physics.substeps), "1 .. 1000", "Box2D steps per round",
+       "physics resolution of a round"},
+      {"physics.velocity_iterations", KeyType::Int, N(d.physics.velocity_iterations), "1 .. 100", "",
+       "Box2D velocity solver iterations per substep"},
+      {"physics.position_iterations", KeyType::Int, N(d.physics.position_iterations), "1 .. 100", "",
+       "Box2D position solver iterations per substep"},
+      {"physics.drive_force", KeyType::Real, N(d.physics.drive_force), "> 0 .. 1e6",
+       "robot masses x room units / round^2", "most force the bristles exert to track the command"},
+      {"physics.drive_torque", KeyType::Real, N(d.physics.drive_torque), "> 0 .. 1e6",
+       "robot masses x room units^2 / round^2", "most torque the bristles exert to track the turn"},
+      {"physics.ground_friction", KeyType::Real, N(d.physics.ground_friction), "0 .. 1000", "x drive_force",
+       "hold of a robot standing still; below about 1.5 a driving robot can shove it"},
+      {"physics.contact_friction", KeyType::Real, N(d.physics.contact_friction), "0 .. 10", "",
+       "Coulomb friction between bodies"},
+      {"physics.no_reverse", KeyType::Bool, d.physics.no_reverse ? "true" : "false", "true, false", "",
+       "bristles block sliding backwards"},
+      {"placement.seed", KeyType::Int, "the value of seed", "0 .. 9223372036854775807", "",
+       "seed of the random placement (set it to vary noise and placement separately)"},
+      {"field.enabled", KeyType::Bool, "true for behavior circle, else false", "true, false", "",
+       "place the potential field P, a beacon robots can measure (no body)"},
+      {"field.x", KeyType::Real, "room.size / 2", "0 .. room.size", "room units", "position of P"},
+      {"field.y", KeyType::Real, "room.size / 2", "0 .. room.size", "room units", "position of P"},
+      {"field.radius", KeyType::Real, "the behavior's radius parameter, else 0", "0 .. room.size", "room units",
+       "target circle around P, drawn in frames"},
+      {"field.band", KeyType::Real,
+       "the band the behavior steers for (behavior.params.band; wide_band in the robust circle), else 0",
+       "0 .. room.size", "room units", "width of the band around the circle, drawn in frames"},
+      {"render.width", KeyType::Int, "800", "16 .. 8192", "pixels", "frame width"},
+      {"render.height", KeyType::Int, "800", "16 .. 8192", "pixels", "frame height"},
+      {"render.every", KeyType::Int, "10", "1 .. 1000000000", "rounds", "a frame after every k-th round"},
+      {"render.trail", KeyType::Int, "0", "0 .. 100000", "rounds", "trail of the last k positions (0 = none)"},
+      {"render.contact_rings", KeyType::Bool, "false", "true, false", "",
+       "a small ring at each point where bodies touch, in frames, figure panels and video"},
+      {"render.fps", KeyType::Int, "30", "1 .. 240", "frames per second", "video frame rate"},
+      {"render.background", KeyType::Text, "\"#ffffff\"", "\"#rrggbb\" or \"#rrggbbaa\"", "",
+       "background of frames, figures and viewer.html (the same colour as render.palette.background)"},
+      {"render.palette.NAME", KeyType::Text, "the paper's palette (docs/rendering.md)",
+       "\"#rrggbb\" or \"#rrggbbaa\"; NAME one of " + PaletteNameList(), "",
+       "colour of one thing drawn in frames, figures and viewer.html, such as render.palette.leader = \"#d62728\""},
+      {"render.antialias", KeyType::Int, "4", "1 (off), 4 (edge coverage), 9 (3 x 3), 16 (4 x 4)", "samples per pixel",
+       "anti-aliasing of frames and figures: 4 ramps every edge over one pixel; 9 and 16 also supersample 3 x 3 or 4 x "
+       "4"},
+      {"render.panels", KeyType::List, "[\"start\", \"end\"]",
+       "rounds (integers >= 0) and events: \"start\", \"success\", \"end\" or the behavior's (`bristle list`), "
+       "each optionally shifted, \"first_close-5\" or \"part2+2\" (at most 1000 before); 1 .. 8 panels",
+       "", "figure panels (a), (b), ... in order"},
+      {"output.dir", KeyType::Text, "\"\" (= out/<name>/seed-<seed>)", "a folder path", "", "where a run writes"},
+      {"output.trace", KeyType::Bool, "false", "true, false", "", "write trace.csv"},
+      {"output.contacts", KeyType::Bool, "false", "true, false", "", "write contacts.csv"},
+      {"output.frames", KeyType::Bool, "false", "true, false", "", "write frames/frame_NNNNNN.png"},
+      {"output.figure", KeyType::Bool, "false", "true, false", "", "write figure.png from render.panels"},
+      {"output.video", KeyType::Text, "\"\" (none)", "a file name ending in .mp4 or .gif", "",
+       "write a video (needs ffmpeg; frames are written instead when it is missing)"},
+  };
+}
+
+}  // namespace
+
+std::string PaletteNameList() { return fmt::format("{}", fmt::join(PaletteNames(), ", ")); }
+
+// Tables that may appear, and the keys of one listed robot.
+const std::vector<std::string>& KnownTables() {
+  static const std::vector<std::string> tables = {"behavior", "behavior.params", "room",    "robot",     "sensing",
+                                                  "radio",    "faults",          "physics", "placement", "field",
+                                                  "render",   "render.palette",  "output"};
+  return tables;
+}
+const std::vector<std::string>& PoseKeys() {
+  static const std::vector<std::string> keys = {"x", "y", "heading_deg"};
+  return keys;
+}
+
+const KeySpec* FindKey(std::string_view path) {
+  for (const KeySpec& spec : ScenarioKeys()) {
+    if (spec.path == path) return &spec;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> AllPaths() {
+  std::vector<std::string> paths;
+  for (const KeySpec& spec : ScenarioKeys()) {
+    if (spec.path != "render.palette.NAME") paths.push_back(spec.path);
+  }
+  for (const std::string& name : PaletteNames()) paths.push_back("render.palette." + name);
+  paths.emplace_back("placement.robots");
+  return paths;
+}
+
+std::vector<std::string> SplitPath(std::string_view path) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    parts.emplace_back(path.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
+    if (dot == std::string_view::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+std::vector<FigureEvent> PanelEventsOf(std::string_view behavior) {
+  // Every run has a start, an end and a success report; the behavior's evaluator adds its own events.
+  std::vector<FigureEvent> events = {
+      {"start", "the initial placement (round 0)"},
+      {"end", "the last round run"},
+      {"success", "the round the success criterion was first reported"},
+  };
+  for (FigureEvent& event : FigureEventsOf(behavior)) events.push_back(std::move(event));
+  return events;
+}
+
+std::string PanelText(const PanelSpec& panel) {
+  if (panel.kind == PanelSpec::Kind::Round) return std::to_string(panel.round);
+  if (panel.offset == 0) return panel.event;
+  return panel.event + (panel.offset > 0 ? "+" : "-") + std::to_string(std::abs(panel.offset));
+}
+
+std::span<const KeySpec> ScenarioKeys() {
+  static const std::vector<KeySpec> keys = MakeKeys();
+  return keys;
+}
+
+std::span<const std::string> PaletteNames() {
+  static const std::vector<std::string> names = MakePaletteNames();
+  return names;
+}
+
+bool IsColorText(std::string_view text) {
+  if ((text.size() != 7 && text.size() != 9) || text[0] != '#') return false;
+  return std::all_of(text.begin() + 1, text.end(),
+                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
+}
+
+}  // namespace bristle

@@ -1,0 +1,692 @@
+// SPDX-License-Identifier: MIT
+// The TOML loader: a scenario file (or text) with --set overrides, checked key by key.
+#include "bristle/scenarios/scenario.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <numbers>
+
+#include "bristle/api/controller.h"
+#include "bristle/registry/registry.h"
+#include "scenario_internal.h"
+
+namespace bristle {
+namespace {
+
+// ---- the loader ------------------------------------------------------------------------------
+
+class Loader {
+ public:
+  Loader(std::string file, std::span<const Override> overrides) : m_file(std::move(file)), m_overrides(overrides) {}
+
+  Scenario Load(std::string_view text) {
+    try {
+      m_root = toml::parse(text, m_file);
+    } catch (const toml::parse_error& error) {
+      const auto& begin = error.source().begin;
+      throw Error(Where(m_file, static_cast<int>(begin.line), static_cast<int>(begin.column)), m_file,
+                  static_cast<int>(begin.line), static_cast<int>(begin.column), "",
+                  "malformed TOML: " + std::string(error.description()), "", "");
+    }
+    for (const Override& item : m_overrides) ApplyOverride(item);
+    CheckUnknown(m_root, "");
+    return Build();
+  }
+
+ private:
+  static ScenarioError Error(const std::string& where, std::string file, int line, int column, std::string key,
+                             std::string problem, std::string allowed, std::string suggestion) {
+    return ScenarioError(where, std::move(file), line, column, std::move(key), std::move(problem), std::move(allowed),
+                         std::move(suggestion));
+  }
+
+  SourceRef RefOf(const std::string& path, const toml::node* node) const {
+    // A value inside a table given whole on the command line belongs to that option too.
+    for (const auto& [key, origin] : m_overrideOrigin) {
+      if (path == key || path.rfind(key + ".", 0) == 0 || path.rfind(key + "[", 0) == 0) return {origin, origin, 0, 0};
+    }
+    if (node != nullptr && node->source().begin.line > 0) {
+      const int line = static_cast<int>(node->source().begin.line);
+      const int column = static_cast<int>(node->source().begin.column);
+      return {Where(m_file, line, column), m_file, line, column};
+    }
+    return {m_file, m_file, 0, 0};
+  }
+
+  ScenarioError ErrorAt(const std::string& path, const toml::node* node, std::string problem, std::string allowed = {},
+                        std::string suggestion = {}) const {
+    const SourceRef ref = RefOf(path, node);
+    return Error(ref.where, ref.file, ref.line, ref.column, path, std::move(problem), std::move(allowed),
+                 std::move(suggestion));
+  }
+
+  // Puts an override's value into the document at its key path, creating tables on the way.
+  void ApplyOverride(const Override& item) {
+    if (item.key.empty()) throw Error(item.origin, item.origin, 0, 0, "", "no key given", "key.path=value", "");
+    toml::table parsed;
+    try {
+      parsed = toml::parse("value = " + item.value, item.origin);
+    } catch (const toml::parse_error&) {
+      // Not a TOML value: take it as text, so --set behavior.name=circle needs no quotes.
+      parsed = toml::table{{"value", item.value}};
+    }
+    const std::vector<std::string> parts = SplitPath(item.key);
+    toml::table* table = &m_root;
+    std::string prefix;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+      prefix += (prefix.empty() ? "" : ".") + parts[i];
+      toml::node* next = table->get(parts[i]);
+      if (next == nullptr) {
+        table->insert(parts[i], toml::table{});
+        next = table->get(parts[i]);
+      }
+      if (!next->is_table()) {
+        throw Error(item.origin, item.origin, 0, 0, item.key,
+                    "cannot set a key inside '" + prefix + "', which is not a table", "", "");
+      }
+      table = next->as_table();
+    }
+    if (parts.back().empty())
+      throw Error(item.origin, item.origin, 0, 0, item.key, "the key path ends with '.'", "", "");
+    parsed["value"].node()->visit([&](auto&& value) { table->insert_or_assign(parts.back(), value); });
+    m_overrideOrigin[item.key] = item.origin;
+  }
+
+  void CheckUnknown(const toml::table& table, const std::string& prefix) {
+    for (auto&& [key, node] : table) {
+      const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+      if (path == "behavior.params") {
+        if (!node.is_table())
+          throw ErrorAt(path, &node, "must be a table, found " + NodeTypeWord(node), "a table of parameters");
+        continue;  // checked against the behavior's own parameter list
+      }
+      if (path == "placement.robots") continue;  // checked when poses are read
+      if (path == "render.palette") {
+        if (!node.is_table()) {
+          throw ErrorAt(path, &node, "must be a table of colours, found " + NodeTypeWord(node),
+                        "a table such as render.palette.leader = \"#d62728\"");
+        }
+        for (auto&& [name, colour] : *node.as_table()) {
+          const std::string entry = path + "." + std::string(name.str());
+          const auto& names = PaletteNames();
+          if (std::find(names.begin(), names.end(), name.str()) == names.end()) {
+            throw ErrorAt(entry, &colour, "unknown palette name '" + std::string(name.str()) + "'", PaletteNameList(),
+                          NearestKey(name.str(), names));
+          }
+        }
+        continue;  // the colours are checked when the render settings are read
+      }
+      const bool is_table = std::find(KnownTables().begin(), KnownTables().end(), path) != KnownTables().end();
+      if (is_table) {
+        if (!node.is_table()) throw ErrorAt(path, &node, "must be a table, found " + NodeTypeWord(node), "a table");
+        CheckUnknown(*node.as_table(), path);
+        continue;
+      }
+      if (FindKey(path) != nullptr) continue;
+      const std::vector<std::string> candidates = AllPaths();
+      std::vector<std::string> with_tables = candidates;
+      with_tables.insert(with_tables.end(), KnownTables().begin(), KnownTables().end());
+      std::string suggestion = NearestKey(path, with_tables);
+      if (suggestion.empty() && path.rfind("params.", 0) == 0) suggestion = "behavior." + path;
+      throw ErrorAt(path, &node, "unknown key '" + path + "'", "see docs/scenarios.md or `bristle validate` output",
+                    suggestion);
+    }
+  }
+
+  const toml::node* Node(const std::string& path) const {
+    const toml::node* node = &m_root;
+    for (const std::string& part : SplitPath(path)) {
+      if (!node->is_table()) return nullptr;
+      node = node->as_table()->get(part);
+      if (node == nullptr) return nullptr;
+    }
+    return node;
+  }
+
+  void Record(Scenario& scenario, const std::string& path, const toml::node* node) const {
+    scenario.sources[path] = RefOf(path, node);
+  }
+
+  std::optional<std::int64_t> Int(Scenario& scenario, const std::string& path, std::int64_t lo, std::int64_t hi) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const auto value = node->value_exact<std::int64_t>();
+    const std::string allowed = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!value) throw ErrorAt(path, node, "must be an integer, found " + NodeTypeWord(*node), allowed);
+    if (*value < lo || *value > hi) {
+      throw ErrorAt(path, node, path + " = " + std::to_string(*value) + " is out of range", allowed);
+    }
+    return value;
+  }
+
+  std::optional<double> Real(Scenario& scenario, const std::string& path, double lo, double hi) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const std::string allowed = "a number in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]";
+    std::optional<double> value;
+    if (const auto integer = node->value_exact<std::int64_t>()) value = static_cast<double>(*integer);
+    if (const auto real = node->value_exact<double>()) value = *real;
+    if (!value) throw ErrorAt(path, node, "must be a number, found " + NodeTypeWord(*node), allowed);
+    if (!std::isfinite(*value) || *value < lo || *value > hi) {
+      throw ErrorAt(path, node, path + " = " + FormatNumber(*value) + " is out of range", allowed);
+    }
+    return value;
+  }
+
+  std::optional<bool> Bool(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const auto value = node->value_exact<bool>();
+    if (!value) throw ErrorAt(path, node, "must be a boolean, found " + NodeTypeWord(*node), "true or false");
+    return value;
+  }
+
+  // An array of robot UIDs (>= 1); whether each names a robot is checked when the world is built.
+  std::optional<std::vector<Uid>> UidList(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    const std::string allowed = "an array of robot UIDs (integers >= 1), for example [3, 7]";
+    const toml::array* items = node->as_array();
+    if (items == nullptr) throw ErrorAt(path, node, "must be an array, found " + NodeTypeWord(*node), allowed);
+    std::vector<Uid> uids;
+    for (const toml::node& item : *items) {
+      const auto value = item.value_exact<std::int64_t>();
+      if (!value || *value < 1 || *value > kMaxRobots) throw ErrorAt(path, &item, "not a robot UID", allowed);
+      uids.push_back(static_cast<Uid>(*value));
+    }
+    return uids;
+  }
+
+  std::optional<std::string> Text(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    auto value = node->value_exact<std::string>();
+    if (!value) throw ErrorAt(path, node, "must be a string, found " + NodeTypeWord(*node), "a quoted string");
+    return value;
+  }
+
+  // A colour text "#rrggbb" or "#rrggbbaa" (what bristle::render::ParseColor reads).
+  std::optional<std::string> Color(Scenario& scenario, const std::string& path) const {
+    const toml::node* node = Node(path);
+    if (node == nullptr) return std::nullopt;
+    Record(scenario, path, node);
+    auto value = node->value_exact<std::string>();
+    if (!value) throw ErrorAt(path, node, "must be a colour string, found " + NodeTypeWord(*node), kColorForms);
+    if (!IsColorText(*value)) {
+      std::string shown = value->substr(0, 40);
+      throw ErrorAt(path, node, "'" + shown + (value->size() > 40 ? "...'" : "'") + " is not a colour", kColorForms);
+    }
+    return value;
+  }
+
+  Scenario Build() {
+    Scenario scenario;
+    scenario.file = m_file;
+    scenario.name = std::filesystem::path(m_file).stem().string();
+    if (auto value = Text(scenario, "name")) {
+      if (value->empty() || value->find_first_of("/\\") != std::string::npos) {
+        throw ErrorAt("name", Node("name"), "name must be non-empty and contain no '/' (it names the output folder)");
+      }
+      scenario.name = *value;
+    }
+    if (auto value = Text(scenario, "description")) scenario.description = *value;
+
+    ReadBehavior(scenario);
+    ReadWorld(scenario);
+    ReadPlacement(scenario);
+    ReadField(scenario);
+    ReadRender(scenario);
+    ReadOutput(scenario);
+    CheckWorld(scenario);
+    return scenario;
+  }
+
+  void ReadBehavior(Scenario& scenario) {
+    scenario.behavior = DefaultBehaviorName();
+    if (auto value = Text(scenario, "behavior.name")) scenario.behavior = *value;
+    const BehaviorEntry* entry = FindRegistered(scenario.behavior);
+    const BehaviorInfo* info = entry != nullptr ? &entry->info : nullptr;
+    std::vector<std::string> names;
+    std::string allowed;
+    for (const BehaviorEntry& registered : RegisteredBehaviors()) {
+      names.push_back(registered.info.name);
+      allowed += (allowed.empty() ? "" : ", ") + registered.info.name;
+    }
+    if (info == nullptr) {
+      throw ErrorAt("behavior.name", Node("behavior.name"), "unknown behavior '" + scenario.behavior + "'", allowed,
+                    NearestKey(scenario.behavior, names));
+    }
+    std::map<std::string, ParamValue, std::less<>> given;
+    if (const toml::node* params = Node("behavior.params")) {
+      for (auto&& [key, node] : *params->as_table()) {
+        const std::string path = "behavior.params." + std::string(key.str());
+        Record(scenario, path, &node);
+        given[std::string(key.str())] = ToParam(path, node);
+      }
+    }
+    try {
+      scenario.params = ResolveParams(info->params, given);
+    } catch (const ParamError& error) {
+      const std::string path = "behavior.params." + error.Key();
+      std::vector<std::string> known;
+      for (const ParamSpec& spec : info->params) known.push_back(spec.name);
+      const bool unknown = std::find(known.begin(), known.end(), error.Key()) == known.end();
+      const toml::node* node = Node(path);
+      throw ErrorAt(path, node != nullptr ? node : Node("behavior.name"),
+                    std::string(error.what()) + " (behavior " + scenario.behavior + ")",
+                    "",  // ResolveParams' message already lists the known parameters
+                    unknown ? NearestKey(error.Key(), known) : "");
+    }
+  }
+
+  ParamValue ToParam(const std::string& path, const toml::node& node) const {
+    if (const auto value = node.value_exact<bool>()) return *value;
+    if (const auto value = node.value_exact<std::int64_t>()) return *value;
+    if (const auto value = node.value_exact<double>()) return *value;
+    if (const auto value = node.value_exact<std::string>()) return *value;
+    if (const toml::array* rows = node.as_array()) {
+      ParamTable table;
+      for (const toml::node& row : *rows) {
+        const toml::array* cells = row.as_array();
+        if (cells == nullptr) {
+          throw ErrorAt(path, &row, "a table parameter must be an array of rows, each an array of numbers",
+                        "[[1, 0.1, 0.0], [50, 0.05, 5.0]]");
+        }
+        std::vector<double> numbers;
+        for (const toml::node& cell : *cells) {
+          if (const auto integer = cell.value_exact<std::int64_t>()) {
+            numbers.push_back(static_cast<double>(*integer));
+          } else if (const auto real = cell.value_exact<double>()) {
+            numbers.push_back(*real);
+          } else {
+            throw ErrorAt(path, &cell, "table cells must be numbers, found " + NodeTypeWord(cell), "numbers");
+          }
+        }
+        table.push_back(std::move(numbers));
+      }
+      return table;
+    }
+    throw ErrorAt(path, &node, "unsupported value type " + NodeTypeWord(node),
+                  "a boolean, integer, number, string or array of number rows");
+  }
+
+  void ReadWorld(Scenario& scenario) {
+    WorldDef& world = scenario.world;
+    constexpr double kBig = 1.0e9;
+    constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
+    if (auto value = Int(scenario, "robots", 1, kMaxRobots)) scenario.robots = static_cast<int>(*value);
+    if (auto value = Int(scenario, "rounds", 1, kMaxRounds)) scenario.rounds = *value;
+    if (auto value = Int(scenario, "seed", 0, kMaxSeed)) world.seed = static_cast<std::uint64_t>(*value);
+    scenario.placement_seed = world.seed;
+    if (auto value = Int(scenario, "placement.seed", 0, kMaxSeed))
+      scenario.placement_seed = static_cast<std::uint64_t>(*value);
+    if (auto value = Real(scenario, "room.size", 0.0, 1.0e4)) world.room_size = *value;
+    if (auto value = Real(scenario, "robot.diameter", 0.0, kBig)) world.robot.diameter = *value;
+    if (auto value = Real(scenario, "robot.max_step", 0.0, kBig)) world.robot.max_step = *value;
+    if (auto value = Real(scenario, "robot.max_turn_deg", 0.0, 180.0))
+      world.robot.max_turn = *value / kDegreesPerRadian;
+    if (auto value = Text(scenario, "sensing.noise")) {
+      const std::vector<std::string> models{"gaussian", "lognormal", "outlier"};
+      const auto found = std::find(models.begin(), models.end(), *value);
+      if (found == models.end()) {
+        throw ErrorAt("sensing.noise", Node("sensing.noise"), "unknown noise model '" + *value + "'",
+                      "\"gaussian\", \"lognormal\" or \"outlier\"", NearestKey(*value, models));
+      }
+      world.sensing.noise = static_cast<NoiseKind>(found - models.begin());
+    }
+    if (auto value = Real(scenario, "sensing.outlier_fraction", 0.0, 1.0)) world.sensing.outlier_fraction = *value;
+    if (auto value = Real(scenario, "sensing.outlier_max", 0.0, kBig)) world.sensing.outlier_max = *value;
+    if (auto value = Int(scenario, "sensing.bits", 0, 32)) world.sensing.bits = static_cast<int>(*value);
+    if (auto value = Int(scenario, "sensing.period", 1, 1000000)) world.sensing.period = static_cast<int>(*value);
+    if (auto value = Int(scenario, "sensing.max_neighbors", 0, 10000000))
+      world.sensing.max_neighbors = static_cast<int>(*value);
+    if (auto value = Real(scenario, "sensing.dropout", 0.0, 1.0)) world.sensing.dropout = *value;
+    if (auto value = Real(scenario, "radio.loss", 0.0, 1.0)) world.radio.loss = *value;
+    FaultDef& faults = world.faults;
+    if (auto value = UidList(scenario, "faults.dead_sensors")) faults.dead_sensors = *value;
+    if (auto value = Int(scenario, "faults.dead_sensor_round", 1, kMaxRounds)) faults.dead_sensor_round = *value;
+    if (auto value = UidList(scenario, "faults.dead_radios")) faults.dead_radios = *value;
+    if (auto value = Int(scenario, "faults.dead_radio_round", 1, kMaxRounds)) faults.dead_radio_round = *value;
+    if (auto value = UidList(scenario, "faults.stuck")) faults.stuck = *value;
+    if (auto value = Int(scenario, "faults.stuck_round", 1, kMaxRounds)) faults.stuck_round = *value;
+    if (auto value = Real(scenario, "faults.speed_bias", 0.0, 10.0)) faults.speed_bias = *value;
+    if (auto value = Real(scenario, "faults.turn_bias_deg", 0.0, 180.0)) faults.turn_bias = *value / kDegreesPerRadian;
+    if (auto value = Real(scenario, "faults.speed_noise", 0.0, 10.0)) faults.speed_noise = *value;
+    if (auto value = Real(scenario, "faults.turn_noise_deg", 0.0, 180.0))
+      faults.turn_noise = *value / kDegreesPerRadian;
+    if (auto value = Real(scenario, "sensing.sigma", 0.0, kBig)) world.sensing.sigma = *value;
+    if (auto value = Real(scenario, "sensing.range", 0.0, kBig)) world.sensing.range = *value;
+    if (auto value = Real(scenario, "radio.range", 0.0, kBig)) world.radio.range = *value;
+    if (auto value = Int(scenario, "radio.max_bytes", 0, static_cast<std::int64_t>(kMaxPayloadBytes))) {
+      world.radio.max_bytes = static_cast<std::size_t>(*value);
+    }
+    if (auto value = Int(scenario, "threads", 1, 256)) world.threads = static_cast<int>(*value);
+    if (auto value = Int(scenario, "physics.substeps", 1, 1000)) world.physics.substeps = static_cast<int>(*value);
+    if (auto value = Int(scenario, "physics.velocity_iterations", 1, 100)) {
+      world.physics.velocity_iterations = static_cast<int>(*value);
+    }
+    if (auto value = Int(scenario, "physics.position_iterations", 1, 100)) {
+      world.physics.position_iterations = static_cast<int>(*value);
+    }
+    if (auto value = Real(scenario, "physics.drive_force", 0.0, 1.0e6)) world.physics.drive_force = *value;
+    if (auto value = Real(scenario, "physics.drive_torque", 0.0, 1.0e6)) world.physics.drive_torque = *value;
+    if (auto value = Real(scenario, "physics.ground_friction", 0.0, 1.0e3)) world.physics.ground_friction = *value;
+    if (auto value = Real(scenario, "physics.contact_friction", 0.0, 10.0)) world.physics.contact_friction = *value;
+    if (auto value = Bool(scenario, "physics.no_reverse")) world.physics.no_reverse = *value;
+  }
+
+  void ReadPlacement(Scenario& scenario) {
+    const toml::node* node = Node("placement.robots");
+    if (node == nullptr) return;
+    Record(scenario, "placement.robots", node);
+    const toml::array* rows = node->as_array();
+    if (rows == nullptr || rows->empty()) {
+      throw ErrorAt("placement.robots", node, "must be a non-empty array of tables [[placement.robots]]",
+                    "[[placement.robots]] tables with x, y and heading_deg");
+    }
+    const double radius = scenario.world.robot.diameter / 2.0;
+    const double size = scenario.world.room_size;
+    for (std::size_t i = 0; i < rows->size(); ++i) {
+      const std::string prefix = "placement.robots[" + std::to_string(i) + "]";
+      const toml::node& row = *rows->get(i);
+      const toml::table* table = row.as_table();
+      if (table == nullptr) {
+        throw ErrorAt(prefix, &row, "must be a table with x, y and heading_deg, found " + NodeTypeWord(row), "a table");
+      }
+      Pose pose;
+      for (auto&& [key, value] : *table) {
+        const std::string name(key.str());
+        const std::string path = prefix + "." + name;
+        if (std::find(PoseKeys().begin(), PoseKeys().end(), name) == PoseKeys().end()) {
+          throw ErrorAt(path, &value, "unknown key '" + name + "' in a listed robot", "x, y, heading_deg",
+                        NearestKey(name, PoseKeys()));
+        }
+        std::optional<double> number;
+        if (const auto integer = value.value_exact<std::int64_t>()) number = static_cast<double>(*integer);
+        if (const auto real = value.value_exact<double>()) number = *real;
+        if (!number || !std::isfinite(*number)) {
+          throw ErrorAt(path, &value, "must be a finite number, found " + NodeTypeWord(value), "a number");
+        }
+        if (name == "x") pose.x = *number;
+        if (name == "y") pose.y = *number;
+        if (name == "heading_deg") pose.heading = *number / kDegreesPerRadian;
+      }
+      for (const char* required : {"x", "y"}) {
+        if (table->get(required) == nullptr) {
+          throw ErrorAt(prefix, &row, std::string("a listed robot needs ") + required,
+                        "x, y (room units), heading_deg (degrees)");
+        }
+      }
+      const std::string allowed = "inside the room: [" + FormatNumber(radius) + ", " + FormatNumber(size - radius) +
+                                  "] (room.size minus the robot radius)";
+      if (pose.x < radius || pose.x > size - radius) {
+        throw ErrorAt(
+            prefix + ".x", table->get("x"),
+            "robot " + std::to_string(i + 1) + " x = " + FormatNumber(pose.x) + " puts its body outside the room",
+            allowed);
+      }
+      if (pose.y < radius || pose.y > size - radius) {
+        throw ErrorAt(
+            prefix + ".y", table->get("y"),
+            "robot " + std::to_string(i + 1) + " y = " + FormatNumber(pose.y) + " puts its body outside the room",
+            allowed);
+      }
+      for (std::size_t j = 0; j < scenario.poses.size(); ++j) {
+        const double distance = std::hypot(pose.x - scenario.poses[j].x, pose.y - scenario.poses[j].y);
+        if (distance < scenario.world.robot.diameter) {
+          throw ErrorAt(prefix, &row,
+                        "robot " + std::to_string(i + 1) + " overlaps robot " + std::to_string(j + 1) + " (centres " +
+                            FormatNumber(distance) + " apart)",
+                        "centres at least robot.diameter = " + FormatNumber(scenario.world.robot.diameter) + " apart");
+        }
+      }
+      scenario.poses.push_back(pose);
+    }
+    const int listed = static_cast<int>(scenario.poses.size());
+    if (scenario.sources.count("robots") == 0) {
+      scenario.robots = listed;
+    } else if (scenario.robots != listed) {
+      throw ErrorAt(
+          "robots", Node("robots"),
+          "robots = " + std::to_string(scenario.robots) + " but [[placement.robots]] lists " + std::to_string(listed),
+          "the number of listed robots (" + std::to_string(listed) + "), or leave robots out");
+    }
+  }
+
+  // The behavior's parameter `name` as a number, when it declares one.
+  static std::optional<double> ParamNumber(const Scenario& scenario, std::string_view name) {
+    if (!scenario.params.Has(name)) return std::nullopt;
+    const ParamValue& value = scenario.params.Values().find(name)->second;
+    if (const auto* real = std::get_if<double>(&value)) return *real;
+    if (const auto* integer = std::get_if<std::int64_t>(&value)) return static_cast<double>(*integer);
+    return std::nullopt;
+  }
+
+  void ReadField(Scenario& scenario) {
+    // The behavior's registry entry says whether it needs the field and which ring it steers for.
+    const BehaviorEntry* entry = FindRegistered(scenario.behavior);
+    const FieldRule rule = entry != nullptr ? entry->field : FieldRule{};
+    bool enabled = rule.enabled_by_default;
+    if (auto value = Bool(scenario, "field.enabled")) enabled = *value;
+    const double size = scenario.world.room_size;
+    BeaconDef beacon;
+    beacon.name = "P";
+    beacon.x = size / 2.0;
+    beacon.y = size / 2.0;
+    // The ring drawn around P is the circle the behavior steers for; the field keys only
+    // move or redraw it, so the default follows the behavior's parameters.
+    if (rule.ring) rule.ring(scenario.params, beacon);
+    if (auto value = Real(scenario, "field.x", 0.0, size)) beacon.x = *value;
+    if (auto value = Real(scenario, "field.y", 0.0, size)) beacon.y = *value;
+    if (auto value = Real(scenario, "field.radius", 0.0, size)) beacon.ring_radius = *value;
+    if (auto value = Real(scenario, "field.band", 0.0, size)) beacon.ring_band = *value;
+    if (const auto param = rule.radius_param.empty() ? std::nullopt : ParamNumber(scenario, rule.radius_param);
+        param && scenario.sources.count("field.radius") != 0 && std::abs(*param - beacon.ring_radius) > 1e-12) {
+      const std::string key = "behavior.params." + rule.radius_param;
+      throw ErrorAt("field.radius", Node("field.radius"),
+                    "field.radius = " + FormatNumber(beacon.ring_radius) + " differs from " + key + " = " +
+                        FormatNumber(*param) + ", so the drawn circle would not be the one robots steer for",
+                    "leave field.radius out (it follows " + key + ") or make them equal");
+    }
+    if (enabled) scenario.world.beacons.push_back(beacon);
+  }
+
+  void ReadRender(Scenario& scenario) {
+    RenderSettings& render = scenario.render;
+    if (auto value = Int(scenario, "render.width", 16, 8192)) render.width = static_cast<int>(*value);
+    if (auto value = Int(scenario, "render.height", 16, 8192)) render.height = static_cast<int>(*value);
+    if (auto value = Int(scenario, "render.every", 1, kMaxRounds)) render.every = *value;
+    if (auto value = Int(scenario, "render.trail", 0, 100000)) render.trail = static_cast<int>(*value);
+    if (auto value = Int(scenario, "render.fps", 1, 240)) render.fps = static_cast<int>(*value);
+    if (auto value = Bool(scenario, "render.contact_rings")) render.contact_rings = *value;
+    if (auto value = Int(scenario, "render.antialias", 1, 16)) {
+      if (*value != 1 && *value != 4 && *value != 9 && *value != 16) {
+        throw ErrorAt("render.antialias", Node("render.antialias"),
+                      "render.antialias = " + std::to_string(*value) + " is not a square number of samples",
+                      "1 (off), 4 (edge coverage), 9 (3 x 3) or 16 (4 x 4) samples per pixel");
+      }
+      render.antialias = static_cast<int>(*value);
+    }
+    if (auto value = Color(scenario, "render.background")) render.background = *value;
+    for (const std::string& name : PaletteNames()) {
+      const std::string path = "render.palette." + name;
+      auto value = Color(scenario, path);
+      if (!value) continue;
+      if (name == "background") {
+        if (scenario.sources.count("render.background") != 0) {
+          throw ErrorAt(path, Node(path), "render.palette.background and render.background both set the background",
+                        "set one of them (they are the same colour)");
+        }
+        render.background = *value;
+      } else {
+        render.palette[name] = *value;
+      }
+    }
+    render.panels = {{PanelSpec::Kind::Start, 0, "start", 0}, {PanelSpec::Kind::End, 0, "end", 0}};
+    const toml::node* node = Node("render.panels");
+    if (node == nullptr) return;
+    Record(scenario, "render.panels", node);
+    const std::vector<FigureEvent> events = PanelEventsOf(scenario.behavior);
+    std::vector<std::string> names;
+    std::string listed;
+    for (const FigureEvent& event : events) {
+      names.push_back(event.name);
+      listed += (listed.empty() ? "" : "; ") + event.name + " (" + event.doc + ")";
+    }
+    const std::string allowed = "1 .. 8 entries, each a round (integer >= 0) or an event of " + scenario.behavior +
+                                ", optionally shifted by rounds (\"first_close-5\", \"part2+2\"): " + listed;
+    const toml::array* items = node->as_array();
+    if (items == nullptr || items->empty() || items->size() > 8) {
+      throw ErrorAt("render.panels", node, "must be an array of 1 to 8 panels", allowed);
+    }
+    render.panels.clear();
+    for (const toml::node& item : *items) {
+      if (const auto round = item.value_exact<std::int64_t>(); round && *round >= 0) {
+        render.panels.push_back({PanelSpec::Kind::Round, *round, "", 0});
+        continue;
+      }
+      const auto word = item.value_exact<std::string>();
+      if (!word) {
+        throw ErrorAt("render.panels", &item, "a panel must be a round >= 0 or an event, found " + NodeTypeWord(item),
+                      allowed);
+      }
+      PanelSpec panel = ParsePanelWord(item, *word, allowed);
+      if (std::find(names.begin(), names.end(), panel.event) == names.end()) {
+        throw ErrorAt("render.panels", &item, "unknown event '" + panel.event + "' for behavior " + scenario.behavior,
+                      allowed, NearestKey(panel.event, names));
+      }
+      panel.kind = panel.event == "start"     ? PanelSpec::Kind::Start
+                   : panel.event == "end"     ? PanelSpec::Kind::End
+                   : panel.event == "success" ? PanelSpec::Kind::Success
+                                              : PanelSpec::Kind::Event;
+      if (panel.kind == PanelSpec::Kind::Start && panel.offset < 0) {
+        throw ErrorAt("render.panels", &item, "'" + *word + "' is before the start of the run", allowed);
+      }
+      if (panel.kind == PanelSpec::Kind::End && panel.offset > 0) {
+        throw ErrorAt("render.panels", &item, "'" + *word + "' is after the end of the run", allowed);
+      }
+      render.panels.push_back(std::move(panel));
+    }
+  }
+
+  // "name", "name+N" or "name-N" (spaces allowed around the sign): the event's name and offset.
+  PanelSpec ParsePanelWord(const toml::node& item, const std::string& word, const std::string& allowed) {
+    PanelSpec panel;
+    const std::size_t sign = word.find_first_of("+-");
+    auto trim = [](const std::string& text) {
+      const auto first = text.find_first_not_of(' ');
+      const auto last = text.find_last_not_of(' ');
+      return first == std::string::npos ? std::string() : text.substr(first, last - first + 1);
+    };
+    panel.event = trim(word.substr(0, sign));
+    const bool name_ok = !panel.event.empty() && std::all_of(panel.event.begin(), panel.event.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+    if (!name_ok) throw ErrorAt("render.panels", &item, "'" + word + "' is not a panel", allowed);
+    if (sign == std::string::npos) return panel;
+    const std::string digits = trim(word.substr(sign + 1));
+    std::int64_t rounds = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), rounds);
+    const std::int64_t limit = word[sign] == '-' ? kMaxPanelLead : kMaxRounds;
+    if (digits.empty() || error != std::errc() || end != digits.data() + digits.size() || rounds < 1 ||
+        rounds > limit) {
+      throw ErrorAt("render.panels", &item,
+                    "'" + word + "': the shift must be a whole number of rounds, 1 .. " + std::to_string(limit) +
+                        (word[sign] == '-' ? " before the event" : " after it"),
+                    allowed);
+    }
+    panel.offset = word[sign] == '-' ? -rounds : rounds;
+    return panel;
+  }
+
+  void ReadOutput(Scenario& scenario) {
+    OutputSettings& output = scenario.output;
+    if (auto value = Text(scenario, "output.dir")) output.dir = *value;
+    if (auto value = Bool(scenario, "output.trace")) output.trace = *value;
+    if (auto value = Bool(scenario, "output.contacts")) output.contacts = *value;
+    if (auto value = Bool(scenario, "output.frames")) output.frames = *value;
+    if (auto value = Bool(scenario, "output.figure")) output.figure = *value;
+    if (auto value = Text(scenario, "output.video")) {
+      const std::string extension = std::filesystem::path(*value).extension().string();
+      if (!value->empty() && extension != ".mp4" && extension != ".gif") {
+        throw ErrorAt("output.video", Node("output.video"), "video '" + *value + "' must end in .mp4 or .gif",
+                      "a file name ending in .mp4 or .gif");
+      }
+      output.video = *value;
+    }
+  }
+
+  void CheckWorld(const Scenario& scenario) const {
+    try {
+      Validate(scenario.world);
+    } catch (const DefinitionError& error) {
+      std::string key = error.Key();
+      // The engine names the field beacon by index; the file calls it field.*.
+      if (key.rfind("beacons[0].", 0) == 0) key = "field." + key.substr(11);
+      if (key == "field.ring_radius") key = "field.radius";
+      if (key == "field.ring_band") key = "field.band";
+      throw ErrorAt(key, Node(key), error.what());
+    }
+    // A necessary condition only (the placement itself is the final word): n discs with the
+    // placement's 1% gap must fit in the room area at the densest packing.
+    if (scenario.poses.empty()) {
+      const double spaced = scenario.world.robot.diameter * 1.01;
+      const double free_side = scenario.world.room_size - 0.02 * scenario.world.robot.diameter;
+      const double needed = static_cast<double>(scenario.robots) * std::numbers::pi * spaced * spaced / 4.0;
+      const double available = kHexPackingDensity * free_side * free_side;
+      if (needed > available) {
+        const auto most = static_cast<long long>(available / (std::numbers::pi * spaced * spaced / 4.0));
+        throw ErrorAt("robots", Node("robots"),
+                      "robots = " + std::to_string(scenario.robots) + " cannot fit in a " +
+                          FormatNumber(scenario.world.room_size) + " x " + FormatNumber(scenario.world.room_size) +
+                          " room with robot.diameter = " + FormatNumber(scenario.world.robot.diameter),
+                      "at most about " + std::to_string(most) + " robots (densest packing); fewer in practice");
+      }
+    }
+  }
+
+  std::string m_file;
+  std::span<const Override> m_overrides;
+  toml::table m_root;
+  std::map<std::string, std::string> m_overrideOrigin;
+};
+
+}  // namespace
+
+Scenario ParseScenario(std::string_view text, std::string_view file_name, std::span<const Override> overrides) {
+  const std::string file(file_name);
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(file, file, 0, 0, "", SizeProblem("the scenario is", text.size()),
+                        "at most " + std::to_string(kMaxScenarioBytes) + " bytes", "");
+  }
+  if (const int line = FirstTooDeepKeyLine(text, kMaxKeyDepth); line > 0) {
+    throw ScenarioError(Where(file, line, 1), file, line, 1, "",
+                        "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
+                        "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
+  }
+  for (const Override& item : overrides) {
+    if (FirstTooDeepKeyLine(item.key + " = " + item.value, kMaxKeyDepth) > 0) {
+      throw ScenarioError(item.origin.substr(0, 80), item.origin.substr(0, 80), 0, 0, "",
+                          "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
+                          "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
+    }
+    if (item.value.size() + item.key.size() > kMaxOverrideBytes) {
+      throw ScenarioError(item.origin.substr(0, 80) + "...", item.origin.substr(0, 80), 0, 0, "",
+                          SizeProblem("the value is", item.value.size() + item.key.size()),
+                          "at most " + std::to_string(kMaxOverrideBytes) + " bytes", "");
+    }
+  }
+  return Loader(std::string(file_name), overrides).Load(text);
+}
+
+}  // namespace bristle
