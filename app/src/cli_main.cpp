@@ -284,16 +284,16 @@ int RunCommandLine(int argc, char** argv) {
     if (*merge) return CommandMerge(merge_args);
     if (*budget) return CommandBudget(budget_args);
   } catch (const Interrupted& stop) {
-    std::fputs(fmt::format("bristle: {}; unfinished outputs removed\n", stop.what()).c_str(), stderr);
+    fmt::print(stderr, "bristle: {}; unfinished outputs removed\n", stop.what());
     return InterruptExitCode(stop.Signal());
   } catch (const ScenarioError& error) {
-    std::fputs(fmt::format("bristle: {}\n", error.what()).c_str(), stderr);
+    fmt::print(stderr, "bristle: {}\n", error.what());
     return kExitUsage;
   } catch (const UsageError& error) {
-    std::fputs(fmt::format("bristle: {}\n", error.what()).c_str(), stderr);
+    fmt::print(stderr, "bristle: {}\n", error.what());
     return kExitUsage;
   } catch (const std::exception& error) {
-    std::fputs(fmt::format("bristle: error: {}\n", error.what()).c_str(), stderr);
+    fmt::print(stderr, "bristle: error: {}\n", error.what());
     return kExitFailure;
   }
   return kExitUsage;
@@ -309,7 +309,7 @@ int RunMain(int argc, char** argv, std::vector<bristle::BehaviorEntry> extra, co
   try {
     AddBehaviors(std::move(extra));
   } catch (const RegistryError& error) {
-    std::fputs(fmt::format("bristle: {}\n", error.what()).c_str(), stderr);
+    fmt::print(stderr, "bristle: {}\n", error.what());
     return app::kExitUsage;
   }
   return app::RunCommandLine(argc, argv);

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "figures.h"
 
+#include <fmt/format.h>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <fmt/format.h>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -22,9 +22,9 @@ namespace bristle::app {
 namespace {
 
 struct FigureJob {
-  const char* scenario;  // shipped scenario name
-  const char* title;     // heading on the index page
-  const char* caption;   // what the panels show (after the paper's caption)
+  const char* scenario;       // shipped scenario name
+  const char* title;          // heading on the index page
+  const char* caption;        // what the panels show (after the paper's caption)
   bool beyond_paper = false;  // not one of the paper's figures: listed after them, marked, with contacts.png
 };
 
@@ -62,11 +62,20 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -104,10 +113,10 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
       "td,th{border:1px solid #ccc;padding:.2em .6em;text-align:left}th{background:#f3f3f3}"
       "code{background:#f3f3f3;padding:0 .2em}</style></head><body>\n"
       "<h1>Bristle: Figs. 1-4 of the paper, reproduced</h1>\n";
-  html += fmt::format("<p>Made by <code>bristle figures</code> (version {}) in {:.1f} s. Each figure is one run of the "
-                      "shipped scenario named below; <code>bristle run NAME</code> repeats it.{}</p>\n",
-                      kVersion, total_seconds,
-                      have_video ? "" : " ffmpeg was not found, so each animation is a folder of PNG frames.");
+  html += fmt::format(
+      "<p>Made by <code>bristle figures</code> (version {}) in {:.1f} s. Each figure is one run of the "
+      "shipped scenario named below; <code>bristle run NAME</code> repeats it.{}</p>\n",
+      kVersion, total_seconds, have_video ? "" : " ffmpeg was not found, so each animation is a folder of PNG frames.");
   bool marked_beyond = false;
   for (const FigureResult& result : results) {
     if (result.job->beyond_paper && !marked_beyond) {
@@ -124,30 +133,34 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
     const RunReport& report = result.report;
     html += "<p>" + Escape(result.job->caption) + "</p>\n";
     html += PanelList(report.summary["panels"]);
-    if (report.figure) html += fmt::format("<p><img src=\"{}/figure.png\" alt=\"{}\"></p>\n", result.folder, Escape(result.job->title));
+    if (report.figure)
+      html += fmt::format("<p><img src=\"{}/figure.png\" alt=\"{}\"></p>\n", result.folder, Escape(result.job->title));
     if (result.job->beyond_paper) {
       html += fmt::format("<p><img src=\"{}/contacts.png\" alt=\"where contacts happened: {}\" width=\"480\"></p>\n",
                           result.folder, Escape(result.job->title));
     }
     if (report.video) {
       const std::string name = report.video->filename().string();
-      html += fmt::format("<p><video src=\"{0}/{1}\" controls loop muted playsinline width=\"480\"></video><br>"
-                          "<a href=\"{0}/{1}\">animation</a></p>\n",
-                          result.folder, name);
+      html += fmt::format(
+          "<p><video src=\"{0}/{1}\" controls loop muted playsinline width=\"480\"></video><br>"
+          "<a href=\"{0}/{1}\">animation</a></p>\n",
+          result.folder, name);
     } else if (report.frames) {
       html += fmt::format("<p>Animation: <a href=\"{0}/frames/\">{0}/frames/</a> (PNG frames)</p>\n", result.folder);
     }
     if (report.viewer) {
-      html += fmt::format("<p><a href=\"{0}/viewer.html\">Replay in the browser</a> (scrub, pause, click a robot)</p>\n",
-                          result.folder);
+      html +=
+          fmt::format("<p><a href=\"{0}/viewer.html\">Replay in the browser</a> (scrub, pause, click a robot)</p>\n",
+                      result.folder);
     }
     const nlohmann::json& summary = report.summary;
     html += "<table><tr><th>scenario</th><td><code>" + Escape(summary["scenario"].get<std::string>()) + "</code> (" +
-            Escape(summary["behavior"].get<std::string>()) + ", seed " + std::to_string(summary["seed"].get<std::uint64_t>()) +
-            ")</td></tr>\n";
-    html += fmt::format("<tr><th>success</th><td>{}</td></tr>\n",
-                        report.outcome.success ? fmt::format("yes, at round {}", report.outcome.success_round.value_or(-1))
-                                               : std::string("no"));
+            Escape(summary["behavior"].get<std::string>()) + ", seed " +
+            std::to_string(summary["seed"].get<std::uint64_t>()) + ")</td></tr>\n";
+    html +=
+        fmt::format("<tr><th>success</th><td>{}</td></tr>\n",
+                    report.outcome.success ? fmt::format("yes, at round {}", report.outcome.success_round.value_or(-1))
+                                           : std::string("no"));
     html += fmt::format("<tr><th>rounds run</th><td>{}</td></tr>\n", report.rounds);
     for (const auto& [name, value] : report.outcome.metrics) {
       html += "<tr><th>" + Escape(name) + "</th><td>" + FormatValue(value) + "</td></tr>\n";
@@ -158,10 +171,11 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
     html += fmt::format("<tr><th>bytes per robot per round</th><td>{:.3g}</td></tr>\n",
                         summary["bytes_per_robot_round"].get<double>());
     html += fmt::format("<tr><th>wall time</th><td>{:.2f} s</td></tr>\n", report.wall_seconds);
-    html += fmt::format("<tr><th>files</th><td><a href=\"{0}/summary.json\">summary.json</a>, "
-                        "<a href=\"{0}/trace.csv\">trace.csv</a>, <a href=\"{0}/contacts.csv\">contacts.csv</a></td></tr>"
-                        "</table>\n",
-                        result.folder);
+    html += fmt::format(
+        "<tr><th>files</th><td><a href=\"{0}/summary.json\">summary.json</a>, "
+        "<a href=\"{0}/trace.csv\">trace.csv</a>, <a href=\"{0}/contacts.csv\">contacts.csv</a></td></tr>"
+        "</table>\n",
+        result.folder);
   }
   html += "</body></html>\n";
   return html;
@@ -178,8 +192,9 @@ int RunFigures(const FiguresOptions& options) {
   for (std::size_t i = 0; i < std::size(kFigures); ++i) {
     const auto file = FindScenarioFile(kFigures[i].scenario);
     if (!file) {
-      throw UsageError(fmt::format("shipped scenario '{}' not found in {} (set BRISTLE_SCENARIOS to the scenarios folder)",
-                                   kFigures[i].scenario, ShippedScenarioDir().string()));
+      throw UsageError(
+          fmt::format("shipped scenario '{}' not found in {} (set BRISTLE_SCENARIOS to the scenarios folder)",
+                      kFigures[i].scenario, ShippedScenarioDir().string()));
     }
     std::vector<Override> overrides = {
         {"output.figure", "true", "bristle figures"},
@@ -218,14 +233,12 @@ int RunFigures(const FiguresOptions& options) {
         const std::lock_guard lock(print);
         if (result.error.empty()) {
           const Outcome& outcome = result.report.outcome;
-          std::fputs(fmt::format("bristle: {}: {} after {} rounds ({:.1f} s)\n", result.folder,
-                                 outcome.success ? fmt::format("success at round {}", outcome.success_round.value_or(-1))
-                                                 : std::string("no success"),
-                                 result.report.rounds, result.report.wall_seconds)
-                         .c_str(),
-                     stderr);
+          fmt::print(stderr, "bristle: {}: {} after {} rounds ({:.1f} s)\n", result.folder,
+                     outcome.success ? fmt::format("success at round {}", outcome.success_round.value_or(-1))
+                                     : std::string("no success"),
+                     result.report.rounds, result.report.wall_seconds);
         } else {
-          std::fputs(fmt::format("bristle: {}: failed: {}\n", result.folder, result.error).c_str(), stderr);
+          fmt::print(stderr, "bristle: {}: failed: {}\n", result.folder, result.error);
         }
       }
     }
@@ -240,10 +253,8 @@ int RunFigures(const FiguresOptions& options) {
   WriteFileAtomic(options.out_dir / "index.html", IndexHtml(results, seconds, have_video));
   bool failed = false;
   for (const FigureResult& result : results) failed = failed || !result.error.empty();
-  std::fputs(fmt::format("{}{}\n", (options.out_dir / "index.html").string(),
-                         failed ? " (some figures failed; see above)" : "")
-                 .c_str(),
-             stdout);
+  fmt::print(stdout, "{}{}\n", (options.out_dir / "index.html").string(),
+             failed ? " (some figures failed; see above)" : "");
   return failed ? 1 : 0;
 }
 

@@ -3,15 +3,18 @@
 
 #include <unistd.h>
 
-#include <cstdio>
 #include <fmt/format.h>
+#include <cstdio>
 
 namespace bristle::app {
 
 bool StderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 ProgressBar::ProgressBar(std::string label, std::int64_t total, bool enabled)
-    : m_label(std::move(label)), m_total(total), m_enabled(enabled), m_start(std::chrono::steady_clock::now()),
+    : m_label(std::move(label)),
+      m_total(total),
+      m_enabled(enabled),
+      m_start(std::chrono::steady_clock::now()),
       m_last(m_start) {}
 
 void ProgressBar::OnRound(const World& world) {
@@ -36,14 +39,12 @@ void ProgressBar::Draw(std::int64_t done, bool final) {
   for (int i = 0; i < filled && i < kWidth; ++i) bar[static_cast<std::size_t>(i)] = '=';
   if (filled < kWidth) bar[static_cast<std::size_t>(filled)] = '>';
   const double rate = seconds > 0.0 ? static_cast<double>(done) / seconds : 0.0;
-  const std::string eta = final ? fmt::format("done in {:.1f} s", seconds)
-                                : rate > 0.0 ? fmt::format("ETA {:.0f} s", static_cast<double>(m_total - done) / rate)
-                                             : std::string("ETA --");
+  const std::string eta = final        ? fmt::format("done in {:.1f} s", seconds)
+                          : rate > 0.0 ? fmt::format("ETA {:.0f} s", static_cast<double>(m_total - done) / rate)
+                                       : std::string("ETA --");
   // \r and clear-to-end redraw one line; the final draw ends it.
-  std::fputs(fmt::format("\r{} [{}] {}/{} rounds  {:.0f} rounds/s  {}\x1b[K{}", m_label, bar, done, m_total, rate, eta,
-                         final ? "\n" : "")
-                 .c_str(),
-             stderr);
+  fmt::print(stderr, "\r{} [{}] {}/{} rounds  {:.0f} rounds/s  {}\x1b[K{}", m_label, bar, done, m_total, rate, eta,
+             final ? "\n" : "");
   std::fflush(stderr);
 }
 

@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: MIT
 #include "sweep_mpi_run.h"
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <fmt/format.h>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "bristle/studies/sweep_mpi.h"
+#include "bristle/studies/sweep_plot.h"
 #include "files.h"
 #include "interrupt.h"
 #include "progress.h"
 #include "sweep_command.h"
-#include "bristle/studies/sweep_mpi.h"
-#include "bristle/studies/sweep_plot.h"
 
 namespace bristle::app {
 namespace {
@@ -49,7 +49,7 @@ RankProblem Agree(const MpiSession* session, const RankProblem& mine) {
 
 int Report(const MpiSession* session, const RankProblem& problem) {
   if (problem.code != 0 && (session == nullptr || session->Rank() == 0)) {
-    std::fputs(fmt::format("bristle: {}\n", problem.message).c_str(), stderr);
+    fmt::print(stderr, "bristle: {}\n", problem.message);
   }
   return problem.code;
 }
@@ -68,9 +68,10 @@ Resume ClaimAndResume(const SweepPlan& plan, const std::filesystem::path& dir, c
     ClaimShardDir(plan, *shard, dir);
   } else {
     if (std::filesystem::exists(dir / "shard.json")) {
-      throw SweepError(fmt::format("'{}' holds one shard of a sweep: run it again with its --shard, or "
-                                   "`bristle merge` the shards into a new folder",
-                                   dir.string()));
+      throw SweepError(
+          fmt::format("'{}' holds one shard of a sweep: run it again with its --shard, or "
+                      "`bristle merge` the shards into a new folder",
+                      dir.string()));
     }
     ClaimSweepDir(plan, dir);
   }
@@ -191,10 +192,12 @@ int RunDistributedSweep(const std::function<SweepSpec()>& make_spec, const std::
 }
 
 void AddDistributionOptions(CLI::App& sweep, DistributionArgs& args) {
-  sweep.add_flag("--mpi", args.mpi,
-                 "distribute the runs over MPI ranks (automatic under mpirun/mpiexec or srun --mpi=pmix; docs/cluster.md)");
-  sweep.add_option("--shard", args.shard, "run slice K of N of the grid (runs i with i % N == K-1) into --out; "
-                                          "combine the shards with `bristle merge`");
+  sweep.add_flag(
+      "--mpi", args.mpi,
+      "distribute the runs over MPI ranks (automatic under mpirun/mpiexec or srun --mpi=pmix; docs/cluster.md)");
+  sweep.add_option("--shard", args.shard,
+                   "run slice K of N of the grid (runs i with i % N == K-1) into --out; "
+                   "combine the shards with `bristle merge`");
 }
 
 bool WantsDistribution(const DistributionArgs& args) {

@@ -127,33 +127,15 @@ std::string DrawPlot(const std::filesystem::path& out, const std::vector<std::st
   return "plots/B-crowd-contacts.png";
 }
 
-}  // namespace
-
-CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
-  const std::filesystem::path& out = options.out;
-  const bool quick = options.quick;
-  const std::vector<std::string> robots =
-      quick ? std::vector<std::string>{"8", "24", "48"} : std::vector<std::string>{"8", "16", "24", "32", "48"};
-  const std::vector<std::string> noise{"0", "0.02"};
-  const std::uint64_t seeds = quick ? 2 : 10;
-  SweepSpec spec = ShippedSpec(kScenario, seeds);
-  spec.noise = noise;
-  spec.robots = robots;
-  AddSetOption(spec, std::string(kRuleKey) + "=" + kRules[0].value + "," + kRules[1].value);
-  const SweepPlan plan = SweepPlan::Expand(spec);
-  const auto start = std::chrono::steady_clock::now();
-  const SweepResult result = RunJobSweep(plan, out / "sweeps" / kId, kId, options);
-
-  CrowdReport report;
-  report.runs = result.total;
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.command = fmt::format("bristle sweep {} --noise {} --robots {} --seeds 1..{} --set {}={},{} --out sweeps/{}",
-                               kScenario, fmt::join(noise, ","), fmt::join(robots, ","), seeds, kRuleKey,
-                               kRules[0].value, kRules[1].value, kId);
-
-  // Cells by "n|rule|sigma" and "n|rule|all"; runs by (n, sigma, seed) for the paired test.
+// The crowd sweep's runs: cells by "n|rule|sigma" and "n|rule|all"; runs by "n|sigma|seed" and rule
+// for the paired test.
+struct CrowdRuns {
   std::map<std::string, Summary> cells;
-  std::map<std::string, std::map<std::string, RunNumbers>> pairs;  // "n|sigma|seed" -> rule -> run
+  std::map<std::string, std::map<std::string, RunNumbers>> pairs;
+};
+
+CrowdRuns GatherRuns(const SweepPlan& plan, const SweepResult& result) {
+  CrowdRuns runs;
   for (std::size_t i = 0; i < plan.Runs().size(); ++i) {
     if (!result.records[i]) continue;
     const SweepRun& run = plan.Runs()[i];
@@ -161,12 +143,18 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
     const std::string n = std::to_string(cell.robots);
     const std::string& rule = cell.axis_values.at(0);
     const RunNumbers numbers = NumbersOf(*result.records[i]);
-    cells[n + "|" + rule + "|" + cell.noise_text].Add(numbers);
-    cells[n + "|" + rule + "|all"].Add(numbers);
-    pairs[n + "|" + cell.noise_text + "|" + std::to_string(run.seed)][rule] = numbers;
+    runs.cells[n + "|" + rule + "|" + cell.noise_text].Add(numbers);
+    runs.cells[n + "|" + rule + "|all"].Add(numbers);
+    runs.pairs[n + "|" + cell.noise_text + "|" + std::to_string(run.seed)][rule] = numbers;
   }
+  return runs;
+}
 
-  std::string& md = report.section;
+// The section's heading, its setup and the table of cells.
+std::string CellSection(const CrowdRuns& runs, const std::vector<std::string>& robots,
+                        const std::vector<std::string>& noise, std::uint64_t seeds) {
+  const auto& cells = runs.cells;
+  std::string md;
   md = "\n## Crowd: collisions in follow the leader, transitive against direct \"close\"\n\n";
   md += fmt::format(
       "`{}` in the paper's 10 x 10 room, n robots, the paper's transitive rule (`max_hops = 0`: a "
@@ -194,15 +182,29 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
     }
   }
 
+  return md;
+}
+
+// Per n (both sigmas): the transitive rule against the direct one on the same seeds.
+struct PairedResult {
+  std::vector<double> ratios;
+  std::vector<double> p_values;
+  std::vector<std::int64_t> pair_counts;
+};
+
+PairedResult PairedSection(const CrowdRuns& runs, const std::vector<std::string>& robots, std::string& md) {
+  const auto& cells = runs.cells;
+  const auto& pairs = runs.pairs;
+  PairedResult paired;
+  std::vector<double>& ratios = paired.ratios;
+  std::vector<double>& p_values = paired.p_values;
+  std::vector<std::int64_t>& pair_counts = paired.pair_counts;
   // Paired per n (both sigmas): does the transitive rule have fewer contacts on the same seed?
   md +=
       "\nPaired per n over both sigmas: \"fewer / more\" counts the (seed, sigma) pairs in which the transitive "
       "rule had fewer / more contacts per robot-round than the direct rule, with an exact two-sided sign test; "
       "\"ratio\" is transitive over direct, mean contacts.\n\n"
       "| n | pairs | transitive fewer / more | p | ratio |\n|---|---|---|---|---|\n";
-  std::vector<double> ratios;
-  std::vector<double> p_values;
-  std::vector<std::int64_t> pair_counts;
   for (const std::string& n : robots) {
     std::int64_t fewer = 0;
     std::int64_t more = 0;
@@ -227,6 +229,16 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
     md += fmt::format("| {} | {} | {} / {} | {} | {} |\n", n, count, fewer, more, Num(p, 2), Num(ratio, 2));
   }
 
+  return paired;
+}
+
+// The claim, the measured text and the verdict into `report`, the verdict's sentence onto `md`.
+void Verdict(CrowdRuns& runs, const std::vector<std::string>& robots, const PairedResult& paired, CrowdReport& report,
+             std::string& md) {
+  auto& cells = runs.cells;
+  const std::vector<double>& ratios = paired.ratios;
+  const std::vector<double>& p_values = paired.p_values;
+  const std::vector<std::int64_t>& pair_counts = paired.pair_counts;
   // The verdict. "Collisions become a large problem": with the direct rule, contacts per robot-round at the
   // largest n are at least twice those at the smallest. "Very effectively solves": the transitive rule has
   // fewer contacts at every n above the smallest, significantly (p < 0.05) where the seeds allow it, and at
@@ -271,7 +283,38 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
       : significant_everywhere ? "yes"
                                : "no",
       robots.back(), halves ? "yes" : "no");
-  const std::string plot = DrawPlot(out, robots, noise, cells);
+}
+
+}  // namespace
+
+CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
+  const std::filesystem::path& out = options.out;
+  const bool quick = options.quick;
+  const std::vector<std::string> robots =
+      quick ? std::vector<std::string>{"8", "24", "48"} : std::vector<std::string>{"8", "16", "24", "32", "48"};
+  const std::vector<std::string> noise{"0", "0.02"};
+  const std::uint64_t seeds = quick ? 2 : 10;
+  SweepSpec spec = ShippedSpec(kScenario, seeds);
+  spec.noise = noise;
+  spec.robots = robots;
+  AddSetOption(spec, std::string(kRuleKey) + "=" + kRules[0].value + "," + kRules[1].value);
+  const SweepPlan plan = SweepPlan::Expand(spec);
+  const auto start = std::chrono::steady_clock::now();
+  const SweepResult result = RunJobSweep(plan, out / "sweeps" / kId, kId, options);
+
+  CrowdReport report;
+  report.runs = result.total;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.command = fmt::format("bristle sweep {} --noise {} --robots {} --seeds 1..{} --set {}={},{} --out sweeps/{}",
+                               kScenario, fmt::join(noise, ","), fmt::join(robots, ","), seeds, kRuleKey,
+                               kRules[0].value, kRules[1].value, kId);
+
+  CrowdRuns runs = GatherRuns(plan, result);
+  std::string& md = report.section;
+  md = CellSection(runs, robots, noise, seeds);
+  const PairedResult paired = PairedSection(runs, robots, md);
+  Verdict(runs, robots, paired, report, md);
+  const std::string plot = DrawPlot(out, robots, noise, runs.cells);
   md += plot.empty() ? "\n(no crowd plot: gnuplot is missing or failed)\n"
                      : fmt::format("\n![contacts per robot-round against n, one line per rule]({})\n", plot);
   return report;
