@@ -3,6 +3,7 @@
 # and by the isolation tests): no engine, no Box2D, no renderer.
 add_library(bristle_behaviors STATIC
   src/circle.cpp
+  src/circle_params.cpp
   src/com_rendezvous.cpp
   src/filter_params.cpp
   src/follow_leader.cpp

@@ -54,44 +54,6 @@ int Report(const MpiSession* session, const RankProblem& problem) {
   return problem.code;
 }
 
-// What rank 0 finds in the folder before any run.
-struct Resume {
-  std::vector<std::optional<nlohmann::json>> records;  // per plan index
-  std::vector<std::size_t> todo;                       // to run now, in plan order
-  std::size_t slice = 0;                               // runs of the plan (or of the shard)
-  std::size_t done = 0;                                // of those, already in runs.jsonl
-};
-
-Resume ClaimAndResume(const SweepPlan& plan, const std::filesystem::path& dir, const std::optional<Shard>& shard,
-                      std::optional<std::size_t> run_limit) {
-  if (shard) {
-    ClaimShardDir(plan, *shard, dir);
-  } else {
-    if (std::filesystem::exists(dir / "shard.json")) {
-      throw SweepError(
-          fmt::format("'{}' holds one shard of a sweep: run it again with its --shard, or "
-                      "`bristle merge` the shards into a new folder",
-                      dir.string()));
-    }
-    ClaimSweepDir(plan, dir);
-  }
-  const std::filesystem::path runs_path = dir / "runs.jsonl";
-  { RunsFile repair(runs_path); }  // opening cuts off a truncated last line before it is read
-  Resume resume;
-  resume.records = MatchRecords(plan, LoadRecords(runs_path));
-  for (std::size_t i = 0; i < resume.records.size(); ++i) {
-    if (shard && !InShard(i, *shard)) continue;
-    ++resume.slice;
-    if (resume.records[i]) {
-      ++resume.done;
-    } else {
-      resume.todo.push_back(i);
-    }
-  }
-  if (run_limit && resume.todo.size() > *run_limit) resume.todo.resize(*run_limit);
-  return resume;
-}
-
 void DrawPlots(const std::filesystem::path& dir, const std::string& title) {
   const PlotResult plots = WriteSweepPlots(dir, title);
   for (const auto& image : plots.images) std::cout << "wrote " << image.string() << "\n";
@@ -115,14 +77,14 @@ int RunDistributedSweep(const std::function<SweepSpec()>& make_spec, const std::
   // Every rank expands the plan from the same command line; only rank 0 touches the folder.
   std::optional<SweepPlan> plan;
   std::optional<Shard> shard;
-  Resume resume;
+  SweepResume resume;
   std::unique_ptr<RunsFile> runs;
   RankProblem problem = Capture([&] {
     if (options.threads < 1) throw UsageError(fmt::format("-j {}: at least one worker thread", options.threads));
     if (!options.shard.empty()) shard = ParseShard(options.shard);
     plan = SweepPlan::Expand(make_spec());
     if (!root) return;
-    resume = ClaimAndResume(*plan, dir, shard, options.run_limit);
+    resume = ResumeSweep(*plan, dir, shard, options.run_limit);
     runs = std::make_unique<RunsFile>(dir / "runs.jsonl");
   });
   problem = Agree(session, problem);

@@ -278,4 +278,34 @@ MergeReport MergeShards(std::span<const std::filesystem::path> shard_dirs, const
   return {plan.Runs().size(), count, plan.Name()};
 }
 
+SweepResume ResumeSweep(const SweepPlan& plan, const std::filesystem::path& dir, const std::optional<Shard>& shard,
+                        std::optional<std::size_t> run_limit) {
+  if (shard) {
+    ClaimShardDir(plan, *shard, dir);
+  } else {
+    if (std::filesystem::exists(dir / "shard.json")) {
+      throw SweepError(
+          fmt::format("'{}' holds one shard of a sweep: run it again with its --shard, or "
+                      "`bristle merge` the shards into a new folder",
+                      dir.string()));
+    }
+    ClaimSweepDir(plan, dir);
+  }
+  const std::filesystem::path runs_path = dir / "runs.jsonl";
+  { RunsFile repair(runs_path); }  // opening cuts off a truncated last line before it is read
+  SweepResume resume;
+  resume.records = MatchRecords(plan, LoadRecords(runs_path));
+  for (std::size_t i = 0; i < resume.records.size(); ++i) {
+    if (shard && !InShard(i, *shard)) continue;
+    ++resume.slice;
+    if (resume.records[i]) {
+      ++resume.done;
+    } else {
+      resume.todo.push_back(i);
+    }
+  }
+  if (run_limit && resume.todo.size() > *run_limit) resume.todo.resize(*run_limit);
+  return resume;
+}
+
 }  // namespace bristle

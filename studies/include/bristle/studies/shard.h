@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -45,6 +46,19 @@ SweepSpec SpecFromJson(const nlohmann::json& json);
 /// Claims `dir` for `shard` of `plan` (ClaimSweepDir, then DIR/shard.json); throws SweepError when the
 /// folder belongs to another shard or another grid.
 void ClaimShardDir(const SweepPlan& plan, const Shard& shard, const std::filesystem::path& dir);
+
+/// What a distributed sweep (MPI or one shard) finds in its folder before any run.
+struct SweepResume {
+  std::vector<std::optional<nlohmann::json>> records;  ///< per plan index: the record already in runs.jsonl, if any
+  std::vector<std::size_t> todo;                       ///< plan indices to run now, in plan order
+  std::size_t slice = 0;                               ///< runs of the plan (or of the shard)
+  std::size_t done = 0;                                ///< of those, already in runs.jsonl
+};
+
+/// Claims `dir` for `plan` (or for its `shard`), repairs a truncated runs.jsonl and lists what is done and
+/// what is left, at most `run_limit` runs; throws SweepError when the folder belongs to another grid or shard.
+SweepResume ResumeSweep(const SweepPlan& plan, const std::filesystem::path& dir, const std::optional<Shard>& shard,
+                        std::optional<std::size_t> run_limit);
 
 /// What MergeShards combined.
 struct MergeReport {
