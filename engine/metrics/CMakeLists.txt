@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # bristle_metrics: success criteria and metrics per algorithm (observers with the global view).
-add_library(bristle_metrics STATIC src/evaluators.cpp)
+add_library(bristle_metrics STATIC src/evaluators.cpp src/evaluators_circle_com.cpp)
 add_library(bristle::metrics ALIAS bristle_metrics)
 set_target_properties(bristle_metrics PROPERTIES EXPORT_NAME metrics)
 target_include_directories(bristle_metrics PUBLIC
