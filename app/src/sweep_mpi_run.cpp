@@ -109,7 +109,7 @@ int RunDistributedSweep(const std::function<SweepSpec()>& make_spec, const std::
   const SweepProgress progress = RunsProgressBar(label, bar);
   std::size_t ran = 0;
   DistributedWork work;
-  work.todo = resume.todo;
+  work.pending = resume.pending;
   work.threads = options.threads;
   work.compute = [&](std::size_t index) { return RunOne(*plan, index).dump(); };
   work.stop = [] {

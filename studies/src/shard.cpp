@@ -301,10 +301,10 @@ SweepResume ResumeSweep(const SweepPlan& plan, const std::filesystem::path& dir,
     if (resume.records[i]) {
       ++resume.done;
     } else {
-      resume.todo.push_back(i);
+      resume.pending.push_back(i);
     }
   }
-  if (run_limit && resume.todo.size() > *run_limit) resume.todo.resize(*run_limit);
+  if (run_limit && resume.pending.size() > *run_limit) resume.pending.resize(*run_limit);
   return resume;
 }
 

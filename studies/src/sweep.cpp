@@ -420,7 +420,7 @@ SweepResult RunSweep(const SweepPlan& plan, const std::filesystem::path& dir, co
     if (!result.records[i]) pending.push_back(i);
   }
   result.skipped = result.total - pending.size();
-  const std::size_t todo = options.run_limit ? std::min(*options.run_limit, pending.size()) : pending.size();
+  const std::size_t to_run = options.run_limit ? std::min(*options.run_limit, pending.size()) : pending.size();
 
   RunsFile runs(runs_path);
   std::atomic<std::size_t> next{0};
@@ -436,7 +436,7 @@ SweepResult RunSweep(const SweepPlan& plan, const std::filesystem::path& dir, co
         return;
       }
       const std::size_t slot = next.fetch_add(1);
-      if (slot >= todo) return;
+      if (slot >= to_run) return;
       const std::size_t index = pending[slot];
       try {
         nlohmann::json record = RunOne(plan, index, options.stop);
@@ -455,7 +455,7 @@ SweepResult RunSweep(const SweepPlan& plan, const std::filesystem::path& dir, co
       }
     }
   };
-  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(todo, 1))));
+  const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<std::size_t>(to_run, 1))));
   std::vector<std::thread> threads;
   for (int t = 1; t < jobs; ++t) threads.emplace_back(work);
   work();

@@ -222,7 +222,7 @@ void Work(const DistributedWork& work) {
 // Rank 0 (or a process on its own when `session` is null): runs on its own threads, answers the worker
 // ranks' requests, and delivers every record on this (the main) thread.
 RankProblem Coordinate(const MpiSession* session, const DistributedWork& work, int remote_slots) {
-  Scheduler scheduler(work.todo);
+  Scheduler scheduler(work.pending);
   Outbox outbox;
   RankProblem problem;
   auto fail = [&](int code, std::string message) {

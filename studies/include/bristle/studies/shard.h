@@ -50,7 +50,7 @@ void ClaimShardDir(const SweepPlan& plan, const Shard& shard, const std::filesys
 /// What a distributed sweep (MPI or one shard) finds in its folder before any run.
 struct SweepResume {
   std::vector<std::optional<nlohmann::json>> records;  ///< per plan index: the record already in runs.jsonl, if any
-  std::vector<std::size_t> todo;                       ///< plan indices to run now, in plan order
+  std::vector<std::size_t> pending;                    ///< plan indices to run now, in plan order
   std::size_t slice = 0;                               ///< runs of the plan (or of the shard)
   std::size_t done = 0;                                ///< of those, already in runs.jsonl
 };

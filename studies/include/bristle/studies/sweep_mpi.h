@@ -52,8 +52,8 @@ std::string BroadcastText(const MpiSession& session, const std::string& text);
 
 /// The work of one distributed sweep.
 struct DistributedWork {
-  std::vector<std::size_t> todo;  ///< rank 0: run indices to hand out, in this order (other ranks ignore it)
-  int threads = 1;                ///< compute threads in this rank (each asks rank 0 for its own runs)
+  std::vector<std::size_t> pending;  ///< rank 0: run indices to hand out, in this order (other ranks ignore it)
+  int threads = 1;                   ///< compute threads in this rank (each asks rank 0 for its own runs)
   std::function<std::string(std::size_t)> compute;               ///< every rank: one run's record, from its index
   std::function<void(std::size_t, const std::string&)> deliver;  ///< rank 0's main thread: a finished run
   /// Rank 0's main thread, between reports: a problem (code != 0, such as 128 + a signal) stops handing out runs.
@@ -61,7 +61,7 @@ struct DistributedWork {
 };
 
 /// Collective (with a session; without one, this process alone on its own threads): runs every index of
-/// `work.todo` once, somewhere, and delivers each record on rank 0 as it arrives. After a failure (a run throws,
+/// `work.pending` once, somewhere, and delivers each record on rank 0 as it arrives. After a failure (a run throws,
 /// delivery throws, or `work.stop` reports a problem) no new run is handed out, but runs already under way are still
 /// delivered. Returns the first problem on rank 0 (code 1, or work.stop's code), and code 0 on the other ranks; pass it
 /// to AgreeOnProblems.
