@@ -14,6 +14,7 @@
 
 #include "bristle/render/render.h"
 #include "bristle/scenarios/scenario.h"
+#include "bristle/viewer/viewer.h"
 #include "files.h"
 #include "interrupt.h"
 #include "run.h"
@@ -58,29 +59,6 @@ struct FigureResult {
   std::string error;
 };
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string FormatValue(double value) {
   if (!std::isfinite(value)) return "n/a";
   if (value == std::floor(value) && std::abs(value) < 1e12) return fmt::format("{}", static_cast<long long>(value));
@@ -92,11 +70,11 @@ std::string PanelList(const nlohmann::json& panels) {
   std::string html = "<ul>\n";
   for (const nlohmann::json& panel : panels) {
     std::string line =
-        fmt::format("({}) {}", panel["label"].get<std::string>(), Escape(panel["caption"].get<std::string>()));
+        fmt::format("({}) {}", panel["label"].get<std::string>(), HtmlEscape(panel["caption"].get<std::string>()));
     const std::string description = panel["description"].get<std::string>();
     if (!description.empty()) {
-      line +=
-          fmt::format(" &mdash; <code>{}</code>: {}", Escape(panel["event"].get<std::string>()), Escape(description));
+      line += fmt::format(" &mdash; <code>{}</code>: {}", HtmlEscape(panel["event"].get<std::string>()),
+                          HtmlEscape(description));
     }
     // A panel whose event never came says so in bold: it shows the end instead.
     if (!panel["reached"].get<bool>()) line = fmt::format("<strong>{}</strong>", line);
@@ -125,19 +103,20 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
           "measures beyond it.</p>\n";
       marked_beyond = true;
     }
-    html += "<h2>" + Escape(result.job->title) + "</h2>\n";
+    html += "<h2>" + HtmlEscape(result.job->title) + "</h2>\n";
     if (!result.error.empty()) {
-      html += "<p><strong>This figure failed:</strong> " + Escape(result.error) + "</p>\n";
+      html += "<p><strong>This figure failed:</strong> " + HtmlEscape(result.error) + "</p>\n";
       continue;
     }
     const RunReport& report = result.report;
-    html += "<p>" + Escape(result.job->caption) + "</p>\n";
+    html += "<p>" + HtmlEscape(result.job->caption) + "</p>\n";
     html += PanelList(report.summary["panels"]);
     if (report.figure)
-      html += fmt::format("<p><img src=\"{}/figure.png\" alt=\"{}\"></p>\n", result.folder, Escape(result.job->title));
+      html +=
+          fmt::format("<p><img src=\"{}/figure.png\" alt=\"{}\"></p>\n", result.folder, HtmlEscape(result.job->title));
     if (result.job->beyond_paper) {
       html += fmt::format("<p><img src=\"{}/contacts.png\" alt=\"where contacts happened: {}\" width=\"480\"></p>\n",
-                          result.folder, Escape(result.job->title));
+                          result.folder, HtmlEscape(result.job->title));
     }
     if (report.video) {
       const std::string name = report.video->filename().string();
@@ -154,8 +133,8 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
                       result.folder);
     }
     const nlohmann::json& summary = report.summary;
-    html += "<table><tr><th>scenario</th><td><code>" + Escape(summary["scenario"].get<std::string>()) + "</code> (" +
-            Escape(summary["behavior"].get<std::string>()) + ", seed " +
+    html += "<table><tr><th>scenario</th><td><code>" + HtmlEscape(summary["scenario"].get<std::string>()) +
+            "</code> (" + HtmlEscape(summary["behavior"].get<std::string>()) + ", seed " +
             std::to_string(summary["seed"].get<std::uint64_t>()) + ")</td></tr>\n";
     html +=
         fmt::format("<tr><th>success</th><td>{}</td></tr>\n",
@@ -163,7 +142,7 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
                                            : std::string("no"));
     html += fmt::format("<tr><th>rounds run</th><td>{}</td></tr>\n", report.rounds);
     for (const auto& [name, value] : report.outcome.metrics) {
-      html += "<tr><th>" + Escape(name) + "</th><td>" + FormatValue(value) + "</td></tr>\n";
+      html += "<tr><th>" + HtmlEscape(name) + "</th><td>" + FormatValue(value) + "</td></tr>\n";
     }
     html += fmt::format("<tr><th>contacts</th><td>{} robot-robot, {} robot-wall</td></tr>\n",
                         summary["contacts"]["robot_robot"].get<std::int64_t>(),

@@ -91,6 +91,18 @@ std::string ScriptSafe(const std::string& json) {
   return out;
 }
 
+std::string ColorJson(const Rgb& c) { return fmt::format("#{:02x}{:02x}{:02x}", c.r, c.g, c.b); }
+
+constexpr int kCosBits = 14;  // the cosine table's fixed point
+constexpr std::int64_t kCosOne = std::int64_t{1} << kCosBits;
+
+template <std::size_t N>
+std::string_view Asset(const unsigned char (&bytes)[N]) {
+  return {reinterpret_cast<const char*>(bytes), N};
+}
+
+}  // namespace
+
 std::string HtmlEscape(std::string_view text) {
   std::string out;
   for (const char c : text) {
@@ -113,18 +125,6 @@ std::string HtmlEscape(std::string_view text) {
   }
   return out;
 }
-
-std::string ColorJson(const Rgb& c) { return fmt::format("#{:02x}{:02x}{:02x}", c.r, c.g, c.b); }
-
-constexpr int kCosBits = 14;  // the cosine table's fixed point
-constexpr std::int64_t kCosOne = std::int64_t{1} << kCosBits;
-
-template <std::size_t N>
-std::string_view Asset(const unsigned char (&bytes)[N]) {
-  return {reinterpret_cast<const char*>(bytes), N};
-}
-
-}  // namespace
 
 ViewerTrace::ViewerTrace(const WorldDef& def, std::size_t robots, ViewerOptions options)
     : m_def(def), m_robots(robots), m_options(std::move(options)) {

@@ -74,6 +74,9 @@ struct ViewerContact {
   double y = 0.0;                  ///< contact point when the bodies first touched (room units; begun contacts)
 };
 
+/// `text` with <, >, & and " written as HTML entities (for page text and attribute values).
+std::string HtmlEscape(std::string_view text);
+
 /// The encoder behind ViewerRecorder: appends rounds to a compact byte trace (see docs/viewer.md).
 class ViewerTrace {
  public:
