@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Scenario errors: their text, the edit distance behind "did you mean", and the depth pre-scan.
+// Scenario errors: their text, the edit distance behind "did you mean", and the pre-scans (key depth,
+// characters toml++ 3.3 mishandles).
 #include "bristle/scenarios/scenario.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -99,6 +101,109 @@ int FirstTooDeepKeyLine(std::string_view text, std::size_t limit) {
     }
   }
   return 0;
+}
+
+namespace {
+
+// The code point starting at text[i] (UTF-8) and its length in bytes; a malformed sequence is one byte.
+std::pair<std::uint32_t, std::size_t> DecodeUtf8(std::string_view text, std::size_t i) {
+  const auto lead = static_cast<unsigned char>(text[i]);
+  const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+  if (length == 1 || i + length > text.size()) return {lead, 1};
+  std::uint32_t code = lead & (0x3FU >> (length - 1));
+  for (std::size_t k = 1; k < length; ++k) {
+    const auto next = static_cast<unsigned char>(text[i + k]);
+    if ((next & 0xC0U) != 0x80U) return {lead, 1};
+    code = (code << 6U) | (next & 0x3FU);
+  }
+  return {code, length};
+}
+
+// "U+00E9", or "byte 0xFF" where the text is not UTF-8.
+std::string DescribeCharacter(std::string_view text, std::size_t i) {
+  const auto [code, length] = DecodeUtf8(text, i);
+  std::array<char, 32> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), length == 1 ? "byte 0x%02X" : "U+%04X", static_cast<unsigned>(code));
+  return buffer.data();
+}
+
+}  // namespace
+
+// toml++ 3.3 (Debian 12's libtomlplusplus-dev) asks is_non_ascii_horizontal_whitespace() about a
+// non-ASCII character wherever whitespace may stand: between tokens, and after a backslash in a basic
+// string (an escape, or a line-ending backslash and the blanks after it). That generated table reaches
+// __builtin_unreachable() for U+00A1..U+0499 and U+FCE6..U+FEFE, which is undefined behaviour
+// (marzer/tomlplusplus #190 and #295, fixed upstream by PR #305, after 3.3). Valid TOML 1.0 has no
+// non-ASCII character in any of those places except first on a line after a line-ending backslash, so
+// the scan refuses them all before toml++ sees the text. It follows strings and comments as toml++
+// does; toml++ stops at its first error, so where the two could disagree (after malformed text)
+// toml++ never gets that far.
+UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
+  int line = 1;
+  std::size_t line_start = 0;
+  const auto found = [&](std::size_t at, const std::string& what) {
+    int column = 1;
+    for (std::size_t k = line_start; k < at; ++k) column += (static_cast<unsigned char>(text[k]) & 0xC0U) != 0x80U;
+    return UnsafeCharacter{line, column, DescribeCharacter(text, at) + what};
+  };
+  const auto newline = [&](std::size_t at) {
+    ++line;
+    line_start = at + 1;
+  };
+  const auto non_ascii = [&](std::size_t at) {
+    return at < text.size() && static_cast<unsigned char>(text[at]) >= 0x80;
+  };
+  const auto blank = [&](std::size_t at) { return at < text.size() && (text[at] == ' ' || text[at] == '\t'); };
+  std::size_t i = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a byte-order mark, which toml++ skips
+  while (i < text.size()) {
+    const char c = text[i];
+    if (c == '\n') {
+      newline(i++);
+    } else if (c == '#') {
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const std::string closing(text.substr(i, 3) == std::string(3, c) ? 3 : 1, c);
+      const bool multi_line = closing.size() == 3;
+      i += closing.size();
+      while (i < text.size()) {
+        if (text.substr(i, closing.size()) == closing) {
+          i += closing.size();
+          // A multi-line string may end with one or two quotes of its own before the closing three.
+          for (int extra = 0; multi_line && extra < 2 && i < text.size() && text[i] == c; ++extra) ++i;
+          break;
+        }
+        if (text[i] == '\n') {
+          if (!multi_line) break;  // toml++ reports the unterminated string here
+          newline(i++);
+          continue;
+        }
+        if (c != '"' || text[i] != '\\') {
+          ++i;
+          continue;
+        }
+        // After a backslash toml++ skips blanks when it looks for a line end, testing each character.
+        std::size_t k = i + 1;
+        while (blank(k)) ++k;
+        if (non_ascii(k)) return found(k, " after a backslash in a string");
+        if (!multi_line || k >= text.size() || (text[k] != '\n' && text[k] != '\r')) {
+          i += 2;  // an escape: its letter cannot end the string
+          continue;
+        }
+        // A line-ending backslash: toml++ skips blanks and line ends, then tests the next character.
+        i = k;
+        while (blank(i) || (i < text.size() && (text[i] == '\n' || text[i] == '\r'))) {
+          if (text[i] == '\n') newline(i);
+          ++i;
+        }
+        if (non_ascii(i)) return found(i, " first on a line after a line-ending backslash in a string");
+      }
+    } else if (non_ascii(i)) {
+      return found(i, " outside a string or comment");
+    } else {
+      ++i;
+    }
+  }
+  return {};
 }
 
 std::string FormatNumber(double value) {

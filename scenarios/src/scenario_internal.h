@@ -35,6 +35,18 @@ std::string SizeProblem(const std::string& what, std::size_t bytes);
 /// recurses once per level and would overflow the stack).
 int FirstTooDeepKeyLine(std::string_view text, std::size_t limit);
 
+/// A character the toml++ pre-scan refuses: where it is and what it is.
+struct UnsafeCharacter {
+  int line = 0;         ///< 1-based line; 0 = none found
+  int column = 0;       ///< 1-based column, in characters
+  std::string problem;  ///< "U+00E9 outside a string or comment", for the message
+};
+
+/// The first non-ASCII character toml++ 3.3 would run through its whitespace table (outside strings and
+/// comments, or after a backslash in a basic string), or line 0: that table is undefined behaviour for
+/// U+00A1..U+0499 and U+FCE6..U+FEFE (marzer/tomlplusplus #190, #295; fixed upstream after 3.3).
+UnsafeCharacter FirstUnsafeCharacter(std::string_view text);
+
 /// `value` as the default ostream writes it (the key table's defaults).
 std::string FormatNumber(double value);
 

@@ -68,12 +68,15 @@ class Loader {
   // Puts an override's value into the document at its key path, creating tables on the way.
   void ApplyOverride(const Override& item) {
     if (item.key.empty()) throw Error(item.origin, item.origin, 0, 0, "", "no key given", "key.path=value", "");
-    toml::table parsed;
-    try {
-      parsed = toml::parse("value = " + item.value, item.origin);
-    } catch (const toml::parse_error&) {
-      // Not a TOML value: take it as text, so --set behavior.name=circle needs no quotes.
-      parsed = toml::table{{"value", item.value}};
+    // Not a TOML value: take it as text, so --set behavior.name=circle needs no quotes. Text that
+    // toml++ 3.3 cannot scan safely (FirstUnsafeCharacter) is never a TOML value either.
+    toml::table parsed{{"value", item.value}};
+    if (const std::string line = "value = " + item.value; FirstUnsafeCharacter(line).line == 0) {
+      try {
+        parsed = toml::parse(line, item.origin);
+      } catch (const toml::parse_error&) {
+        parsed = toml::table{{"value", item.value}};
+      }
     }
     const std::vector<std::string> parts = SplitPath(item.key);
     toml::table* table = &m_root;
@@ -668,6 +671,13 @@ Scenario ParseScenario(std::string_view text, std::string_view file_name, std::s
   if (text.size() > kMaxScenarioBytes) {
     throw ScenarioError(file, file, 0, 0, "", SizeProblem("the scenario is", text.size()),
                         "at most " + std::to_string(kMaxScenarioBytes) + " bytes", "");
+  }
+  if (const UnsafeCharacter bad = FirstUnsafeCharacter(text); bad.line > 0) {
+    throw ScenarioError(Where(file, bad.line, bad.column), file, bad.line, bad.column, "",
+                        "malformed TOML: " + bad.problem,
+                        "non-ASCII characters inside \"quoted strings\" and # comments only (and not first on a "
+                        "line continued by a backslash: toml++ 3.3 cannot read that)",
+                        "");
   }
   if (const int line = FirstTooDeepKeyLine(text, kMaxKeyDepth); line > 0) {
     throw ScenarioError(Where(file, line, 1), file, line, 1, "",

@@ -69,6 +69,47 @@ TEST(ScenarioTest, MalformedTomlNamesTheLine) {
   EXPECT_NE(std::string(error.what()).find("malformed TOML"), std::string::npos);
 }
 
+// toml++ 3.3's whitespace table is undefined behaviour for U+00A1..U+0499 and U+FCE6..U+FEFE; the loader
+// refuses those characters where toml++ would test them, and names the place (FirstUnsafeCharacter).
+TEST(ScenarioTest, NonAsciiWhereTomlAllowsOnlyAsciiIsRefusedWithItsPlace) {
+  const ScenarioError outside = ErrorOf("robots = 3\n  \xC2\xA7 = 2\n");  // U+00A7 as a key
+  EXPECT_EQ(outside.Line(), 2);
+  EXPECT_EQ(outside.Column(), 3);
+  EXPECT_NE(std::string(outside.what()).find("U+00A7 outside a string or comment"), std::string::npos);
+  EXPECT_NE(std::string(outside.what()).find("test.toml:2:3"), std::string::npos);
+
+  const ScenarioError start = ErrorOf("\xEF\xB9\xBF# U+FE7F first, as the fuzzer found it\nrobots = 3\n");
+  EXPECT_EQ(start.Line(), 1);
+  EXPECT_NE(std::string(start.what()).find("U+FE7F"), std::string::npos);
+
+  // marzer/tomlplusplus #190: a line-ending backslash, then a non-ASCII character first on the next line.
+  const ScenarioError continued = ErrorOf("behavior.name = \"\"\"\\\n    \xC2\xA7\"\"\"\n");
+  EXPECT_EQ(continued.Line(), 2);
+  EXPECT_EQ(continued.Column(), 5);
+  EXPECT_NE(std::string(continued.what()).find("line-ending backslash"), std::string::npos);
+
+  const ScenarioError escape = ErrorOf("behavior.name = \"a\\ \xC3\xA9\"\n");
+  EXPECT_NE(std::string(escape.what()).find("U+00E9 after a backslash"), std::string::npos);
+
+  const ScenarioError not_utf8 = ErrorOf("robots = 3 \xFF\n");
+  EXPECT_NE(std::string(not_utf8.what()).find("byte 0xFF"), std::string::npos);
+}
+
+TEST(ScenarioTest, NonAsciiInStringsAndCommentsStillLoads) {
+  const Scenario s = ParseScenario(
+      "\xEF\xBB\xBF# \xCF\x83 = 0.05 (U+03C3), \xEF\xB9\xBF\nbehavior.name = \"scripted\" # \xC2\xA7\n"
+      "robots = 4\n",
+      "utf8.toml");
+  EXPECT_EQ(s.robots, 4);
+  // A quoted key may hold any character: toml++ reads it, and the loader reports the unknown key.
+  const ScenarioError quoted = ErrorOf("robots = 3\n\"\xC3\xA9\" = 1\n");
+  EXPECT_EQ(quoted.Key(), "\xC3\xA9");
+  EXPECT_EQ(std::string(quoted.what()).find("malformed TOML"), std::string::npos);
+  // A --set value toml++ cannot scan is text, as any value that is not TOML is.
+  const ScenarioError error = ErrorOf("robots = 3\n", {ParseSetOption("behavior.name=Schw\xC3\xA4rme")});
+  EXPECT_NE(std::string(error.what()).find("Schw\xC3\xA4rme"), std::string::npos);
+}
+
 TEST(ScenarioTest, UnknownKeySuggestsTheNearest) {
   const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n\n[robot]\ndiamter = 0.3\n");
   EXPECT_EQ(error.Key(), "robot.diamter");
