@@ -28,3 +28,21 @@ set_tests_properties(my_bristle.sweep_table PROPERTIES DEPENDS my_bristle.sweep
                      PASS_REGULAR_EXPRESSION "mean_distance.*\napproach,10,0,")
 add_test(NAME my_bristle.budget COMMAND my-bristle budget ${_scenario} --out ${_out}/budget)
 set_tests_properties(my_bristle.budget PROPERTIES PASS_REGULAR_EXPRESSION "ns per Decide")
+add_test(NAME my_bristle.budget_json COMMAND ${CMAKE_COMMAND} -E cat ${_out}/budget/budget.json)
+set_tests_properties(my_bristle.budget_json PROPERTIES DEPENDS my_bristle.budget
+                     PASS_REGULAR_EXPRESSION "\"behavior\": \"approach\".*\"decide_ns_p10\"")
+add_test(NAME my_bristle.validate COMMAND my-bristle validate ${_scenario})
+set_tests_properties(my_bristle.validate PROPERTIES PASS_REGULAR_EXPRESSION "name = \"approach\"")
+add_test(NAME my_bristle.frames COMMAND my-bristle run ${_scenario} --frames --rounds 6 --quiet --out ${_out}/frames)
+add_test(NAME my_bristle.frames_written COMMAND ${CMAKE_COMMAND} -E cat ${_out}/frames/frames/frame_000001.png)
+set_tests_properties(my_bristle.frames_written PROPERTIES DEPENDS my_bristle.frames PASS_REGULAR_EXPRESSION "PNG")
+# A sweep split in two shards and merged: the same table as the sweep above.
+foreach(_k 1 2)
+  add_test(NAME my_bristle.shard${_k} COMMAND my-bristle sweep ${_scenario} --noise 0,0.05 --seeds 1..3 --shard ${_k}/2
+                                              --no-plots --quiet --out ${_out}/shard${_k})
+endforeach()
+add_test(NAME my_bristle.merge COMMAND my-bristle merge ${_out}/shard1 ${_out}/shard2 --no-plots --out ${_out}/merged)
+set_tests_properties(my_bristle.merge PROPERTIES DEPENDS "my_bristle.shard1;my_bristle.shard2")
+add_test(NAME my_bristle.merged_table COMMAND ${CMAKE_COMMAND} -E compare_files ${_out}/merged/table.csv
+                                              ${_out}/sweep/table.csv)
+set_tests_properties(my_bristle.merged_table PROPERTIES DEPENDS "my_bristle.merge;my_bristle.sweep")

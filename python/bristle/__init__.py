@@ -12,6 +12,7 @@ holds what `bristle run --trace --contacts` writes and `Result.save(dir)` writes
 docs/python.md documents every name.
 """
 
+import collections.abc
 import csv
 import io
 import json
@@ -27,11 +28,12 @@ from pathlib import Path
 import numpy as np
 
 from . import _bristle, _data
-from ._bristle import Decision, Limits, Perception, ScenarioError, STATUS_NAMES
+from ._bristle import Decision, Limits, MAX_PAYLOAD_BYTES, Perception, ScenarioError, STATUS_NAMES
 
 __version__ = _bristle.VERSION
 __all__ = [
-    "Controller", "Decision", "Limits", "Perception", "Result", "Scenario", "ScenarioError", "STATUS_NAMES",
+    "Controller", "Decision", "Limits", "MAX_PAYLOAD_BYTES", "Perception", "Result", "Scenario", "ScenarioError",
+    "STATUS_NAMES",
     "behaviors", "load", "run", "sweep",
 ]
 
@@ -103,10 +105,24 @@ def _cli_text(value):
     return _toml_value(value)
 
 
+def _set_items(set):
+    """`set`'s (key, value) pairs; a TypeError naming what was given unless it maps key paths (str) to values."""
+    if set is None:
+        return []
+    if not isinstance(set, collections.abc.Mapping):
+        raise TypeError(f"set={set!r}: a dict of scenario key paths to values, such as {{'sensing.sigma': 0.05}}; "
+                        f"got a {type(set).__name__}")
+    for key in set:
+        if not isinstance(key, str):
+            raise TypeError(f"set: key {key!r} is a {type(key).__name__}; keys are scenario key paths (str), "
+                            f"such as 'sensing.sigma'")
+    return list(set.items())
+
+
 def _overrides(seed=None, noise=None, robots=None, rounds=None, set=None):
     """The keyword arguments as the command line's overrides: (key, TOML value, option as the CLI spells it)."""
     given = []
-    for key, value in (set or {}).items():
+    for key, value in _set_items(set):
         given.append((key, _cli_text(value), f"--set {key}={_cli_text(value)}"))
     for value, key, option in ((seed, "seed", "--seed"), (noise, "sensing.sigma", "--noise"),
                                (robots, "robots", "--robots"), (rounds, "rounds", "--rounds")):
@@ -138,7 +154,9 @@ class Scenario:
     @classmethod
     def from_toml(cls, text, name=None):
         """Parses scenario text (messages say "<toml>:LINE:COLUMN"); `name` when the text has no `name` key."""
-        return cls._make(("text", str(text), name), [])
+        if not isinstance(text, str):
+            raise TypeError(f"Scenario.from_toml: text must be a str of TOML, got a {type(text).__name__}")
+        return cls._make(("text", text, name), [])
 
     def _with(self, overrides):
         return self if not overrides else Scenario._make(self._source, self._overrides + list(overrides))
@@ -347,8 +365,10 @@ def sweep(scenario, *, noise=None, robots=None, seeds="1..20", set=None, jobs=2,
     fixed = list(base._overrides)
     if base._source[0] == "text" and not base._resolved.given:
         fixed.insert(0, ("name", json.dumps(base.name), "name"))
+    if isinstance(jobs, bool) or not isinstance(jobs, numbers.Integral) or not 0 <= jobs <= 1024:
+        raise ValueError(f"jobs={jobs!r}: a whole number of worker threads, 1 .. 1024, or 0 = all cores")
     sets = []
-    for key, values in (set or {}).items():
+    for key, values in _set_items(set):
         sets.append(f"{key}={_list_text(values if isinstance(values, (list, tuple)) else [values])}")
     scratch = tempfile.mkdtemp(prefix="bristle-sweep-")
     try:

@@ -86,10 +86,11 @@ std::filesystem::path ShippedScenarioDir() {
     std::error_code missing;
     if (std::filesystem::is_directory(installed, missing)) return installed;
   }
+  // A downstream program that is not installed: the installed Bristle package it was built against
+  // (even when its build folder happens to lie inside Bristle's).
+  if (!PackageDataDir().empty()) return PackageDataDir() / "scenarios";
   // A program in Bristle's own build tree reads the sources' folder.
   if (!error && IsInside(exe, BRISTLE_BUILD_DIR)) return BRISTLE_SCENARIO_DIR;
-  // A downstream program that is not installed: the installed Bristle package it was built against.
-  if (!PackageDataDir().empty()) return PackageDataDir() / "scenarios";
   // Code of this build loaded by another program (the Python module under python3): the sources'.
   std::error_code missing;
   if (std::filesystem::is_directory(BRISTLE_SCENARIO_DIR, missing)) return BRISTLE_SCENARIO_DIR;

@@ -210,7 +210,7 @@ std::vector<FigureEvent> PanelEventsOf(std::string_view behavior) {
   std::vector<FigureEvent> events = {
       {"start", "the initial placement (round 0)"},
       {"end", "the last round run"},
-      {"success", "the round the success criterion was first reported"},
+      {"success", "the first round the success criterion held on the run so far (where a stop-on-success run ends)"},
   };
   for (FigureEvent& event : FigureEventsOf(behavior)) events.push_back(std::move(event));
   return events;

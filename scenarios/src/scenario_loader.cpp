@@ -546,8 +546,17 @@ class Loader {
       names.push_back(event.name);
       listed += (listed.empty() ? "" : "; ") + event.name + " (" + event.doc + ")";
     }
+    // The shift examples use an event of this behavior (its first own one, else "end").
+    std::string example = "end";
+    for (const std::string& name : names) {
+      if (name != "start" && name != "end" && name != "success") {
+        example = name;
+        break;
+      }
+    }
     const std::string allowed = "1 .. 8 entries, each a round (integer >= 0) or an event of " + scenario.behavior +
-                                ", optionally shifted by rounds (\"first_close-5\", \"part2+2\"): " + listed;
+                                ", optionally shifted by rounds (\"" + example + "-5\", \"" + example +
+                                "+2\"): " + listed;
     const toml::array* items = node->as_array();
     if (items == nullptr || items->empty() || items->size() > 8) {
       throw ErrorAt("render.panels", node, "must be an array of 1 to 8 panels", allowed);

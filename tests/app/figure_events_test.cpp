@@ -201,6 +201,50 @@ TEST_F(FigureEventsTest, ShippedFiguresReachEveryEventAndTheTraceShowsItThere) {
   }
 }
 
+// Every event each paper behavior defines (not only those the shipped panels name) is reached on its
+// shipped figure run, at the round trace.csv shows; "success" at the summary's success round.
+TEST_F(FigureEventsTest, ShippedFiguresReachEveryEventTheirBehaviorDefines) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> figures = {
+      {"fig1_rendezvous_leader", {"all_stopped"}},
+      {"fig2_follow_leader", {"first_close", "second_close"}},
+      {"fig3_circle", {"half_on_circle", "part2", "first_aware", "all_aware"}},
+      {"fig4_com_rendezvous", {"heading_in", "leader_stop", "all_stopped"}},
+  };
+  for (const auto& [name, own] : figures) {
+    SCOPED_TRACE(name);
+    std::string panels = "[\"start\", \"success\"";
+    for (const std::string& event : own) panels += ", \"" + event + "\"";
+    panels += "]";
+    std::string err;
+    ASSERT_EQ(Bristle("run " + name + " --trace --figure --quiet --set render.width=64 --set render.height=64 --set " +
+                          "'render.panels=" + panels + "' --out all-" + name,
+                      &err),
+              0)
+        << err;
+    const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / ("all-" + name) / "summary.json"));
+    const Trace trace = ReadTrace(m_dir / ("all-" + name) / "trace.csv");
+    ASSERT_EQ(summary["panels"].size(), own.size() + 2);
+    for (const nlohmann::json& panel : summary["panels"]) {
+      SCOPED_TRACE(panel.dump());
+      EXPECT_TRUE(panel["reached"].get<bool>());
+      const std::string event = panel["event"].get<std::string>();
+      if (event == "success") {
+        // The first round the criterion held on the run so far: where a run that stops on success ends
+        // (fig1, fig3, fig4); follow_leader judges the whole run and keeps going (fig2).
+        EXPECT_TRUE(summary["success"].get<bool>());
+        if (name == "fig2_follow_leader") {
+          EXPECT_LE(panel["event_round"].get<std::int64_t>(), summary["rounds"].get<std::int64_t>());
+        } else {
+          EXPECT_EQ(panel["event_round"], summary["rounds"]);
+        }
+      } else if (!(name == "fig4_com_rendezvous" && event == "all_stopped")) {
+        // (D's all_stopped also needs speed 0, which trace.csv does not hold.)
+        EXPECT_EQ(EventFromTrace(event, trace, summary["rounds"].get<std::int64_t>()), panel["event_round"]);
+      }
+    }
+  }
+}
+
 TEST_F(FigureEventsTest, AnEventNeverReachedIsCaptionedSoAndShowsTheEnd) {
   std::ofstream(m_dir / "short.toml") << "behavior.name = \"follow_leader\"\nrobots = 8\nrounds = 30\n"
                                          "[render]\nwidth = 64\nheight = 64\n"

@@ -48,3 +48,12 @@ step(${CMAKE_CTEST_COMMAND} --test-dir ${WORK}/build --output-on-failure)
 # Installed next to nothing of Bristle's: it finds the shipped scenarios through the package.
 step(${CMAKE_COMMAND} --install ${WORK}/build --prefix ${WORK}/mine)
 step(${WORK}/mine/bin/my-bristle validate fig2_follow_leader)
+# Neither it nor the uninstalled program in the downstream build folder (which lies inside Bristle's
+# build tree here) may read the source tree: both list the package's scenarios.
+foreach(program ${WORK}/mine/bin/my-bristle ${WORK}/build/my-bristle)
+  step(${program} list)
+  string(FIND "${step_out}" "Shipped scenarios (${WORK}/prefix/share/bristle/scenarios)" found)
+  if(found EQUAL -1)
+    message(FATAL_ERROR "${program} does not read the installed package's scenarios:\n${step_out}")
+  endif()
+endforeach()

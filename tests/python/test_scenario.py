@@ -66,6 +66,23 @@ def test_bad_values_are_type_errors_before_the_loader():
         bristle.run(SCENARIO, set={"robots": object()})
 
 
+def test_bad_argument_types_name_what_was_given():
+    with pytest.raises(TypeError, match=r"set=\[.*a dict of scenario key paths to values.*got a list"):
+        bristle.run(SCENARIO, set=["robots", 3])
+    with pytest.raises(TypeError, match=r"set: key 3 is a int; keys are scenario key paths"):
+        bristle.load(SCENARIO, set={3: 4})
+    with pytest.raises(TypeError, match=r"from_toml: text must be a str of TOML, got a NoneType"):
+        bristle.Scenario.from_toml(None)
+    for jobs in ("x", -1, 2.5, 2000, True):
+        with pytest.raises(ValueError, match=r"jobs=.*1 \.\. 1024, or 0 = all cores"):
+            bristle.sweep(SCENARIO, seeds=1, jobs=jobs)
+
+
+def test_max_payload_bytes_is_the_radio_limit():
+    assert bristle.MAX_PAYLOAD_BYTES == bristle._bristle.MAX_PAYLOAD_BYTES == 64
+    assert "MAX_PAYLOAD_BYTES" in bristle.__all__
+
+
 def test_behaviors_list_the_registry_with_defaults():
     listed = bristle.behaviors()
     names = [b["name"] for b in listed]

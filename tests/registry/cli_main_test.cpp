@@ -3,8 +3,10 @@
 #include "bristle/cli/main.h"
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -102,6 +104,22 @@ TEST(CliMain, NameClashWithAShippedBehaviorExitsTwoWithTheName) {
   EXPECT_NE(message.find("behavior 'com_rendezvous' is already registered (a behavior shipped with Bristle"),
             std::string::npos)
       << message;
+}
+
+// Every way a downstream main may call it compiles and registers: no extras, empty braces, a braced list
+// of BehaviorInfo, a vector of BehaviorInfo (generic metrics, "no criterion").
+TEST(CliMain, EveryOverloadCompilesAndRegistersPlainBehaviors) {
+  std::string list = "list";
+  std::string program = "my-bristle";
+  std::array<char*, 3> argv{program.data(), list.data(), nullptr};
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(cli::Main(2, argv.data()), 0);
+  EXPECT_EQ(cli::Main(2, argv.data(), {}), 0);
+  EXPECT_EQ(cli::Main(2, argv.data(), {IdleInfo("cli_braced_info")}), 0);
+  EXPECT_EQ(cli::Main(2, argv.data(), std::vector<BehaviorInfo>{IdleInfo("cli_vector_info")}), 0);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("cli_braced_info"), std::string::npos) << out;
+  EXPECT_NE(out.find("cli_vector_info"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -240,6 +240,11 @@ TEST(ScenarioTest, PanelEventsAreTheBehaviorsOwnAndBadShiftsAreErrors) {
   }
   EXPECT_EQ(unknown.Allowed().find("half_on_circle"), std::string::npos)
       << "the circle's events are not follow_leader's";
+  // The shift examples name this behavior's own events, not another's.
+  EXPECT_EQ(unknown.Allowed().find("part2"), std::string::npos) << unknown.Allowed();
+  const ScenarioError scripted = ErrorOf("behavior.name = \"scripted\"\n[render]\npanels = [\"first_close\"]\n");
+  EXPECT_EQ(scripted.Allowed().find("first_close"), std::string::npos) << scripted.Allowed();
+  EXPECT_NE(scripted.Allowed().find("\"end-5\""), std::string::npos) << scripted.Allowed();
   for (const char* bad : {"\"part2\"", "\"start-1\"", "\"end+1\"", "\"first_close-1001\"", "\"first_close+0\"",
                           "\"first close\"", "\"first_close-\"", "\"first_close-2x\"", "-3", "1.5"}) {
     const ScenarioError error =

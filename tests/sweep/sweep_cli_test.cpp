@@ -90,13 +90,53 @@ TEST_F(SweepCli, PlotsAreDrawn) {
   }
 }
 
+// A behavior without a success criterion (scripted, as a downstream one without evaluator): the sweep's
+// success columns are empty rather than 0, sigma50 says "no criterion", budget.json has success null.
+TEST_F(SweepCli, NoCriterionLeavesSuccessEmptyInTablesAndBudget) {
+  ASSERT_EQ(Bristle("sweep contact_demo --noise 0,0.05 --seeds 1..2 --no-plots --quiet --out sw"), 0) << m_err;
+  std::istringstream table(ReadFile(m_dir / "sw" / "table.csv"));
+  std::string header;
+  std::string row;
+  std::getline(table, header);
+  ASSERT_EQ(header.rfind("behavior,robots,noise,runs,successes,rate,ci_low,ci_high,median_rounds,", 0), 0U) << header;
+  int rows = 0;
+  while (std::getline(table, row)) {
+    ++rows;
+    EXPECT_NE(row.find(",2,,,,,,"), std::string::npos) << "runs 2, then five empty success columns: " << row;
+  }
+  EXPECT_EQ(rows, 2);
+  const std::string sigma50 = ReadFile(m_dir / "sw" / "sigma50.csv");
+  EXPECT_NE(sigma50.find("\nscripted,6,2,4,,,,no criterion"), std::string::npos) << sigma50;
+  ASSERT_EQ(Bristle("budget contact_demo --rounds 20 --instructions off --out bud"), 0) << m_err;
+  const nlohmann::json budget = nlohmann::json::parse(ReadFile(m_dir / "bud" / "budget.json"));
+  EXPECT_TRUE(budget["success"].is_null()) << budget.dump();
+  EXPECT_TRUE(budget["success_round"].is_null());
+}
+
 TEST_F(SweepCli, ReproduceQuick) {
   ASSERT_EQ(Bristle("reproduce --quick --quiet --out rep"), 0) << m_err;
   const std::string report = ReadFile(m_dir / "rep" / "reproduction.md");
-  for (const char* part : {"## Claims", "## Literal against robust", "## Ablation", "## Crowding", "## Sweeps"}) {
+  for (const char* part : {"## Claims", "## Literal against robust", "## Ablation", "## Crowding",
+                           "## C: neighbour determination against n and sigma",
+                           "## Crowd: collisions in follow the leader, transitive against direct", "## Sweeps"}) {
     EXPECT_NE(report.find(part), std::string::npos) << part;
   }
-  EXPECT_NE(report.find("| 10 |"), std::string::npos);  // ten claims
+  // Twelve claims, each with a verdict; claim 5 is the collision claim, measured on the crowd sweep.
+  const auto claim_row = [&report](int number) {
+    const std::size_t at = report.find("\n| " + std::to_string(number) + " | ");
+    return at == std::string::npos ? std::string() : report.substr(at + 1, report.find('\n', at + 1) - at - 1);
+  };
+  for (int number = 1; number <= 12; ++number) {
+    const std::string row = claim_row(number);
+    ASSERT_FALSE(row.empty()) << "claim " << number;
+    EXPECT_TRUE(row.find("**holds**") != std::string::npos || row.find("**partly holds**") != std::string::npos ||
+                row.find("**does not hold**") != std::string::npos || row.find("**") != std::string::npos)
+        << row;
+  }
+  EXPECT_NE(claim_row(5).find("collisions"), std::string::npos) << claim_row(5);
+  EXPECT_NE(claim_row(5).find("transitive / direct contacts, paired per n"), std::string::npos) << claim_row(5);
+  EXPECT_NE(claim_row(8).find("n = 30"), std::string::npos) << claim_row(8);
+  EXPECT_TRUE(fs::exists(m_dir / "rep" / "plots" / "B-crowd-contacts.png"));
   EXPECT_TRUE(fs::exists(m_dir / "rep" / "sigma50.csv"));
   EXPECT_EQ(ReadFile(m_dir / "rep" / "sigma50.csv").rfind("sweep,behavior,robots,", 0), 0U);
 }

@@ -10,6 +10,7 @@
 // BehaviorEntry (a behavior with its evaluator). docs/extending.md walks through it.
 #pragma once
 
+#include <initializer_list>
 #include <utility>
 #include <vector>
 
@@ -36,10 +37,16 @@ int RunMain(int argc, char** argv, std::vector<bristle::BehaviorEntry> extra, co
 /// Runs the command line on `argc`/`argv` with `extra` behaviors registered next to the shipped
 /// ones (generic metrics, success "no criterion"). Returns the exit code: 0 success, 2 bad usage or
 /// bad input (also a name in `extra` that is taken), 1 any other failure.
-inline int Main(int argc, char** argv, std::vector<bristle::BehaviorInfo> extra = {}) {
+inline int Main(int argc, char** argv, std::vector<bristle::BehaviorInfo> extra) {
   std::vector<bristle::BehaviorEntry> entries;
   for (bristle::BehaviorInfo& info : extra) entries.push_back(bristle::BehaviorEntry{std::move(info), {}, {}, {}, {}});
   return RunMain(argc, argv, std::move(entries), BRISTLE_CLI_PACKAGE_DATA_DIR);
+}
+
+/// The same for a braced list, `Main(argc, argv, {MyBehavior()})`, and for none: `Main(argc, argv)` and
+/// `Main(argc, argv, {})` (an initializer list is the best match for braces, so neither is ambiguous).
+inline int Main(int argc, char** argv, std::initializer_list<bristle::BehaviorInfo> extra = {}) {
+  return Main(argc, argv, std::vector<bristle::BehaviorInfo>(extra));
 }
 
 /// The same, for behaviors that bring their evaluator, main metric or field rules (BehaviorEntry).

@@ -172,8 +172,8 @@ std::string ResolvedToml(const Scenario& scenario);
 nlohmann::json ResolvedJson(const Scenario& scenario);
 
 /// The folder of the scenarios shipped with Bristle: $BRISTLE_SCENARIOS when set; else, for an installed
-/// program (<prefix>/bin/NAME), <prefix>/share/bristle/scenarios; for a program in Bristle's build tree,
-/// the sources' scenarios/; else the installed package's (SetPackageDataDir), never the source tree.
+/// program (<prefix>/bin/NAME), <prefix>/share/bristle/scenarios; for a downstream program, the installed
+/// package's (SetPackageDataDir), never the source tree; for a program in Bristle's build tree, the sources'.
 std::filesystem::path ShippedScenarioDir();
 
 /// The installed Bristle package's data folder (<prefix>/share/bristle) a downstream program was built
