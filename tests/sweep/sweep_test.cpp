@@ -56,10 +56,10 @@ TEST(ExactSignTest, KnownValues) {
   EXPECT_NEAR(ExactSignTest(20, 0), 2.0 * std::pow(0.5, 20), 1e-15);  // 1.9e-06, every pair one way
   EXPECT_NEAR(ExactSignTest(14, 6), 0.1153, 0.00005);                 // 2 * P(X <= 6), X ~ Bin(20, 1/2)
   EXPECT_NEAR(ExactSignTest(17, 3), 0.002577, 0.000001);
-  EXPECT_DOUBLE_EQ(ExactSignTest(6, 14), ExactSignTest(14, 6));        // two-sided: direction does not matter
-  EXPECT_DOUBLE_EQ(ExactSignTest(5, 5), 1.0);                          // capped at 1
-  EXPECT_DOUBLE_EQ(ExactSignTest(0, 0), 1.0);                          // no discordant pair, no evidence
-  EXPECT_NEAR(ExactSignTest(1, 0), 1.0, 1e-15);                        // one pair cannot reach any level
+  EXPECT_DOUBLE_EQ(ExactSignTest(6, 14), ExactSignTest(14, 6));  // two-sided: direction does not matter
+  EXPECT_DOUBLE_EQ(ExactSignTest(5, 5), 1.0);                    // capped at 1
+  EXPECT_DOUBLE_EQ(ExactSignTest(0, 0), 1.0);                    // no discordant pair, no evidence
+  EXPECT_NEAR(ExactSignTest(1, 0), 1.0, 1e-15);                  // one pair cannot reach any level
 }
 
 TEST(CensoredMedian, FailuresCountAtTheLimit) {
