@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,10 @@ struct UnsafeCharacter {
 /// comments, or after a backslash in a basic string), or line 0: that table is undefined behaviour for
 /// U+00A1..U+0499 and U+FCE6..U+FEFE (marzer/tomlplusplus #190, #295; fixed upstream after 3.3).
 UnsafeCharacter FirstUnsafeCharacter(std::string_view text);
+
+/// The byte offset of the first byte of `text` that is not well-formed UTF-8 (RFC 3629: no overlong
+/// forms, surrogates or code points above U+10FFFF), or nullopt when all of it is.
+std::optional<std::size_t> FirstInvalidUtf8(std::string_view text);
 
 /// `value` as the default ostream writes it (the key table's defaults).
 std::string FormatNumber(double value);

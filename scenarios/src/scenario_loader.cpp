@@ -2,6 +2,8 @@
 // The TOML loader: a scenario file (or text) with --set overrides, checked key by key.
 #include "bristle/scenarios/scenario.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -69,7 +71,14 @@ class Loader {
   void ApplyOverride(const Override& item) {
     if (item.key.empty()) throw Error(item.origin, item.origin, 0, 0, "", "no key given", "key.path=value", "");
     // Not a TOML value: take it as text, so --set behavior.name=circle needs no quotes. Text that
-    // toml++ 3.3 cannot scan safely (FirstUnsafeCharacter) is never a TOML value either.
+    // toml++ 3.3 cannot scan safely (FirstUnsafeCharacter) is never a TOML value either. Text must be
+    // UTF-8, as a TOML file is: toml++ would write a stray byte as a \u escape of another character.
+    if (const auto bad = FirstInvalidUtf8(item.value)) {
+      throw Error(item.origin.substr(0, 80), item.origin.substr(0, 80), 0, 0, item.key,
+                  fmt::format("the value is not UTF-8 text (byte 0x{:02X} at byte {} of the value)",
+                              static_cast<unsigned char>(item.value[*bad]), *bad + 1),
+                  "a TOML value, or UTF-8 text", "");
+    }
     toml::table parsed{{"value", item.value}};
     if (const std::string line = "value = " + item.value; FirstUnsafeCharacter(line).line == 0) {
       try {

@@ -95,6 +95,23 @@ TEST(ScenarioTest, NonAsciiWhereTomlAllowsOnlyAsciiIsRefusedWithItsPlace) {
   EXPECT_NE(std::string(not_utf8.what()).find("byte 0xFF"), std::string::npos);
 }
 
+// A --set value taken as text must be UTF-8 like a file: a stray byte would be written back as a \u escape
+// of another character, and the resolved TOML would not load back to the same scenario.
+TEST(ScenarioTest, SetValuesThatAreNotUtf8AreRefused) {
+  for (const char* bad : {"name=lea\x96" "er", "name=\xC0\xAF", "name=\xED\xA0\x80", "name=\xF4\x90\x80\x80",
+                          "name=\xE2\x82"}) {
+    const ScenarioError error = ErrorOf("robots = 3\n", {ParseSetOption(bad)});
+    EXPECT_EQ(error.Key(), "name") << bad;
+    EXPECT_NE(std::string(error.what()).find("not UTF-8 text (byte 0x"), std::string::npos) << error.what();
+  }
+  const ScenarioError stray = ErrorOf("robots = 3\n", {ParseSetOption("name=lea\x96" "er")});
+  EXPECT_NE(std::string(stray.what()).find("byte 0x96 at byte 4 of the value"), std::string::npos) << stray.what();
+  const Scenario s = ParseScenario("behavior.name = \"scripted\"\n", "t.toml",
+                                   std::vector<Override>{ParseSetOption("name=Schw\xC3\xA4rme-\xF0\x9F\x90\x9C")});
+  EXPECT_EQ(s.name, "Schw\xC3\xA4rme-\xF0\x9F\x90\x9C");
+  EXPECT_EQ(ParseScenario(ResolvedToml(s), "r.toml").name, s.name);
+}
+
 TEST(ScenarioTest, NonAsciiInStringsAndCommentsStillLoads) {
   const Scenario s = ParseScenario(
       "\xEF\xBB\xBF# \xCF\x83 = 0.05 (U+03C3), \xEF\xB9\xBF\nbehavior.name = \"scripted\" # \xC2\xA7\n"
