@@ -45,21 +45,36 @@ Command CircleController::BandCommand(std::optional<double> toP) {
     m_recentCount = 0;
     return m_lastCommand;
   }
+  UpdateNoiseEstimate(*toP);
+  const double sigma = m_config.noise_rounds > 0 ? m_noiseSigma : 0.0;
+  Debounce(RawZone(*toP, sigma));
+  const std::size_t window = ApproachWindow(sigma);
+  const std::optional<double> drop = ApproachDrop(*toP, window);
+  RememberReading(*toP);
+  const Command command{m_config.speed, ZoneTurn(drop, window)};
+  TrackExcursion(command.turn);
+  m_pendingEntryTurn = 0.0;  // made now, or (Decide) held again when the robot stands this round
+  m_lastCommand = command;
+  return command;
+}
+
+void CircleController::UpdateNoiseEstimate(double toP) {
   // The robot's own noise estimate: along any arc the robot drives, d_iP bends slowly (a hard turn
   // changes its rate by at most speed * sin(max_turn) once), so the second difference of successive
   // readings is almost all noise, with E|e| = sigma * sqrt(6) * sqrt(2 / pi) for Gaussian readings.
-  if (m_recentCount >= 2) {
-    const double last = m_recent[(m_recentHead + kRecent - 1) % kRecent];
-    const double before = m_recent[(m_recentHead + kRecent - 2) % kRecent];
-    const double second = std::abs(*toP - 2.0 * last + before);
-    ++m_secondSamples;
-    // A plain mean at first, then a running mean over about noise_rounds rounds.
-    const double weight = std::max(1.0 / static_cast<double>(m_secondSamples),
-                                   m_config.noise_rounds > 0 ? 1.0 / m_config.noise_rounds : 0.0);
-    m_meanAbsSecond += weight * (second - m_meanAbsSecond);
-    m_noiseSigma = m_meanAbsSecond / (std::sqrt(6.0) * std::sqrt(2.0 / std::numbers::pi));
-  }
-  const double sigma = m_config.noise_rounds > 0 ? m_noiseSigma : 0.0;
+  if (m_recentCount < 2) return;
+  const double last = m_recent[(m_recentHead + kRecent - 1) % kRecent];
+  const double before = m_recent[(m_recentHead + kRecent - 2) % kRecent];
+  const double second = std::abs(toP - 2.0 * last + before);
+  ++m_secondSamples;
+  // A plain mean at first, then a running mean over about noise_rounds rounds.
+  const double weight = std::max(1.0 / static_cast<double>(m_secondSamples),
+                                 m_config.noise_rounds > 0 ? 1.0 / m_config.noise_rounds : 0.0);
+  m_meanAbsSecond += weight * (second - m_meanAbsSecond);
+  m_noiseSigma = m_meanAbsSecond / (std::sqrt(6.0) * std::sqrt(2.0 / std::numbers::pi));
+}
+
+BandZone CircleController::RawZone(double toP, double sigma) const {
   const double half = 0.5 * m_config.band;
   // Hysteresis (robust, edge_margin estimated sigmas): leaving the zone in force takes a reading
   // that far past its edge, so readings scattered around an edge do not flip the zone.
@@ -76,7 +91,10 @@ Command CircleController::BandCommand(std::optional<double> toP) {
       low += margin;
     }
   }
-  const BandZone raw = *toP < low ? BandZone::Inner : *toP > high ? BandZone::Outer : BandZone::Band;
+  return toP < low ? BandZone::Inner : toP > high ? BandZone::Outer : BandZone::Band;
+}
+
+void CircleController::Debounce(BandZone raw) {
   const BandZone before = m_zone;
   if (!m_haveZone) {
     m_haveZone = true;
@@ -96,9 +114,9 @@ Command CircleController::BandCommand(std::optional<double> toP) {
   }
   m_previous = before;
   if (m_previous == BandZone::Band && m_zone == BandZone::Outer) ++m_crossings;
-  std::optional<double> derivative;
-  if (m_lastToP) derivative = *toP - *m_lastToP;
-  m_lastToP = toP;
+}
+
+std::size_t CircleController::ApproachWindow(double sigma) const {
   // The approach test's drop: over one round, or (robust approach_margin) over as many rounds as
   // it takes for approach_rate per round to stand approach_margin noise sigmas above the noise
   // of a difference of two readings (sqrt(2) sigma).
@@ -107,57 +125,68 @@ Command CircleController::BandCommand(std::optional<double> toP) {
     const double rounds = std::ceil(m_config.approach_margin * std::sqrt(2.0) * sigma / m_config.approach_rate);
     window = static_cast<std::size_t>(std::clamp(rounds, 1.0, static_cast<double>(kRecent)));
   }
-  std::optional<double> drop;
+  return window;
+}
+
+std::optional<double> CircleController::ApproachDrop(double toP, std::size_t window) const {
   if (window == 1) {
-    if (derivative) drop = -*derivative;
-  } else if (m_recentCount >= window) {
-    drop = m_recent[(m_recentHead + kRecent - window) % kRecent] - *toP;
+    if (!m_lastToP) return std::nullopt;
+    const double derivative = toP - *m_lastToP;
+    return -derivative;
   }
-  m_recent[m_recentHead] = *toP;
+  if (m_recentCount < window) return std::nullopt;
+  return m_recent[(m_recentHead + kRecent - window) % kRecent] - toP;
+}
+
+void CircleController::RememberReading(double toP) {
+  m_lastToP = toP;
+  m_recent[m_recentHead] = toP;
   m_recentHead = (m_recentHead + 1) % kRecent;
   m_recentCount = std::min(m_recentCount + 1, kRecent);
+}
 
-  Command command{m_config.speed, 0.0};
+double CircleController::ZoneTurn(std::optional<double> drop, std::size_t window) {
   switch (m_zone) {
     case BandZone::Band:
-      // Memory rule 1: on entering the band, turn hard against the turn that brought the robot in.
-      if (m_previous == BandZone::Inner) {
-        command.turn = EntryTurn(1.0);
-      } else if (m_previous == BandZone::Outer) {
-        command.turn = EntryTurn(-1.0);
-      } else if (m_config.hold_entry_turn && m_pendingEntryTurn != 0.0) {
-        command.turn = m_pendingEntryTurn;  // robust: the entry turn a stand swallowed, made now
-      } else {
-        command.turn = m_config.speed / m_config.radius;  // (6): the circle's own turn radius
-      }
-      m_entryTurn = m_previous != BandZone::Band || (m_config.hold_entry_turn && m_pendingEntryTurn != 0.0);
-      break;
+      return BandTurn();
     case BandZone::Inner:
-      command.turn = -m_config.inner_turn;  // (5): slightly right, outwards for counterclockwise travel
-      break;
-    case BandZone::Outer: {
-      if (m_config.approach_rate > 0.0 && drop && *drop >= m_config.approach_rate * static_cast<double>(window)) {
-        command.turn = 0.0;  // robust: already closing in on P, go straight instead of looping
-        break;
-      }
-      // (7) with memory rule 2: a tighter left turn for the first crossings, easing towards r.
-      const double k = static_cast<double>(m_crossings);
-      const double fraction = m_config.outer_fraction + (1.0 - m_config.outer_fraction) * k / (k + 2.0);
-      command.turn = std::min(m_config.max_turn, m_config.speed / (fraction * m_config.radius));
-      break;
-    }
+      return -m_config.inner_turn;  // (5): slightly right, outwards for counterclockwise travel
+    case BandZone::Outer:
+      return OuterTurn(drop, window);
   }
+  return 0.0;
+}
+
+double CircleController::BandTurn() {
+  m_entryTurn = m_previous != BandZone::Band || (m_config.hold_entry_turn && m_pendingEntryTurn != 0.0);
+  // Memory rule 1: on entering the band, turn hard against the turn that brought the robot in.
+  if (m_previous == BandZone::Inner) return EntryTurn(1.0);
+  if (m_previous == BandZone::Outer) return EntryTurn(-1.0);
+  if (m_config.hold_entry_turn && m_pendingEntryTurn != 0.0) {
+    return m_pendingEntryTurn;  // robust: the entry turn a stand swallowed, made now
+  }
+  return m_config.speed / m_config.radius;  // (6): the circle's own turn radius
+}
+
+double CircleController::OuterTurn(std::optional<double> drop, std::size_t window) const {
+  if (m_config.approach_rate > 0.0 && drop && *drop >= m_config.approach_rate * static_cast<double>(window)) {
+    return 0.0;  // robust: already closing in on P, go straight instead of looping
+  }
+  // (7) with memory rule 2: a tighter left turn for the first crossings, easing towards r.
+  const double k = static_cast<double>(m_crossings);
+  const double fraction = m_config.outer_fraction + (1.0 - m_config.outer_fraction) * k / (k + 2.0);
+  return std::min(m_config.max_turn, m_config.speed / (fraction * m_config.radius));
+}
+
+void CircleController::TrackExcursion(double turn) {
   if (m_zone != BandZone::Band) {
     m_entryTurn = false;
-    m_outsideTurn += command.turn;  // taken back in StandInstead when the robot stands this round
+    m_outsideTurn += turn;  // taken back in StandInstead when the robot stands this round
     ++m_outsideRounds;
   } else {
     m_outsideTurn = 0.0;
     m_outsideRounds = 0;
   }
-  m_pendingEntryTurn = 0.0;  // made now, or (Decide) held again when the robot stands this round
-  m_lastCommand = command;
-  return command;
 }
 
 std::optional<Message> CircleController::Communicate(const Perception& perception) {

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: MIT
 // circle's parameters (with the measurements behind each default) and the settings of one robot.
 #include <algorithm>
+#include <initializer_list>
 
 #include "bristle/behaviors/circle.h"
 #include "bristle/behaviors/filter_params.h"
 #include "bristle/behaviors/variant.h"
 
 namespace bristle {
+namespace {
 
-std::vector<ParamSpec> CircleParams() {
-  return WithFilterParams({
+// Part 1 as the paper gives it: the variant, the beacon, the band and Eqns (5)-(7) (with robust's wider band).
+std::vector<ParamSpec> BandRuleParams() {
+  return {
       VariantParam(),
       {"beacon",
        ParamType::Text,
@@ -55,6 +58,12 @@ std::vector<ParamSpec> CircleParams() {
        {},
        "(7): turn radius r*(f+(1-f)k/(k+2)) after k crossings (6)->(7); f = 0.5 corrects hard at first, then eases to "
        "r"},
+  };
+}
+
+// Part 1's robust changes: debouncing, the straight approach, the own noise estimate and the entry-turn rules.
+std::vector<ParamSpec> RobustBandParams() {
+  return {
       {"edge_debounce_rounds",
        ParamType::Int,
        std::int64_t{2},
@@ -116,6 +125,12 @@ std::vector<ParamSpec> CircleParams() {
        "turn after it is no harder than the turning the robot did outside (0 = always the hard turn); a noisy "
        "graze of the outer edge otherwise kicks the robot 10 degrees outwards again (n 15, seeds 1-60: 60/60 at sigma "
        "0.01 and 58/60 at 0.05 with 2, against 59/60 and 54/60 with 0; 4 and more lose sigma-0 seeds)"},
+  };
+}
+
+// Part 2: when it starts, the probe that tells front from back, the link checks and the broadcast list.
+std::vector<ParamSpec> PartTwoParams() {
+  return {
       {"settle_rounds",
        ParamType::Int,
        std::int64_t{20},
@@ -163,7 +178,20 @@ std::vector<ParamSpec> CircleParams() {
        {},
        "nearest robots listed per part-2 broadcast (4 bytes each, capped by the radio); 4 covers both neighbours "
        "twice"},
-  });
+  };
+}
+
+// The groups one after another, in the order given (the order `bristle list` shows).
+std::vector<ParamSpec> Joined(std::initializer_list<std::vector<ParamSpec>> groups) {
+  std::vector<ParamSpec> all;
+  for (const std::vector<ParamSpec>& group : groups) all.insert(all.end(), group.begin(), group.end());
+  return all;
+}
+
+}  // namespace
+
+std::vector<ParamSpec> CircleParams() {
+  return WithFilterParams(Joined({BandRuleParams(), RobustBandParams(), PartTwoParams()}));
 }
 
 CircleConfig MakeCircleConfig(const ControllerContext& context, const Params& params) {

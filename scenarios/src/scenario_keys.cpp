@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -36,9 +37,8 @@ std::vector<std::string> MakePaletteNames() {
 
 // ---- the key table -------------------------------------------------------------------------
 
-// Defaults of world keys are read from WorldDef, so the table never disagrees with the engine.
-std::vector<KeySpec> MakeKeys() {
-  const WorldDef d;
+// The run: its name, the swarm, its length and seed, the behavior, the room and the robot body.
+std::vector<KeySpec> RunKeys(const WorldDef& d) {
   const auto N = [](double value) { return FormatNumber(value); };
   return {
       {"name", KeyType::Text, "the file name without .toml", "any text", "",
@@ -60,6 +60,13 @@ std::vector<KeySpec> MakeKeys() {
        "largest forward distance in a round (paper: 0.10)"},
       {"robot.max_turn_deg", KeyType::Real, N(d.robot.max_turn * kDegreesPerRadian), "0 .. 180", "degrees per round",
        "largest heading change in a round (paper: 10)"},
+  };
+}
+
+// [sensing] and [radio]: what a robot can read and send, and how it errs.
+std::vector<KeySpec> SensingKeys(const WorldDef& d) {
+  const auto N = [](double value) { return FormatNumber(value); };
+  return {
       {"sensing.noise", KeyType::Text, "\"gaussian\"", "\"gaussian\", \"lognormal\", \"outlier\"", "",
        "distance error: gaussian = true + N(0, sigma^2) (paper II.B); lognormal = true x exp(N(0, sigma^2)) "
        "(RSSI-like); "
@@ -86,6 +93,12 @@ std::vector<KeySpec> MakeKeys() {
        "payload cap of one broadcast"},
       {"radio.loss", KeyType::Real, N(d.radio.loss), "0 .. 1", "",
        "probability that one delivery (sender to one receiver) is lost"},
+  };
+}
+
+// [faults]: dead sensors and radios, stuck motors and motor biases and noise.
+std::vector<KeySpec> FaultKeys() {
+  return {
       {"faults.dead_sensors", KeyType::List, "[]", "UIDs 1 .. n", "", "robots whose distance sensor gives nothing"},
       {"faults.dead_sensor_round", KeyType::Int, "1", "1 .. 1000000000", "round",
        "first round the dead sensors are dead"},
@@ -102,6 +115,13 @@ std::vector<KeySpec> MakeKeys() {
       {"faults.speed_noise", KeyType::Real, "0", "0 .. 10", "", "sd of per-round multiplicative speed noise"},
       {"faults.turn_noise_deg", KeyType::Real, "0", "0 .. 180", "degrees per round",
        "sd of per-round additive turn noise"},
+  };
+}
+
+// `threads` and [physics]: how a round is computed (neither changes what a robot decides).
+std::vector<KeySpec> PhysicsKeys(const WorldDef& d) {
+  const auto N = [](double value) { return FormatNumber(value); };
+  return {
       {"threads", KeyType::Int, N(d.threads), "1 .. 256", "threads",
        "threads for the per-robot phases (used from 128 robots on); any value gives the same bits"},
       {"physics.substeps", KeyType::Int, N(d.physics.substeps), "1 .. 1000", "Box2D steps per round",
@@ -120,6 +140,12 @@ std::vector<KeySpec> MakeKeys() {
        "Coulomb friction between bodies"},
       {"physics.no_reverse", KeyType::Bool, d.physics.no_reverse ? "true" : "false", "true, false", "",
        "bristles block sliding backwards"},
+  };
+}
+
+// [placement] and [field]: where robots start and the potential field P.
+std::vector<KeySpec> FieldKeys() {
+  return {
       {"placement.seed", KeyType::Int, "the value of seed", "0 .. 9223372036854775807", "",
        "seed of the random placement (set it to vary noise and placement separately)"},
       {"field.enabled", KeyType::Bool, "true for behavior circle, else false", "true, false", "",
@@ -131,6 +157,12 @@ std::vector<KeySpec> MakeKeys() {
       {"field.band", KeyType::Real,
        "the band the behavior steers for (behavior.params.band; wide_band in the robust circle), else 0",
        "0 .. room.size", "room units", "width of the band around the circle, drawn in frames"},
+  };
+}
+
+// [render]: frames, figures, video and their colours.
+std::vector<KeySpec> RenderKeys() {
+  return {
       {"render.width", KeyType::Int, "800", "16 .. 8192", "pixels", "frame width"},
       {"render.height", KeyType::Int, "800", "16 .. 8192", "pixels", "frame height"},
       {"render.every", KeyType::Int, "10", "1 .. 1000000000", "rounds", "a frame after every k-th round"},
@@ -150,6 +182,12 @@ std::vector<KeySpec> MakeKeys() {
        "rounds (integers >= 0) and events: \"start\", \"success\", \"end\" or the behavior's (`bristle list`), "
        "each optionally shifted, \"first_close-5\" or \"part2+2\" (at most 1000 before); 1 .. 8 panels",
        "", "figure panels (a), (b), ... in order"},
+  };
+}
+
+// [output]: what a run writes, and where.
+std::vector<KeySpec> OutputKeys() {
+  return {
       {"output.dir", KeyType::Text, "\"\" (= out/<name>/seed-<seed>)", "a folder path", "", "where a run writes"},
       {"output.trace", KeyType::Bool, "false", "true, false", "", "write trace.csv"},
       {"output.contacts", KeyType::Bool, "false", "true, false", "", "write contacts.csv"},
@@ -158,6 +196,20 @@ std::vector<KeySpec> MakeKeys() {
       {"output.video", KeyType::Text, "\"\" (none)", "a file name ending in .mp4 or .gif", "",
        "write a video (needs ffmpeg; frames are written instead when it is missing)"},
   };
+}
+
+// The sections one after another, in the order given.
+std::vector<KeySpec> Joined(std::initializer_list<std::vector<KeySpec>> sections) {
+  std::vector<KeySpec> all;
+  for (const std::vector<KeySpec>& section : sections) all.insert(all.end(), section.begin(), section.end());
+  return all;
+}
+
+// The whole table in the order `bristle list --keys` and docs/scenarios.md show. Defaults of world keys are
+// read from WorldDef, so the table never disagrees with the engine.
+std::vector<KeySpec> MakeKeys() {
+  const WorldDef d;
+  return Joined({RunKeys(d), SensingKeys(d), FaultKeys(), PhysicsKeys(d), FieldKeys(), RenderKeys(), OutputKeys()});
 }
 
 }  // namespace

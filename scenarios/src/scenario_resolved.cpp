@@ -49,11 +49,11 @@ toml::array UidArray(const std::vector<Uid>& uids) {
   return out;
 }
 
-toml::table ResolvedTable(const Scenario& s) {
-  const WorldDef& w = s.world;
+// behavior.params: every parameter with its resolved value (tables as arrays of rows).
+toml::table ParamsTable(const Params& values) {
   toml::table params;
   // Not a structured binding: clang before 16 (clang-tidy 14) cannot capture one in a lambda.
-  for (const auto& entry : s.params.Values()) {
+  for (const auto& entry : values.Values()) {
     const auto& name = entry.first;
     std::visit(
         [&](const auto& typed) {
@@ -66,16 +66,63 @@ toml::table ResolvedTable(const Scenario& s) {
         },
         entry.second);
   }
-  toml::array panels;
-  for (const PanelSpec& panel : s.render.panels) {
-    if (panel.kind == PanelSpec::Kind::Round) {
-      panels.push_back(panel.round);
-    } else {
-      panels.push_back(PanelText(panel));
+  return params;
+}
+
+// [sensing]: the reading model.
+toml::table SensingTable(const SensingDef& sensing) {
+  return toml::table{{"noise", NoiseName(sensing.noise)},
+                     {"sigma", sensing.sigma},
+                     {"range", sensing.range},
+                     {"outlier_fraction", sensing.outlier_fraction},
+                     {"outlier_max", sensing.outlier_max},
+                     {"bits", sensing.bits},
+                     {"period", sensing.period},
+                     {"max_neighbors", sensing.max_neighbors},
+                     {"dropout", sensing.dropout}};
+}
+
+// [faults]: the robots that fail, from when, and the motor biases and noise (angles in degrees).
+toml::table FaultsTable(const FaultDef& faults) {
+  return toml::table{{"dead_sensors", UidArray(faults.dead_sensors)},
+                     {"dead_sensor_round", faults.dead_sensor_round},
+                     {"dead_radios", UidArray(faults.dead_radios)},
+                     {"dead_radio_round", faults.dead_radio_round},
+                     {"stuck", UidArray(faults.stuck)},
+                     {"stuck_round", faults.stuck_round},
+                     {"speed_bias", faults.speed_bias},
+                     {"turn_bias_deg", faults.turn_bias * kDegreesPerRadian},
+                     {"speed_noise", faults.speed_noise},
+                     {"turn_noise_deg", faults.turn_noise * kDegreesPerRadian}};
+}
+
+// [physics]: the Box2D stepping and the bristles' drive.
+toml::table PhysicsTable(const PhysicsDef& physics) {
+  return toml::table{{"substeps", physics.substeps},
+                     {"velocity_iterations", physics.velocity_iterations},
+                     {"position_iterations", physics.position_iterations},
+                     {"drive_force", physics.drive_force},
+                     {"drive_torque", physics.drive_torque},
+                     {"ground_friction", physics.ground_friction},
+                     {"contact_friction", physics.contact_friction},
+                     {"no_reverse", physics.no_reverse}};
+}
+
+// [placement]: the placement seed, and the listed poses when the scenario lists them (headings in degrees).
+toml::table PlacementTable(const Scenario& s) {
+  toml::table placement{{"seed", static_cast<std::int64_t>(s.placement_seed)}};
+  if (!s.poses.empty()) {
+    toml::array robots;
+    for (const Pose& pose : s.poses) {
+      robots.push_back(toml::table{{"x", pose.x}, {"y", pose.y}, {"heading_deg", pose.heading * kDegreesPerRadian}});
     }
+    placement.insert("robots", std::move(robots));
   }
-  toml::table palette;
-  for (const auto& [name, colour] : s.render.palette) palette.insert(name, colour);
+  return placement;
+}
+
+// [field]: whether the potential field P (the beacon named "P") is placed, and where.
+toml::table FieldTable(const WorldDef& w) {
   const BeaconDef* field = nullptr;
   for (const BeaconDef& beacon : w.beacons) {
     if (beacon.name == "P") field = &beacon;
@@ -87,14 +134,36 @@ toml::table ResolvedTable(const Scenario& s) {
     field_table.insert("radius", field->ring_radius);
     field_table.insert("band", field->ring_band);
   }
-  toml::table placement{{"seed", static_cast<std::int64_t>(s.placement_seed)}};
-  if (!s.poses.empty()) {
-    toml::array robots;
-    for (const Pose& pose : s.poses) {
-      robots.push_back(toml::table{{"x", pose.x}, {"y", pose.y}, {"heading_deg", pose.heading * kDegreesPerRadian}});
+  return field_table;
+}
+
+// [render]: frame size and rate, the figure panels (rounds as integers, events as text) and the colours.
+toml::table RenderTable(const RenderSettings& render) {
+  toml::array panels;
+  for (const PanelSpec& panel : render.panels) {
+    if (panel.kind == PanelSpec::Kind::Round) {
+      panels.push_back(panel.round);
+    } else {
+      panels.push_back(PanelText(panel));
     }
-    placement.insert("robots", std::move(robots));
   }
+  toml::table palette;
+  for (const auto& [name, colour] : render.palette) palette.insert(name, colour);
+  return toml::table{{"width", render.width},
+                     {"height", render.height},
+                     {"every", render.every},
+                     {"trail", render.trail},
+                     {"fps", render.fps},
+                     {"panels", std::move(panels)},
+                     {"background", render.background},
+                     {"antialias", render.antialias},
+                     {"contact_rings", render.contact_rings},
+                     {"palette", std::move(palette)}};
+}
+
+// The whole resolved scenario, one table per TOML table of the scenario file.
+toml::table ResolvedTable(const Scenario& s) {
+  const WorldDef& w = s.world;
   return toml::table{
       {"name", s.name},
       {"description", s.description},
@@ -102,53 +171,20 @@ toml::table ResolvedTable(const Scenario& s) {
       {"rounds", s.rounds},
       {"seed", static_cast<std::int64_t>(w.seed)},
       {"threads", w.threads},
-      {"behavior", toml::table{{"name", s.behavior}, {"params", std::move(params)}}},
+      {"behavior", toml::table{{"name", s.behavior}, {"params", ParamsTable(s.params)}}},
       {"room", toml::table{{"size", w.room_size}}},
       {"robot", toml::table{{"diameter", w.robot.diameter},
                             {"max_step", w.robot.max_step},
                             {"max_turn_deg", w.robot.max_turn * kDegreesPerRadian}}},
-      {"sensing", toml::table{{"noise", NoiseName(w.sensing.noise)},
-                              {"sigma", w.sensing.sigma},
-                              {"range", w.sensing.range},
-                              {"outlier_fraction", w.sensing.outlier_fraction},
-                              {"outlier_max", w.sensing.outlier_max},
-                              {"bits", w.sensing.bits},
-                              {"period", w.sensing.period},
-                              {"max_neighbors", w.sensing.max_neighbors},
-                              {"dropout", w.sensing.dropout}}},
+      {"sensing", SensingTable(w.sensing)},
       {"radio", toml::table{{"range", w.radio.range},
                             {"max_bytes", static_cast<std::int64_t>(w.radio.max_bytes)},
                             {"loss", w.radio.loss}}},
-      {"faults", toml::table{{"dead_sensors", UidArray(w.faults.dead_sensors)},
-                             {"dead_sensor_round", w.faults.dead_sensor_round},
-                             {"dead_radios", UidArray(w.faults.dead_radios)},
-                             {"dead_radio_round", w.faults.dead_radio_round},
-                             {"stuck", UidArray(w.faults.stuck)},
-                             {"stuck_round", w.faults.stuck_round},
-                             {"speed_bias", w.faults.speed_bias},
-                             {"turn_bias_deg", w.faults.turn_bias * kDegreesPerRadian},
-                             {"speed_noise", w.faults.speed_noise},
-                             {"turn_noise_deg", w.faults.turn_noise * kDegreesPerRadian}}},
-      {"physics", toml::table{{"substeps", w.physics.substeps},
-                              {"velocity_iterations", w.physics.velocity_iterations},
-                              {"position_iterations", w.physics.position_iterations},
-                              {"drive_force", w.physics.drive_force},
-                              {"drive_torque", w.physics.drive_torque},
-                              {"ground_friction", w.physics.ground_friction},
-                              {"contact_friction", w.physics.contact_friction},
-                              {"no_reverse", w.physics.no_reverse}}},
-      {"placement", std::move(placement)},
-      {"field", std::move(field_table)},
-      {"render", toml::table{{"width", s.render.width},
-                             {"height", s.render.height},
-                             {"every", s.render.every},
-                             {"trail", s.render.trail},
-                             {"fps", s.render.fps},
-                             {"panels", std::move(panels)},
-                             {"background", s.render.background},
-                             {"antialias", s.render.antialias},
-                             {"contact_rings", s.render.contact_rings},
-                             {"palette", std::move(palette)}}},
+      {"faults", FaultsTable(w.faults)},
+      {"physics", PhysicsTable(w.physics)},
+      {"placement", PlacementTable(s)},
+      {"field", FieldTable(w)},
+      {"render", RenderTable(s.render)},
       {"output", toml::table{{"dir", s.output.dir},
                              {"trace", s.output.trace},
                              {"contacts", s.output.contacts},

@@ -144,6 +144,27 @@ class CircleController final : public Controller {
   void StandInstead(const Command& band);
   // Memory rule 1's entry turn (radians / round), `direction` +1 from the inner zone, -1 from the outer.
   double EntryTurn(double direction) const;
+  // BandCommand's stages, in the order it runs them on a reading `toP` of d_iP (room units).
+  // Updates the own noise estimate from the second difference of the last three readings.
+  void UpdateNoiseEstimate(double toP);
+  // The zone `toP` reads, with the edges moved by the hysteresis of the zone in force (`sigma`: estimated noise).
+  BandZone RawZone(double toP, double sigma) const;
+  // Makes `raw` the zone in force once debounced, remembers the zone before and counts (6)->(7) crossings.
+  void Debounce(BandZone raw);
+  // Rounds (1 .. kRecent) over which the straight approach measures d_iP's drop at noise `sigma`.
+  std::size_t ApproachWindow(double sigma) const;
+  // d_iP's drop over `window` rounds up to `toP` (room units), or none while too few readings are kept.
+  std::optional<double> ApproachDrop(double toP, std::size_t window) const;
+  // Keeps `toP` as the last reading and in the recent-readings ring.
+  void RememberReading(double toP);
+  // The turn (radians / round) of Eqns (5)-(7) for the zone in force, with the memory rules.
+  double ZoneTurn(std::optional<double> drop, std::size_t window);
+  // (6) and memory rule 1 (radians / round); marks whether the turn is an entry turn.
+  double BandTurn();
+  // (7) with memory rule 2, or straight (robust) while the approach `drop` over `window` rounds is fast enough.
+  double OuterTurn(std::optional<double> drop, std::size_t window) const;
+  // Adds `turn` to the excursion out of the band, or resets it in the band.
+  void TrackExcursion(double turn);
   void Discover(const Perception& perception, const HeardList& heard);
   // True when this round's readings or the neighbours' lists contradict the current links.
   bool LinksContradicted(const Perception& perception, const HeardList& heard) const;
