@@ -3,6 +3,8 @@
 // characters toml++ 3.3 mishandles).
 #include "bristle/scenarios/scenario.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -230,6 +232,47 @@ std::optional<std::size_t> FirstInvalidUtf8(std::string_view text) {
     i += length;
   }
   return std::nullopt;
+}
+
+// The pre-scans and size limits of ParseScenario, before toml++ sees any of the text.
+void CheckInputLimits(std::string_view text, const std::string& file, std::span<const Override> overrides) {
+  if (text.size() > kMaxScenarioBytes) {
+    throw ScenarioError(file, file, 0, 0, "", SizeProblem("the scenario is", text.size()),
+                        "at most " + std::to_string(kMaxScenarioBytes) + " bytes", "");
+  }
+  if (const UnsafeCharacter bad = FirstUnsafeCharacter(text); bad.line > 0) {
+    throw ScenarioError(Where(file, bad.line, bad.column), file, bad.line, bad.column, "",
+                        "malformed TOML: " + bad.problem,
+                        "non-ASCII characters inside \"quoted strings\" and # comments only (and not first on a "
+                        "line continued by a backslash: toml++ 3.3 cannot read that)",
+                        "");
+  }
+  if (const int line = FirstTooDeepKeyLine(text, kMaxKeyDepth); line > 0) {
+    throw ScenarioError(Where(file, line, 1), file, line, 1, "",
+                        "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
+                        "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
+  }
+  for (const Override& item : overrides) {
+    if (FirstTooDeepKeyLine(item.key + " = " + item.value, kMaxKeyDepth) > 0) {
+      throw ScenarioError(item.origin.substr(0, 80), item.origin.substr(0, 80), 0, 0, "",
+                          "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
+                          "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
+    }
+    if (item.value.size() + item.key.size() > kMaxOverrideBytes) {
+      throw ScenarioError(item.origin.substr(0, 80) + "...", item.origin.substr(0, 80), 0, 0, "",
+                          SizeProblem("the value is", item.value.size() + item.key.size()),
+                          "at most " + std::to_string(kMaxOverrideBytes) + " bytes", "");
+    }
+  }
+}
+
+void CheckOverrideIsUtf8(const Override& item) {
+  if (const auto bad = FirstInvalidUtf8(item.value)) {
+    throw ScenarioError(item.origin.substr(0, 80), item.origin.substr(0, 80), 0, 0, item.key,
+                        fmt::format("the value is not UTF-8 text (byte 0x{:02X} at byte {} of the value)",
+                                    static_cast<unsigned char>(item.value[*bad]), *bad + 1),
+                        "a TOML value, or UTF-8 text", "");
+  }
 }
 
 std::string FormatNumber(double value) {

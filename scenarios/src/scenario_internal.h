@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,6 +52,12 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text);
 /// The byte offset of the first byte of `text` that is not well-formed UTF-8 (RFC 3629: no overlong
 /// forms, surrogates or code points above U+10FFFF), or nullopt when all of it is.
 std::optional<std::size_t> FirstInvalidUtf8(std::string_view text);
+
+/// ParseScenario's checks before toml++ reads anything: sizes, FirstUnsafeCharacter, key depth (ScenarioError).
+void CheckInputLimits(std::string_view text, const std::string& file, std::span<const Override> overrides);
+
+/// A ScenarioError naming `item` when its value is not UTF-8 (FirstInvalidUtf8): the text a --set may hold.
+void CheckOverrideIsUtf8(const Override& item);
 
 /// `value` as the default ostream writes it (the key table's defaults).
 std::string FormatNumber(double value);

@@ -2,8 +2,6 @@
 // The TOML loader: a scenario file (or text) with --set overrides, checked key by key.
 #include "bristle/scenarios/scenario.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -73,12 +71,7 @@ class Loader {
     // Not a TOML value: take it as text, so --set behavior.name=circle needs no quotes. Text that
     // toml++ 3.3 cannot scan safely (FirstUnsafeCharacter) is never a TOML value either. Text must be
     // UTF-8, as a TOML file is: toml++ would write a stray byte as a \u escape of another character.
-    if (const auto bad = FirstInvalidUtf8(item.value)) {
-      throw Error(item.origin.substr(0, 80), item.origin.substr(0, 80), 0, 0, item.key,
-                  fmt::format("the value is not UTF-8 text (byte 0x{:02X} at byte {} of the value)",
-                              static_cast<unsigned char>(item.value[*bad]), *bad + 1),
-                  "a TOML value, or UTF-8 text", "");
-    }
+    CheckOverrideIsUtf8(item);
     toml::table parsed{{"value", item.value}};
     if (const std::string line = "value = " + item.value; FirstUnsafeCharacter(line).line == 0) {
       try {
@@ -685,35 +678,7 @@ class Loader {
 }  // namespace
 
 Scenario ParseScenario(std::string_view text, std::string_view file_name, std::span<const Override> overrides) {
-  const std::string file(file_name);
-  if (text.size() > kMaxScenarioBytes) {
-    throw ScenarioError(file, file, 0, 0, "", SizeProblem("the scenario is", text.size()),
-                        "at most " + std::to_string(kMaxScenarioBytes) + " bytes", "");
-  }
-  if (const UnsafeCharacter bad = FirstUnsafeCharacter(text); bad.line > 0) {
-    throw ScenarioError(Where(file, bad.line, bad.column), file, bad.line, bad.column, "",
-                        "malformed TOML: " + bad.problem,
-                        "non-ASCII characters inside \"quoted strings\" and # comments only (and not first on a "
-                        "line continued by a backslash: toml++ 3.3 cannot read that)",
-                        "");
-  }
-  if (const int line = FirstTooDeepKeyLine(text, kMaxKeyDepth); line > 0) {
-    throw ScenarioError(Where(file, line, 1), file, line, 1, "",
-                        "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
-                        "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
-  }
-  for (const Override& item : overrides) {
-    if (FirstTooDeepKeyLine(item.key + " = " + item.value, kMaxKeyDepth) > 0) {
-      throw ScenarioError(item.origin.substr(0, 80), item.origin.substr(0, 80), 0, 0, "",
-                          "a key or table is nested more than " + std::to_string(kMaxKeyDepth) + " levels deep",
-                          "tables nested at most " + std::to_string(kMaxKeyDepth) + " levels", "");
-    }
-    if (item.value.size() + item.key.size() > kMaxOverrideBytes) {
-      throw ScenarioError(item.origin.substr(0, 80) + "...", item.origin.substr(0, 80), 0, 0, "",
-                          SizeProblem("the value is", item.value.size() + item.key.size()),
-                          "at most " + std::to_string(kMaxOverrideBytes) + " bytes", "");
-    }
-  }
+  CheckInputLimits(text, std::string(file_name), overrides);
   return Loader(std::string(file_name), overrides).Load(text);
 }
 
