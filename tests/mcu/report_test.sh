@@ -7,17 +7,8 @@
 # toolchain or qemu is missing.  report_test.sh SOURCE_DIR RECORDER WORK_DIR
 set -euo pipefail
 src=$1 recorder=$2 work=$3
-for tool in arm-none-eabi-g++ arm-none-eabi-size qemu-system-arm; do
-  if ! command -v "$tool" >/dev/null; then
-    echo "SKIPPED: $tool not found (bash scripts/setup mcu installs scripts/packages-mcu.txt)"
-    exit 77
-  fi
-done
-rm -rf "$work" && mkdir -p "$work/out"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
-cmake -S "$src" -B "$work/build" -G Ninja "${launcher[@]}" -DCMAKE_TOOLCHAIN_FILE="$src/cmake/toolchains/arm-none-eabi-cortex-m0plus.cmake" \
-  -DCMAKE_BUILD_TYPE=MinSizeRel -DBRISTLE_MCU=ON -DBRISTLE_WARNINGS_AS_ERRORS=ON >/dev/null
+source "$(dirname "${BASH_SOURCE[0]}")/mcu_setup.sh"
+mkdir -p "$work/out"
 cmake --build "$work/build" >/dev/null
 for pair in fig1_rendezvous_leader:rendezvous_leader fig2_follow_leader:follow_leader fig3_circle:circle \
             fig4_com_rendezvous:com_rendezvous contact_demo:scripted; do
