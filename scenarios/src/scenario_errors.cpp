@@ -107,25 +107,34 @@ int FirstTooDeepKeyLine(std::string_view text, std::size_t limit) {
 
 namespace {
 
-// The code point starting at text[i] (UTF-8) and its length in bytes; a malformed sequence is one byte.
-std::pair<std::uint32_t, std::size_t> DecodeUtf8(std::string_view text, std::size_t i) {
+// The code point starting at text[i] and its length in bytes, or nullopt where the bytes there are not
+// well-formed UTF-8 (RFC 3629: no overlong forms, surrogates or code points above U+10FFFF).
+std::optional<std::pair<std::uint32_t, std::size_t>> DecodeUtf8(std::string_view text, std::size_t i) {
   const auto lead = static_cast<unsigned char>(text[i]);
-  const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
-  if (length == 1 || i + length > text.size()) return {lead, 1};
-  std::uint32_t code = lead & (0x3FU >> (length - 1));
+  if (lead < 0x80) return std::pair<std::uint32_t, std::size_t>{lead, 1};
+  const std::size_t length = lead >= 0xC2 && lead <= 0xDF ? 2 : lead >= 0xE0 && lead <= 0xEF ? 3
+                             : lead >= 0xF0 && lead <= 0xF4                 ? 4
+                                                                            : 0;
+  if (length == 0 || i + length > text.size()) return std::nullopt;
+  std::uint32_t code = lead & (0x7FU >> length);
   for (std::size_t k = 1; k < length; ++k) {
     const auto next = static_cast<unsigned char>(text[i + k]);
-    if ((next & 0xC0U) != 0x80U) return {lead, 1};
+    if ((next & 0xC0U) != 0x80U) return std::nullopt;
     code = (code << 6U) | (next & 0x3FU);
   }
-  return {code, length};
+  const std::uint32_t smallest = length == 2 ? 0x80 : length == 3 ? 0x800 : 0x10000;
+  if (code < smallest || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return std::nullopt;
+  return std::pair<std::uint32_t, std::size_t>{code, length};
 }
 
 // "U+00E9", or "byte 0xFF" where the text is not UTF-8.
 std::string DescribeCharacter(std::string_view text, std::size_t i) {
-  const auto [code, length] = DecodeUtf8(text, i);
   std::array<char, 32> buffer{};
-  std::snprintf(buffer.data(), buffer.size(), length == 1 ? "byte 0x%02X" : "U+%04X", static_cast<unsigned>(code));
+  if (const auto decoded = DecodeUtf8(text, i)) {
+    std::snprintf(buffer.data(), buffer.size(), "U+%04X", static_cast<unsigned>(decoded->first));
+  } else {
+    std::snprintf(buffer.data(), buffer.size(), "byte 0x%02X", static_cast<unsigned>(static_cast<unsigned char>(text[i])));
+  }
   return buffer.data();
 }
 
@@ -209,27 +218,10 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
 }
 
 std::optional<std::size_t> FirstInvalidUtf8(std::string_view text) {
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    if (lead < 0x80) {
-      ++i;
-      continue;
-    }
-    // The sequence length, and the smallest code point it may encode (anything below is overlong).
-    const std::size_t length = lead >= 0xC2 && lead <= 0xDF ? 2 : lead >= 0xE0 && lead <= 0xEF ? 3
-                               : lead >= 0xF0 && lead <= 0xF4                 ? 4
-                                                                              : 0;
-    if (length == 0 || i + length > text.size()) return i;
-    std::uint32_t code = lead & (0x7FU >> length);
-    for (std::size_t k = 1; k < length; ++k) {
-      const auto next = static_cast<unsigned char>(text[i + k]);
-      if ((next & 0xC0U) != 0x80U) return i;
-      code = (code << 6U) | (next & 0x3FU);
-    }
-    const std::uint32_t smallest = length == 2 ? 0x80 : length == 3 ? 0x800 : 0x10000;
-    if (code < smallest || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
-    i += length;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto decoded = DecodeUtf8(text, i);
+    if (!decoded) return i;
+    i += decoded->second;
   }
   return std::nullopt;
 }
