@@ -77,7 +77,7 @@ class Loader {
       try {
         parsed = toml::parse(line, item.origin);
       } catch (const toml::parse_error&) {
-        parsed = toml::table{{"value", item.value}};
+        // Not TOML: `parsed` still holds the text (an assignment that throws leaves it as it was).
       }
     }
     const std::vector<std::string> parts = SplitPath(item.key);
