@@ -13,7 +13,8 @@
 // <sensing> is "allpairs" (every robot reads and hears every other; room 10 for n <= 20, else
 // 0.4 robots per square unit), "range" (sensing and radio range 1.0 in a room grown to the
 // paper's density, 15 robots per 100 square units) or "d<density>" (range 1.0 in a room of
-// <density> robots per square unit: d0.4, d1.0, d2.0; issue 18's density target).
+// <density> robots per square unit: d0.4, d1.0, d2.0; issue 18's density target); a suffix
+// "-adaptive" runs the density series with physics.adaptive_substeps.
 // items_per_second is robot-rounds per second; bench/engine/report.py turns the JSON output
 // into ratios, ns per (robot, other robot) pair above the physics, and log-log slopes.
 #include <benchmark/benchmark.h>
@@ -66,6 +67,7 @@ struct Sensing {
   bool ranged = false;
   double density = 0.0;  // robots per square unit; 0 = the mode's own (all-pairs 0.4, range the paper's)
   double sigma = 0.0;    // distance noise (room units)
+  bool adaptive = false; // physics.adaptive_substeps
   std::string Name() const {
     char name[32];
     if (density > 0.0) {
@@ -78,6 +80,7 @@ struct Sensing {
       std::snprintf(name, sizeof name, "-sigma%g", sigma);
       text += name;
     }
+    if (adaptive) text += "-adaptive";
     return text;
   }
 };
@@ -144,6 +147,7 @@ Scene MakeScene(const std::string& behavior, int n, const Sensing& sensing) {
   scene.def.sensing.range = range;
   scene.def.radio.range = range;
   scene.def.sensing.sigma = sensing.sigma;
+  scene.def.physics.adaptive_substeps = sensing.adaptive;
   scene.def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
   scene.info = behavior == "read_all" ? &ReadAllInfo() : bristle::FindBehavior(behavior);
   if (scene.info == nullptr) return scene;
@@ -247,6 +251,10 @@ int main(int argc, char** argv) {
   // 10,000 (issue 18: engine cost above the physics must not grow with density).
   for (const double density : {0.4, 1.0, 2.0}) {
     for (const auto& behavior : behaviors) RegisterPair(behavior, Sensing{true, density}, {1000, 10000});
+  }
+  // The same with physics.adaptive_substeps (robots nothing can touch skip Box2D's substeps).
+  for (const double density : {0.4, 1.0, 2.0}) {
+    for (const auto& behavior : behaviors) RegisterPair(behavior, Sensing{true, density, 0.0, true}, {1000, 10000});
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

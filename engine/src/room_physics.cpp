@@ -25,6 +25,7 @@
 
 #include <box2d/b2_timer.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <numbers>
@@ -43,6 +44,8 @@ constexpr double kWallThickness = 1.0;
 RoomPhysics::RoomPhysics() { m_world.SetAllowSleeping(false); }
 
 void RoomPhysics::Populate(const WorldDef& def, std::span<const Pose> poses) {
+  m_room = def.room_size;
+  m_diameter = def.robot.diameter;
   BuildWalls(def);
   m_bodies.reserve(poses.size());
   m_controls.reserve(poses.size());
@@ -136,8 +139,15 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
     // keeping it on the robot avoids float drift over very long runs.
     m_controls[i]->SetTransform(m_bodies[i]->GetPosition(), m_bodies[i]->GetAngle());
   }
+  m_active.clear();
+  m_free.clear();
+  if (physics.adaptive_substeps) {
+    SplitFree(commands);
+  } else {
+    for (std::size_t i = 0; i < count; ++i) m_active.push_back(i);
+  }
   for (int step = 0; step < physics.substeps; ++step) {
-    for (std::size_t i = 0; i < count; ++i) {
+    for (const std::size_t i : m_active) {
       const Command& command = commands[i];
       // Aim along the heading at the middle of the substep: the polygon of substeps then
       // follows the commanded arc to second order.
@@ -149,7 +159,124 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
     }
     m_world.Step(static_cast<float>(dt), physics.velocity_iterations, physics.position_iterations);
     if (physics.no_reverse) Ratchet();
+    if (!m_free.empty()) AdvanceFree(physics, commands);
   }
+  LandFree();
+}
+
+// Marks as free every robot that nothing can touch this round: no wall within its radius plus
+// the round's reach, and no other robot within two radii plus twice the reach, where the reach
+// is what the fastest robot can cover in the round (its command or its present speed), plus
+// m_freeMargin. A free robot that is touched anyway is a miss (AdvanceFree). Free
+// robots and their control bodies sleep in Box2D for the round, so its substeps skip them.
+void RoomPhysics::SplitFree(std::span<const Command> commands) {
+  const std::size_t count = m_bodies.size();
+  m_x.resize(count);
+  m_y.resize(count);
+  double reach = 0.0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const b2Vec2 p = m_bodies[i]->GetPosition();
+    m_x[i] = p.x / kMetersPerUnit;
+    m_y[i] = p.y / kMetersPerUnit;
+    const double speed = m_bodies[i]->GetLinearVelocity().Length() / kMetersPerUnit;  // room units a round
+    reach = std::max({reach, commands[i].speed, speed});
+  }
+  const double pair_cut = m_diameter + 2.0 * reach + m_freeMargin;
+  const double wall_cut = 0.5 * m_diameter + reach + m_freeMargin;
+  m_grid.Reset(m_room, pair_cut);
+  m_grid.Build(m_x, m_y);
+  m_crowded.assign(count, 0);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double x = m_x[i];
+    const double y = m_y[i];
+    if (std::min({x, y, m_room - x, m_room - y}) <= wall_cut) {
+      m_crowded[i] = 1;
+      continue;
+    }
+    m_grid.ForEachNear(x, y, pair_cut, [&](std::uint32_t j) {
+      const double dx = m_x[j] - x;
+      const double dy = m_y[j] - y;
+      if (j != i && dx * dx + dy * dy <= pair_cut * pair_cut) m_crowded[i] = 1;
+    });
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (m_crowded[i] != 0) {
+      m_active.push_back(i);
+      continue;
+    }
+    b2Body* body = m_bodies[i];
+    m_free.push_back({i, body->GetWorldCenter(), body->GetAngle(), body->GetLinearVelocity(), body->GetAngularVelocity()});
+    body->SetAwake(false);  // also zeroes its Box2D velocity; the flight keeps the real one
+    m_controls[i]->SetAwake(false);
+  }
+  m_freeRobotRounds += m_free.size();
+}
+
+// One substep of every free robot, as Box2D would step it alone with its control body: the
+// friction joint changes the velocity towards the command by at most its cap (the joint's
+// accumulated impulse, clamped, whatever the iteration count), then the position integrates
+// the new velocity and the bristles remove backward sliding. A free robot Box2D has woken
+// (something touched it after all) is set where its flight has got to and stepped from then on.
+void RoomPhysics::AdvanceFree(const PhysicsDef& physics, std::span<const Command> commands) {
+  const double dt = 1.0 / physics.substeps;
+  const auto h = static_cast<float>(dt);
+  const auto force = static_cast<float>(physics.drive_force * kMetersPerUnit);
+  const auto torque = static_cast<float>(physics.drive_torque * kMetersPerUnit * kMetersPerUnit);
+  const auto hold = static_cast<float>(physics.ground_friction);
+  std::size_t kept = 0;
+  for (FreeFlight& flight : m_free) {
+    const Command& command = commands[flight.index];
+    const b2Body* body = m_bodies[flight.index];
+    const bool standing = command.speed == 0.0;
+    const double heading = flight.angle + 0.5 * command.turn * dt;
+    const double speed = command.speed * kMetersPerUnit;
+    const b2Vec2 wanted(static_cast<float>(speed * std::cos(heading)), static_cast<float>(speed * std::sin(heading)));
+    const float max_spin_impulse = h * (standing && command.turn == 0.0 ? torque * hold : torque);
+    const float inertia = body->GetInertia();
+    const float spin_impulse =
+        std::clamp(inertia * (static_cast<float>(command.turn) - flight.spin), -max_spin_impulse, max_spin_impulse);
+    flight.spin += spin_impulse / inertia;
+    const float mass = body->GetMass();
+    b2Vec2 impulse = mass * (wanted - flight.velocity);
+    const float max_impulse = h * (standing ? force * hold : force);
+    if (impulse.LengthSquared() > max_impulse * max_impulse) {
+      impulse.Normalize();
+      impulse *= max_impulse;
+    }
+    flight.velocity += (1.0F / mass) * impulse;
+    flight.centre += h * flight.velocity;
+    flight.angle += h * flight.spin;
+    if (physics.no_reverse) {
+      const b2Vec2 forward(std::cos(flight.angle), std::sin(flight.angle));
+      const float along = b2Dot(flight.velocity, forward);
+      if (along < 0.0F) flight.velocity -= along * forward;
+    }
+    if (!body->IsAwake()) {
+      m_free[kept++] = flight;
+      continue;
+    }
+    b2Body* woken = m_bodies[flight.index];
+    woken->SetTransform(flight.centre, flight.angle);
+    woken->SetLinearVelocity(flight.velocity);
+    woken->SetAngularVelocity(flight.spin);
+    m_controls[flight.index]->SetAwake(true);
+    m_active.insert(std::upper_bound(m_active.begin(), m_active.end(), flight.index), flight.index);
+    ++m_adaptiveMisses;
+  }
+  m_free.resize(kept);
+}
+
+// Puts every free robot where its flight ended, awake and with its velocity, for the next round.
+void RoomPhysics::LandFree() {
+  for (const FreeFlight& flight : m_free) {
+    b2Body* body = m_bodies[flight.index];
+    body->SetTransform(flight.centre, flight.angle);
+    body->SetAwake(true);
+    body->SetLinearVelocity(flight.velocity);
+    body->SetAngularVelocity(flight.spin);
+    m_controls[flight.index]->SetAwake(true);
+  }
+  m_free.clear();
 }
 
 // Bristles block backward sliding: remove the velocity component against the heading.
@@ -158,7 +285,8 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
 // substep of an impact the solver may still move a robot back a little: 0.0006 per
 // round at the default hold; below ground_friction 1.5 a pusher can win outright.
 void RoomPhysics::Ratchet() {
-  for (b2Body* body : m_bodies) {
+  for (const std::size_t i : m_active) {
+    b2Body* body = m_bodies[i];
     // The body's rotation already holds (cos, sin) of its angle (b2Rot::Set: cosf, sinf).
     const b2Rot& q = body->GetTransform().q;
     const b2Vec2 forward(q.c, q.s);

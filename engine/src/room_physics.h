@@ -17,6 +17,7 @@
 
 #include "bristle/api/controller.h"
 #include "bristle/engine/defs.h"
+#include "grid.h"
 
 namespace bristle::detail {
 
@@ -50,15 +51,45 @@ class RoomPhysics {
   Pose PoseOf(std::size_t i) const;
   /// Hash of every robot body's exact position, angle and velocities.
   std::uint64_t StateHash() const;
+  /// Robot-rounds moved in closed form so far (physics.adaptive_substeps).
+  std::uint64_t FreeRobotRounds() const { return m_freeRobotRounds; }
+  /// Robot-rounds moved in closed form that something touched after all (Box2D took them over).
+  std::uint64_t AdaptiveMisses() const { return m_adaptiveMisses; }
+  /// Slack of the free test beyond two radii and twice the round's reach (room units; tests
+  /// shrink it to force misses).
+  void SetFreeMargin(double margin) { m_freeMargin = margin; }
 
  private:
+  // A robot nothing can touch this round: its body sleeps in Box2D while this state moves.
+  struct FreeFlight {
+    std::size_t index = 0;
+    b2Vec2 centre;        // Box2D metres
+    float angle = 0.0F;   // radians
+    b2Vec2 velocity;      // metres per second
+    float spin = 0.0F;    // radians per second
+  };
   void BuildWalls(const WorldDef& def);
   void AddRobot(const WorldDef& def, const Pose& pose);
+  void SplitFree(std::span<const Command> commands);
+  void AdvanceFree(const PhysicsDef& physics, std::span<const Command> commands);
+  void LandFree();
   void Ratchet();
+  double m_room = 0.0;      // room side (room units)
+  double m_diameter = 0.0;  // robot diameter (room units)
+  // Position correction of an overlap moves a Box2D-stepped robot up to ~0.02 a round beyond
+  // its speed at the default ten substeps; this is more than twice that.
+  double m_freeMargin = 0.05;
   b2World m_world{b2Vec2(0.0F, 0.0F)};
   std::vector<b2Body*> m_bodies;
   std::vector<b2Body*> m_controls;
   std::vector<b2FrictionJoint*> m_joints;
+  std::vector<std::size_t> m_active;  // robots Box2D steps this round, ascending
+  std::vector<FreeFlight> m_free;     // robots moved in closed form this round
+  std::vector<double> m_x, m_y;       // round-start centres (room units), for the split
+  std::vector<std::uint8_t> m_crowded;
+  UniformGrid m_grid;
+  std::uint64_t m_freeRobotRounds = 0;
+  std::uint64_t m_adaptiveMisses = 0;
 };
 
 }  // namespace bristle::detail

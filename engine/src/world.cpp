@@ -166,6 +166,8 @@ void World::RecordReadings(bool on) {
 std::span<const ReadingRecord> World::LastReadings() const { return m_impl->reading_log; }
 
 std::uint64_t World::StateHash() const { return m_impl->room.StateHash(); }
+std::uint64_t World::FreeRobotRounds() const { return m_impl->room.FreeRobotRounds(); }
+std::uint64_t World::AdaptiveMisses() const { return m_impl->room.AdaptiveMisses(); }
 
 double World::TrueDistance(Uid a, Uid b) const {
   const auto& states = m_impl->states;

@@ -140,6 +140,8 @@ std::vector<KeySpec> PhysicsKeys(const WorldDef& d) {
        "Coulomb friction between bodies"},
       {"physics.no_reverse", KeyType::Bool, d.physics.no_reverse ? "true" : "false", "true, false", "",
        "bristles block sliding backwards"},
+      {"physics.adaptive_substeps", KeyType::Bool, d.physics.adaptive_substeps ? "true" : "false", "true, false", "",
+       "robots nothing can touch within the round skip the Box2D substeps (faster, not bit-identical)"},
   };
 }
 

@@ -105,7 +105,8 @@ toml::table PhysicsTable(const PhysicsDef& physics) {
                      {"drive_torque", physics.drive_torque},
                      {"ground_friction", physics.ground_friction},
                      {"contact_friction", physics.contact_friction},
-                     {"no_reverse", physics.no_reverse}};
+                     {"no_reverse", physics.no_reverse},
+                     {"adaptive_substeps", physics.adaptive_substeps}};
 }
 
 // [placement]: the placement seed, and the listed poses when the scenario lists them (headings in degrees).

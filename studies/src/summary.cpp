@@ -13,7 +13,7 @@ nlohmann::json RunSummary(const Scenario& scenario, const World& world, const Ou
   const ContactLog& contacts = world.Contacts();
   const std::int64_t rounds = world.Round();
   const double robot_rounds = static_cast<double>(scenario.robots) * static_cast<double>(rounds);
-  return {
+  nlohmann::json summary = {
       {"scenario", scenario.name},
       {"behavior", scenario.behavior},
       {"robots", scenario.robots},
@@ -31,6 +31,13 @@ nlohmann::json RunSummary(const Scenario& scenario, const World& world, const Ou
       {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world.BytesSent()) / robot_rounds : 0.0},
       {"wall_seconds", wall_seconds},
   };
+  // Only with physics.adaptive_substeps, so default summaries keep their bytes.
+  if (scenario.world.physics.adaptive_substeps) {
+    summary["physics"] = {{"adaptive_substeps", true},
+                          {"free_robot_rounds", world.FreeRobotRounds()},
+                          {"adaptive_misses", world.AdaptiveMisses()}};
+  }
+  return summary;
 }
 
 }  // namespace bristle

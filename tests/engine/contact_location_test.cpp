@@ -23,7 +23,7 @@ TEST(ContactPoint, HeadOnIntoARestingRobot) {
   // 1.5 - 0.25 = 1.25 apart: they meet after 12.5 rounds (in round 13), robot 1's centre at 5.25, the
   // touching point at 5.25 + 0.125 = 5.375, closing at robot 1's full speed 0.1.
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {5.5, 5.0, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
   for (int round = 0; round < 20; ++round) world.Step();
   ASSERT_EQ(world.Contacts().Events().size(), 1U);
   const ContactEvent& event = world.Contacts().Events()[0];
@@ -37,7 +37,7 @@ TEST(ContactPoint, HeadOnIntoARestingRobot) {
 TEST(ContactPoint, TwoRobotsHeadOnMeetHalfway) {
   // Both drive at 0.1 from x = 4 and x = 6: they meet at x = 5 in round 9 (1.75 / 0.2 = 8.75 rounds), closing at 0.2.
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {6.0, 5.0, std::numbers::pi}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 12; ++round) world.Step();
   ASSERT_EQ(world.Contacts().Events().size(), 1U);
   const ContactEvent& event = world.Contacts().Events()[0];
@@ -52,7 +52,7 @@ TEST(ContactPoint, WallAtFortyFiveDegrees) {
   // has dropped 0.875, after 0.875 * sqrt(2) = 1.237 of travel (round 13), when x = 5 + 0.875 = 5.875. The
   // normal (vertical) part of its velocity is 0.1 sin 45 = 0.0707.
   const std::vector<Pose> poses{{5.0, 1.0, -45.0 * kDeg}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 16; ++round) world.Step();
   ASSERT_GE(world.Contacts().Events().size(), 1U);
   const ContactEvent& event = world.Contacts().Events()[0];
@@ -66,7 +66,7 @@ TEST(ContactPoint, WallAtFortyFiveDegrees) {
 
 TEST(ContactPoint, CsvAppendsThePointAndSpeedAfterTheOldColumns) {
   const std::vector<Pose> poses{{1.0, 3.0, std::numbers::pi}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 12; ++round) world.Step();
   std::ostringstream out;
   WriteContactsCsv(world.Contacts(), out);
@@ -91,7 +91,7 @@ TEST(Jams, ARobotBlockedByARestingRobotIsJammedEveryRoundAfterItArrives) {
   // Robot 1 reaches robot 2 in round 13 (moving 0.05 of its 0.1 then: not jammed); from round 14 on it drives
   // but cannot move: rounds 14..40 are 27 jammed rounds. Robot 2 never drives, so it is never jammed.
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {5.5, 5.0, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
   for (int round = 0; round < 40; ++round) world.Step();
   const ContactLog& log = world.Contacts();
   EXPECT_EQ(log.JamRoundsFor(1), 27);
@@ -107,7 +107,7 @@ TEST(Jams, SlidingAlongAWallStandingStillAndAStuckMotorAreNotJams) {
   // Robot 1 slides along the left wall at 45 degrees (0.07 per round), robot 2 stands against the right wall,
   // robot 3 drives with a stuck motor in open space: none is a jam (moving, not driving, or not touching).
   const std::vector<Pose> poses{{0.6, 2.0, 135.0 * kDeg}, {9.875, 5.0, 0.0}, {5.0, 5.0, 0.0}};
-  WorldDef def;
+  WorldDef def = test::Def();
   def.faults.stuck = {3};
   World world(def, poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}, {0.1, 0.0}}));
   for (int round = 0; round < 30; ++round) world.Step();
@@ -118,7 +118,7 @@ TEST(Jams, SlidingAlongAWallStandingStillAndAStuckMotorAreNotJams) {
 
 TEST(Jams, RobotsCsvHasOneRowPerRobotWithItsTotals) {
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {5.5, 5.0, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
   for (int round = 0; round < 40; ++round) world.Step();
   std::ostringstream out;
   WriteRobotsCsv(world, out);

@@ -26,7 +26,7 @@ TEST_P(WallSlide, HaltsIntoTheWallAndKeepsTheComponentAlongIt) {
   // At 90 degrees the robot starts brushing the wall, so it slides along it in contact.
   const double start_x = GetParam().incidence_deg >= 90.0 ? kRadius + 0.002 : 0.6;
   const std::vector<Pose> poses{{start_x, 5.0, heading}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 20; ++round) world.Step();
   const RobotState before = world.Robots()[0];
   for (int round = 0; round < 10; ++round) {
@@ -47,7 +47,7 @@ INSTANTIATE_TEST_SUITE_P(Incidence, WallSlide, ::testing::Values(SlideCase{0.0},
 
 TEST(Contact, RobotAgainstAWallCanStillTurn) {
   const std::vector<Pose> poses{{0.6, 5.0, std::numbers::pi}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 10.0 * kDeg}));
+  World world(test::Def(), poses, test::Everyone({0.1, 10.0 * kDeg}));
   for (int round = 0; round < 5; ++round) world.Step();
   const double heading = world.Robots()[0].heading;
   world.Step();
@@ -56,7 +56,7 @@ TEST(Contact, RobotAgainstAWallCanStillTurn) {
 
 TEST(Contact, CornerHoldsARobotDrivingIntoIt) {
   const std::vector<Pose> poses{{1.0, 1.0, -135.0 * kDeg}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 40; ++round) world.Step();
   const RobotState& robot = world.Robots()[0];
   EXPECT_NEAR(robot.x, kRadius, 0.01);
@@ -67,7 +67,7 @@ TEST(Contact, CornerHoldsARobotDrivingIntoIt) {
 
 TEST(Contact, HeadOnRobotsStopWithoutPassingOrOverlapping) {
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {6.0, 5.0, std::numbers::pi}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 40; ++round) {
     world.Step();
     ASSERT_LT(world.Robots()[0].x, world.Robots()[1].x) << "robots passed through each other";
@@ -82,7 +82,7 @@ TEST(Contact, HeadOnRobotsStopWithoutPassingOrOverlapping) {
 TEST(Contact, GlancingRobotsSlidePastEachOther) {
   // Offset by 0.15 < diameter: they touch, deflect and go on.
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {6.0, 5.15, std::numbers::pi}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 40; ++round) world.Step();
   const auto robots = world.Robots();
   EXPECT_GT(robots[0].x, 6.0) << "robot 1 should have got past";
@@ -100,7 +100,7 @@ class RestingPush : public ::testing::TestWithParam<PushCase> {};
 TEST_P(RestingPush, DefaultFrictionHoldsTheRestingRobot) {
   const PushCase c = GetParam();
   const std::vector<Pose> poses{{5.0, 5.0, 0.0}, {c.pusher_x, c.pusher_y, c.pusher_heading_deg * kDeg}};
-  World world(WorldDef{}, poses, test::Commands({{0.0, 0.0}, {0.1, 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.0, 0.0}, {0.1, 0.0}}));
   // The pusher starts 0.35 from contact: 4 rounds to arrive, then 50 rounds of pushing.
   for (int round = 0; round < 54; ++round) world.Step();
   const RobotState& rest = world.Robots()[0];
@@ -112,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(Directions, RestingPush,
                          ::testing::Values(PushCase{4.4, 5.0, 0.0}, PushCase{5.0, 4.4, 90.0}, PushCase{5.6, 5.0, 180.0}));
 
 TEST(Contact, GroundFrictionBelowOneLetsARobotShoveAnother) {
-  WorldDef def;
+  WorldDef def = test::Def();
   def.physics.ground_friction = 0.5;
   const std::vector<Pose> poses{{5.0, 5.0, 0.0}, {4.4, 5.0, 0.0}};
   World world(def, poses, test::Commands({{0.0, 0.0}, {0.1, 0.0}}));
@@ -123,7 +123,7 @@ TEST(Contact, GroundFrictionBelowOneLetsARobotShoveAnother) {
 TEST(Contact, NoTunnellingThroughWallsAtFullSpeed) {
   std::vector<Pose> poses;
   for (int i = 0; i < 8; ++i) poses.push_back({0.5 + i * 1.2, 0.5 + i * 1.2, i * 45.0 * kDeg});
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   for (int round = 0; round < 200; ++round) {
     world.Step();
     ASSERT_TRUE(test::AllInside(world)) << "round " << world.Round();
@@ -145,7 +145,7 @@ class DriveThenStop final : public Controller {
 };
 
 TEST(ContactStress, FourHundredRobotsPackedInTheRoomStayValid) {
-  const WorldDef def;
+  const WorldDef def = test::Def();
   const auto poses = RandomPlacement(def, 400, 7);
   World world(def, poses, [](const ControllerContext& context) -> std::unique_ptr<Controller> {
     // Mixed turns so that robots cross each other's paths.
@@ -171,7 +171,7 @@ TEST(ContactStress, FiftyRobotsDrivingAtOneCornerStayValid) {
     const double y = 5.0 + (i / 10) * 0.8;
     poses.push_back({x, y, std::atan2(-y, -x)});
   }
-  World world(WorldDef{}, poses, [](const ControllerContext&) -> std::unique_ptr<Controller> {
+  World world(test::Def(), poses, [](const ControllerContext&) -> std::unique_ptr<Controller> {
     return std::make_unique<DriveThenStop>(Command{0.1, 0.0}, 300);
   });
   for (int round = 0; round < 300; ++round) {
@@ -191,7 +191,7 @@ TEST(ContactEvents, WallContactBeginsAndEndsInTheExpectedRounds) {
   // Edge at 1.0 - 0.125 = 0.875 from the wall at 0.1 per round: touches during round 9.
   // From round 20 it turns away (heading pi -> pi/2 over 9 rounds) and leaves the wall.
   const std::vector<Pose> poses{{1.0, 5.0, std::numbers::pi}};
-  World world(WorldDef{}, poses, [](const ControllerContext&) -> std::unique_ptr<Controller> {
+  World world(test::Def(), poses, [](const ControllerContext&) -> std::unique_ptr<Controller> {
     return std::make_unique<test::LambdaController>([](const Perception& p) {
       return p.Round() < 20 ? Command{0.1, 0.0} : Command{0.1, -10.0 * kDeg};
     });
@@ -214,7 +214,7 @@ TEST(ContactEvents, WallContactBeginsAndEndsInTheExpectedRounds) {
 TEST(ContactEvents, RobotContactNamesThePairAndStaysOpenWhileTouching) {
   // Gap 2.0 - 0.25 = 1.75 closing at 0.2 per round: touching during round 9.
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {6.0, 5.0, std::numbers::pi}, {1.0, 1.0, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {0.1, 0.0}, {0.0, 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.1, 0.0}, {0.1, 0.0}, {0.0, 0.0}}));
   for (int round = 0; round < 20; ++round) world.Step();
   const auto events = world.Contacts().Events();
   ASSERT_EQ(events.size(), 1U);

@@ -22,7 +22,7 @@ TEST_P(OneRoundArc, MatchesKinematicArcWithinTolerance) {
   const ArcCase c = GetParam();
   const Pose start{5.0, 5.0, 30.0 * kDeg};
   const std::vector<Pose> poses{start};
-  World world(WorldDef{}, poses, test::Everyone({c.speed, c.turn_deg * kDeg}));
+  World world(test::Def(), poses, test::Everyone({c.speed, c.turn_deg * kDeg}));
   world.Step();
   const RobotState& robot = world.Robots()[0];
   const double w = c.turn_deg * kDeg;
@@ -44,7 +44,7 @@ TEST(Motion, HundredRoundsOfConstantCommandTraceTheAnalyticCircle) {
   const double radius = v / w;  // 0.573
   const Pose start{5.0, 5.0, 0.0};
   const std::vector<Pose> poses{start};
-  World world(WorldDef{}, poses, test::Everyone({v, w}));
+  World world(test::Def(), poses, test::Everyone({v, w}));
   // Turning left from heading 0, the centre is one radius to the left (+y).
   const double cx = start.x;
   const double cy = start.y + radius;
@@ -59,7 +59,7 @@ TEST(Motion, HundredRoundsOfConstantCommandTraceTheAnalyticCircle) {
 
 TEST(Motion, CommandsAreClampedToTheRobotLimits) {
   const std::vector<Pose> poses{{5.0, 5.0, 0.0}, {2.0, 2.0, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.5, 40.0 * kDeg}, {-0.3, -40.0 * kDeg}}));
+  World world(test::Def(), poses, test::Commands({{0.5, 40.0 * kDeg}, {-0.3, -40.0 * kDeg}}));
   world.Step();
   const auto robots = world.Robots();
   EXPECT_DOUBLE_EQ(robots[0].command.speed, 0.10);
@@ -74,7 +74,7 @@ TEST(Motion, CommandsAreClampedToTheRobotLimits) {
 
 TEST(Motion, NanCommandIsRejectedWithRobotAndRound) {
   const std::vector<Pose> poses{{5.0, 5.0, 0.0}, {2.0, 2.0, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {std::nan(""), 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.1, 0.0}, {std::nan(""), 0.0}}));
   try {
     world.Step();
     FAIL() << "a NaN command must be rejected";
@@ -107,7 +107,7 @@ double WorstBackStep(const WorldDef& def, int pushers) {
 }
 
 TEST(Motion, NeverMovesBackwardsWhenPushedFromTheFront) {
-  const WorldDef def;
+  const WorldDef def = test::Def();
   EXPECT_LE(WorstBackStep(def, 1), 1e-3) << "one robot driving head-on into its front";
   // Two simultaneous pushers exceed what one solver pass settles at the impact: a
   // documented limit (docs/architecture.md), pinned here so it cannot grow unnoticed.
@@ -119,7 +119,7 @@ TEST(Motion, NeverMovesBackwardsWhenPushedFromTheFront) {
 
 TEST(Motion, WithoutTheRatchetAWeakHoldSlidesBack) {
   // The control case: the ratchet is what keeps the robot from reversing.
-  WorldDef def;
+  WorldDef def = test::Def();
   def.physics.ground_friction = 0.5;
   def.physics.no_reverse = false;
   EXPECT_GT(WorstBackStep(def, 1), 0.01);
@@ -127,7 +127,7 @@ TEST(Motion, WithoutTheRatchetAWeakHoldSlidesBack) {
 
 TEST(Motion, StandingRobotDoesNotDrift) {
   const std::vector<Pose> poses{{5.0, 5.0, 1.0}};
-  World world(WorldDef{}, poses, test::Everyone({0.0, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.0, 0.0}));
   for (int round = 0; round < 100; ++round) world.Step();
   EXPECT_NEAR(world.Robots()[0].x, 5.0, 1e-5);
   EXPECT_NEAR(world.Robots()[0].y, 5.0, 1e-5);

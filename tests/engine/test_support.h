@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <string_view>
 #include <vector>
 
 #include "bristle/engine/world.h"
@@ -13,6 +15,15 @@
 namespace bristle::test {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// The default definition, with physics.adaptive_substeps on when the environment has
+/// BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1 (ctest runs the contact and motion tests both ways).
+inline WorldDef Def() {
+  WorldDef def;
+  const char* flag = std::getenv("BRISTLE_TEST_ADAPTIVE_SUBSTEPS");  // NOLINT(concurrency-mt-unsafe): read before any thread starts
+  def.physics.adaptive_substeps = flag != nullptr && std::string_view(flag) == "1";
+  return def;
+}
 
 /// Drives one fixed command forever.
 class FixedController final : public Controller {

@@ -47,7 +47,7 @@ struct RunDigest {
 };
 
 RunDigest RunWith(int threads, double range) {
-  WorldDef def;
+  WorldDef def = test::Def();
   def.threads = threads;
   def.room_size = 20.0;
   def.sensing.sigma = 0.05;
@@ -84,7 +84,7 @@ TEST(Threads, PhasesOnSeveralThreadsGiveTheSameBits) {
 
 TEST(Threads, TheFirstFailingRobotIsReportedWhateverTheThreadCount) {
   for (const int threads : {1, 4}) {
-    WorldDef def;
+    WorldDef def = test::Def();
     def.threads = threads;
     def.room_size = 20.0;
     const auto poses = RandomPlacement(def, 300, 9);

@@ -31,7 +31,7 @@ testing::Trajectory RunRecorded(World& world, std::int64_t rounds) {
 // Robot 1 drives from x = 4 into robot 2 resting at x = 5.5: they touch in round 13.
 struct PushScene {
   explicit PushScene(double ground_friction = 2.0) {
-    WorldDef def;
+    WorldDef def = test::Def();
     def.physics.ground_friction = ground_friction;
     world = std::make_unique<World>(def, std::vector<Pose>{{4.0, 5.0, 0.0}, {5.5, 5.0, 0.0}},
                                     test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
@@ -61,7 +61,7 @@ TEST(TestingNoOverlap, PassesWithinTheSlopAndFailsNamingRoundPairAndDistance) {
 
 TEST(TestingNoOverlap, NamesTheWallARobotOverlaps) {
   const std::vector<Pose> poses{{1.0, 3.0, std::numbers::pi}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   const testing::Trajectory trajectory = RunRecorded(world, 20);
   EXPECT_TRUE(testing::NoOverlap(trajectory));
   const ::testing::AssertionResult strict = testing::NoOverlap(trajectory, -0.01);
@@ -81,7 +81,7 @@ TEST(TestingContactBegan, PassesInTheRightRoundsAndSaysWhenItReallyBegan) {
 
 TEST(TestingContactBegan, SaysHowCloseRobotsThatNeverTouchedCame) {
   const std::vector<Pose> poses{{4.0, 5.0, 0.0}, {5.5, 5.3, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
   const testing::Trajectory trajectory = RunRecorded(world, 25);
   const ::testing::AssertionResult never = testing::ContactBegan(world, trajectory, 1, 2, {0, 25});
   ASSERT_FALSE(never);
@@ -92,7 +92,7 @@ TEST(TestingContactBegan, SaysHowCloseRobotsThatNeverTouchedCame) {
 
 TEST(TestingWallContactBegan, PassesForTheRightWallAndNamesTheOneTouched) {
   const std::vector<Pose> poses{{1.0, 3.0, std::numbers::pi}};
-  World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+  World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
   const testing::Trajectory trajectory = RunRecorded(world, 20);
   EXPECT_TRUE(testing::WallContactBegan(world, trajectory, 1, "left", {8, 10}));
   const ::testing::AssertionResult wrong = testing::WallContactBegan(world, trajectory, 1, "bottom", {8, 10});
@@ -110,7 +110,7 @@ TEST(TestingHaltedWhileSliding, AGlancingRobotHaltsAndSlidesAHeadOnOneOnlyHalts)
   // 45 degrees into the left wall: halted against it, sliding 0.07 per round along it (from round 9 on).
   {
     const std::vector<Pose> poses{{0.6, 2.0, 135.0 * kDeg}};
-    World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+    World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
     const testing::Trajectory trajectory = RunRecorded(world, 30);
     EXPECT_TRUE(testing::HaltedWhileSliding(trajectory, 1, testing::Obstruction::Wall("left"), {12, 30}, 0.05));
     // Before it reached the wall it was not against it.
@@ -122,7 +122,7 @@ TEST(TestingHaltedWhileSliding, AGlancingRobotHaltsAndSlidesAHeadOnOneOnlyHalts)
   // Head-on: halted, but it does not slide.
   {
     const std::vector<Pose> poses{{1.0, 3.0, std::numbers::pi}};
-    World world(WorldDef{}, poses, test::Everyone({0.1, 0.0}));
+    World world(test::Def(), poses, test::Everyone({0.1, 0.0}));
     const testing::Trajectory trajectory = RunRecorded(world, 30);
     const ::testing::AssertionResult stuck =
         testing::HaltedWhileSliding(trajectory, 1, testing::Obstruction::Wall("left"), {12, 30}, 0.05);
@@ -135,7 +135,7 @@ TEST(TestingHaltedWhileSliding, AGlancingRobotHaltsAndSlidesAHeadOnOneOnlyHalts)
 TEST(TestingHaltedWhileSliding, AlongARobotAndIntoOne) {
   // Robot 1 meets resting robot 2 off-centre (0.1 to the side): it halts against it and slides round it.
   const std::vector<Pose> poses{{4.0, 5.1, 0.0}, {5.0, 5.0, 0.0}};
-  World world(WorldDef{}, poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
+  World world(test::Def(), poses, test::Commands({{0.1, 0.0}, {0.0, 0.0}}));
   const testing::Trajectory trajectory = RunRecorded(world, 12);
   EXPECT_TRUE(testing::HaltedWhileSliding(trajectory, 1, testing::Obstruction::Robot(2), {9, 10}, 0.02));
   // Robot 1 slides off robot 2 after a few rounds: no longer against it.

@@ -93,6 +93,10 @@ class World {
   std::span<const ReadingRecord> LastReadings() const;
   /// Hash of every body's exact position, angle and velocities (for determinism tests).
   std::uint64_t StateHash() const;
+  /// Robot-rounds physics.adaptive_substeps moved in closed form so far (0 when it is off).
+  std::uint64_t FreeRobotRounds() const;
+  /// Of those, robot-rounds something touched after all, so Box2D took the robot over mid-round.
+  std::uint64_t AdaptiveMisses() const;
   /// The noise-free distance between two robots (room units; observer use only).
   double TrueDistance(Uid a, Uid b) const;
 
