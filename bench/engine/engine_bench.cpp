@@ -67,7 +67,7 @@ struct Sensing {
   bool ranged = false;
   double density = 0.0;  // robots per square unit; 0 = the mode's own (all-pairs 0.4, range the paper's)
   double sigma = 0.0;    // distance noise (room units)
-  bool adaptive = false; // physics.adaptive_substeps
+  bool adaptive = false;  // physics.adaptive_substeps
   std::string Name() const {
     char name[32];
     if (density > 0.0) {

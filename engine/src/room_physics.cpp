@@ -205,7 +205,8 @@ void RoomPhysics::SplitFree(std::span<const Command> commands) {
       continue;
     }
     b2Body* body = m_bodies[i];
-    m_free.push_back({i, body->GetWorldCenter(), body->GetAngle(), body->GetLinearVelocity(), body->GetAngularVelocity()});
+    m_free.push_back(
+        {i, body->GetWorldCenter(), body->GetAngle(), body->GetLinearVelocity(), body->GetAngularVelocity()});
     body->SetAwake(false);  // also zeroes its Box2D velocity; the flight keeps the real one
     m_controls[i]->SetAwake(false);
   }

@@ -63,10 +63,10 @@ class RoomPhysics {
   // A robot nothing can touch this round: its body sleeps in Box2D while this state moves.
   struct FreeFlight {
     std::size_t index = 0;
-    b2Vec2 centre;        // Box2D metres
-    float angle = 0.0F;   // radians
-    b2Vec2 velocity;      // metres per second
-    float spin = 0.0F;    // radians per second
+    b2Vec2 centre;       // Box2D metres
+    float angle = 0.0F;  // radians
+    b2Vec2 velocity;     // metres per second
+    float spin = 0.0F;   // radians per second
   };
   void BuildWalls(const WorldDef& def);
   void AddRobot(const WorldDef& def, const Pose& pose);

@@ -18,10 +18,14 @@ using test::kDeg;
 // slow stretch and a stop, so the closed form meets every case of the drive.
 Command ChangingCommand(int round) {
   switch (round % 4) {
-    case 0: return {0.1, 10.0 * kDeg};
-    case 1: return {0.05, -5.0 * kDeg};
-    case 2: return {0.0, 0.0};
-    default: return {0.1, 3.0 * kDeg};
+    case 0:
+      return {0.1, 10.0 * kDeg};
+    case 1:
+      return {0.05, -5.0 * kDeg};
+    case 2:
+      return {0.0, 0.0};
+    default:
+      return {0.1, 3.0 * kDeg};
   }
 }
 

@@ -20,7 +20,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 /// BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1 (ctest runs the contact and motion tests both ways).
 inline WorldDef Def() {
   WorldDef def;
-  const char* flag = std::getenv("BRISTLE_TEST_ADAPTIVE_SUBSTEPS");  // NOLINT(concurrency-mt-unsafe): read before any thread starts
+  const char* flag =
+      std::getenv("BRISTLE_TEST_ADAPTIVE_SUBSTEPS");  // NOLINT(concurrency-mt-unsafe): read before any thread starts
   def.physics.adaptive_substeps = flag != nullptr && std::string_view(flag) == "1";
   return def;
 }
