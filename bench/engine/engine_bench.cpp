@@ -248,13 +248,14 @@ int main(int argc, char** argv) {
   RegisterPair("read_all", all_pairs, {1000});
   RegisterPair("read_all", Sensing{false, 0.0, 0.1}, {1000});
   // Range 1.0 at densities 0.4, 1.0 and 2.0 robots per square unit, every behavior, n = 1,000 and
-  // 10,000 (issue 18: engine cost above the physics must not grow with density).
-  for (const double density : {0.4, 1.0, 2.0}) {
-    for (const auto& behavior : behaviors) RegisterPair(behavior, Sensing{true, density}, {1000, 10000});
-  }
-  // The same with physics.adaptive_substeps (robots nothing can touch skip Box2D's substeps).
-  for (const double density : {0.4, 1.0, 2.0}) {
-    for (const auto& behavior : behaviors) RegisterPair(behavior, Sensing{true, density, 0.0, true}, {1000, 10000});
+  // 10,000 (issue 18: engine cost above the physics must not grow with density); then the same
+  // with physics.adaptive_substeps (robots nothing can touch skip Box2D's substeps).
+  for (const bool adaptive : {false, true}) {
+    for (const double density : {0.4, 1.0, 2.0}) {
+      for (const auto& behavior : behaviors) {
+        RegisterPair(behavior, Sensing{true, density, 0.0, adaptive}, {1000, 10000});
+      }
+    }
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -39,6 +39,21 @@ namespace {
 // Walls are boxes this thick (room units) outside the room, so nothing tunnels through them.
 constexpr double kWallThickness = 1.0;
 
+// The control body's velocity for one substep of `command` from heading `angle` (radians): along
+// the heading at the middle of the substep, so the polygon of substeps follows the commanded arc
+// to second order.
+b2Vec2 ControlVelocity(float angle, const Command& command, double dt) {
+  const double heading = angle + 0.5 * command.turn * dt;
+  const double speed = command.speed * kMetersPerUnit;
+  return {static_cast<float>(speed * std::cos(heading)), static_cast<float>(speed * std::sin(heading))};
+}
+
+// `velocity` without its component against `forward` (the robot's heading as a unit vector).
+b2Vec2 WithoutBackslide(b2Vec2 velocity, b2Vec2 forward) {
+  const float along = b2Dot(velocity, forward);
+  return along < 0.0F ? velocity - along * forward : velocity;
+}
+
 }  // namespace
 
 RoomPhysics::RoomPhysics() { m_world.SetAllowSleeping(false); }
@@ -140,7 +155,6 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
     m_controls[i]->SetTransform(m_bodies[i]->GetPosition(), m_bodies[i]->GetAngle());
   }
   m_active.clear();
-  m_free.clear();
   if (physics.adaptive_substeps) {
     SplitFree(commands);
   } else {
@@ -148,18 +162,12 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
   }
   for (int step = 0; step < physics.substeps; ++step) {
     for (const std::size_t i : m_active) {
-      const Command& command = commands[i];
-      // Aim along the heading at the middle of the substep: the polygon of substeps then
-      // follows the commanded arc to second order.
-      const double heading = m_bodies[i]->GetAngle() + 0.5 * command.turn * dt;
-      const double speed = command.speed * kMetersPerUnit;
-      m_controls[i]->SetLinearVelocity(
-          {static_cast<float>(speed * std::cos(heading)), static_cast<float>(speed * std::sin(heading))});
-      m_controls[i]->SetAngularVelocity(static_cast<float>(command.turn));
+      m_controls[i]->SetLinearVelocity(ControlVelocity(m_bodies[i]->GetAngle(), commands[i], dt));
+      m_controls[i]->SetAngularVelocity(static_cast<float>(commands[i].turn));
     }
     m_world.Step(static_cast<float>(dt), physics.velocity_iterations, physics.position_iterations);
     if (physics.no_reverse) Ratchet();
-    if (!m_free.empty()) AdvanceFree(physics, commands);
+    if (!m_free.empty()) AdvanceFree(physics.no_reverse, commands, dt);
   }
   LandFree();
 }
@@ -185,22 +193,18 @@ void RoomPhysics::SplitFree(std::span<const Command> commands) {
   const double wall_cut = 0.5 * m_diameter + reach + m_freeMargin;
   m_grid.Reset(m_room, pair_cut);
   m_grid.Build(m_x, m_y);
-  m_crowded.assign(count, 0);
   for (std::size_t i = 0; i < count; ++i) {
     const double x = m_x[i];
     const double y = m_y[i];
-    if (std::min({x, y, m_room - x, m_room - y}) <= wall_cut) {
-      m_crowded[i] = 1;
-      continue;
+    bool crowded = std::min({x, y, m_room - x, m_room - y}) <= wall_cut;
+    if (!crowded) {
+      m_grid.ForEachNear(x, y, pair_cut, [&](std::uint32_t j) {
+        const double dx = m_x[j] - x;
+        const double dy = m_y[j] - y;
+        if (j != i && dx * dx + dy * dy <= pair_cut * pair_cut) crowded = true;
+      });
     }
-    m_grid.ForEachNear(x, y, pair_cut, [&](std::uint32_t j) {
-      const double dx = m_x[j] - x;
-      const double dy = m_y[j] - y;
-      if (j != i && dx * dx + dy * dy <= pair_cut * pair_cut) m_crowded[i] = 1;
-    });
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    if (m_crowded[i] != 0) {
+    if (crowded) {
       m_active.push_back(i);
       continue;
     }
@@ -218,28 +222,21 @@ void RoomPhysics::SplitFree(std::span<const Command> commands) {
 // accumulated impulse, clamped, whatever the iteration count), then the position integrates
 // the new velocity and the bristles remove backward sliding. A free robot Box2D has woken
 // (something touched it after all) is set where its flight has got to and stepped from then on.
-void RoomPhysics::AdvanceFree(const PhysicsDef& physics, std::span<const Command> commands) {
-  const double dt = 1.0 / physics.substeps;
+void RoomPhysics::AdvanceFree(bool no_reverse, std::span<const Command> commands, double dt) {
   const auto h = static_cast<float>(dt);
-  const auto force = static_cast<float>(physics.drive_force * kMetersPerUnit);
-  const auto torque = static_cast<float>(physics.drive_torque * kMetersPerUnit * kMetersPerUnit);
-  const auto hold = static_cast<float>(physics.ground_friction);
   std::size_t kept = 0;
   for (FreeFlight& flight : m_free) {
     const Command& command = commands[flight.index];
     const b2Body* body = m_bodies[flight.index];
-    const bool standing = command.speed == 0.0;
-    const double heading = flight.angle + 0.5 * command.turn * dt;
-    const double speed = command.speed * kMetersPerUnit;
-    const b2Vec2 wanted(static_cast<float>(speed * std::cos(heading)), static_cast<float>(speed * std::sin(heading)));
-    const float max_spin_impulse = h * (standing && command.turn == 0.0 ? torque * hold : torque);
+    const b2FrictionJoint* joint = m_joints[flight.index];  // its caps are this round's (Round)
+    const float max_spin_impulse = h * joint->GetMaxTorque();
     const float inertia = body->GetInertia();
     const float spin_impulse =
         std::clamp(inertia * (static_cast<float>(command.turn) - flight.spin), -max_spin_impulse, max_spin_impulse);
     flight.spin += spin_impulse / inertia;
     const float mass = body->GetMass();
-    b2Vec2 impulse = mass * (wanted - flight.velocity);
-    const float max_impulse = h * (standing ? force * hold : force);
+    b2Vec2 impulse = mass * (ControlVelocity(flight.angle, command, dt) - flight.velocity);
+    const float max_impulse = h * joint->GetMaxForce();
     if (impulse.LengthSquared() > max_impulse * max_impulse) {
       impulse.Normalize();
       impulse *= max_impulse;
@@ -247,36 +244,32 @@ void RoomPhysics::AdvanceFree(const PhysicsDef& physics, std::span<const Command
     flight.velocity += (1.0F / mass) * impulse;
     flight.centre += h * flight.velocity;
     flight.angle += h * flight.spin;
-    if (physics.no_reverse) {
-      const b2Vec2 forward(std::cos(flight.angle), std::sin(flight.angle));
-      const float along = b2Dot(flight.velocity, forward);
-      if (along < 0.0F) flight.velocity -= along * forward;
-    }
+    if (no_reverse)
+      flight.velocity = WithoutBackslide(flight.velocity, {std::cos(flight.angle), std::sin(flight.angle)});
     if (!body->IsAwake()) {
       m_free[kept++] = flight;
       continue;
     }
-    b2Body* woken = m_bodies[flight.index];
-    woken->SetTransform(flight.centre, flight.angle);
-    woken->SetLinearVelocity(flight.velocity);
-    woken->SetAngularVelocity(flight.spin);
-    m_controls[flight.index]->SetAwake(true);
+    Land(flight);
     m_active.insert(std::upper_bound(m_active.begin(), m_active.end(), flight.index), flight.index);
     ++m_adaptiveMisses;
   }
   m_free.resize(kept);
 }
 
-// Puts every free robot where its flight ended, awake and with its velocity, for the next round.
+// Puts a free robot where its flight has got to, awake and with its velocity, so Box2D steps it
+// from there (after a miss, or in the next round).
+void RoomPhysics::Land(const FreeFlight& flight) {
+  b2Body* body = m_bodies[flight.index];
+  body->SetTransform(flight.centre, flight.angle);
+  body->SetAwake(true);
+  body->SetLinearVelocity(flight.velocity);
+  body->SetAngularVelocity(flight.spin);
+  m_controls[flight.index]->SetAwake(true);
+}
+
 void RoomPhysics::LandFree() {
-  for (const FreeFlight& flight : m_free) {
-    b2Body* body = m_bodies[flight.index];
-    body->SetTransform(flight.centre, flight.angle);
-    body->SetAwake(true);
-    body->SetLinearVelocity(flight.velocity);
-    body->SetAngularVelocity(flight.spin);
-    m_controls[flight.index]->SetAwake(true);
-  }
+  for (const FreeFlight& flight : m_free) Land(flight);
   m_free.clear();
 }
 
@@ -290,10 +283,7 @@ void RoomPhysics::Ratchet() {
     b2Body* body = m_bodies[i];
     // The body's rotation already holds (cos, sin) of its angle (b2Rot::Set: cosf, sinf).
     const b2Rot& q = body->GetTransform().q;
-    const b2Vec2 forward(q.c, q.s);
-    const b2Vec2 v = body->GetLinearVelocity();
-    const float along = b2Dot(v, forward);
-    if (along < 0.0F) body->SetLinearVelocity(v - along * forward);
+    body->SetLinearVelocity(WithoutBackslide(body->GetLinearVelocity(), {q.c, q.s}));
   }
 }
 

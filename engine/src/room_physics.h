@@ -71,7 +71,8 @@ class RoomPhysics {
   void BuildWalls(const WorldDef& def);
   void AddRobot(const WorldDef& def, const Pose& pose);
   void SplitFree(std::span<const Command> commands);
-  void AdvanceFree(const PhysicsDef& physics, std::span<const Command> commands);
+  void AdvanceFree(bool no_reverse, std::span<const Command> commands, double dt);
+  void Land(const FreeFlight& flight);
   void LandFree();
   void Ratchet();
   double m_room = 0.0;      // room side (room units)
@@ -86,7 +87,6 @@ class RoomPhysics {
   std::vector<std::size_t> m_active;  // robots Box2D steps this round, ascending
   std::vector<FreeFlight> m_free;     // robots moved in closed form this round
   std::vector<double> m_x, m_y;       // round-start centres (room units), for the split
-  std::vector<std::uint8_t> m_crowded;
   UniformGrid m_grid;
   std::uint64_t m_freeRobotRounds = 0;
   std::uint64_t m_adaptiveMisses = 0;

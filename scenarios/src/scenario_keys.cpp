@@ -37,9 +37,11 @@ std::vector<std::string> MakePaletteNames() {
 
 // ---- the key table -------------------------------------------------------------------------
 
+// A default number as the key table shows it.
+std::string N(double value) { return FormatNumber(value); }
+
 // The run: its name, the swarm, its length and seed, the behavior, the room and the robot body.
 std::vector<KeySpec> RunKeys(const WorldDef& d) {
-  const auto N = [](double value) { return FormatNumber(value); };
   return {
       {"name", KeyType::Text, "the file name without .toml", "any text", "",
        "scenario name: output folder and summary"},
@@ -65,7 +67,6 @@ std::vector<KeySpec> RunKeys(const WorldDef& d) {
 
 // [sensing] and [radio]: what a robot can read and send, and how it errs.
 std::vector<KeySpec> SensingKeys(const WorldDef& d) {
-  const auto N = [](double value) { return FormatNumber(value); };
   return {
       {"sensing.noise", KeyType::Text, "\"gaussian\"", "\"gaussian\", \"lognormal\", \"outlier\"", "",
        "distance error: gaussian = true + N(0, sigma^2) (paper II.B); lognormal = true x exp(N(0, sigma^2)) "
@@ -120,7 +121,6 @@ std::vector<KeySpec> FaultKeys() {
 
 // `threads` and [physics]: how a round is computed (neither changes what a robot decides).
 std::vector<KeySpec> PhysicsKeys(const WorldDef& d) {
-  const auto N = [](double value) { return FormatNumber(value); };
   return {
       {"threads", KeyType::Int, N(d.threads), "1 .. 256", "threads",
        "threads for the per-robot phases (used from 128 robots on); any value gives the same bits"},

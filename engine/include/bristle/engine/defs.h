@@ -28,8 +28,7 @@ struct PhysicsDef {
   double ground_friction = 2.0;    ///< hold of a robot commanded to stand still, as a multiple of drive_force; below ~1.5 a driving robot shoves it
   double contact_friction = 0.1;   ///< Coulomb friction between bodies (robot-robot and robot-wall)
   bool no_reverse = true;          ///< bristles block backward sliding along the robot's own heading
-  bool adaptive_substeps =
-      false;  ///< robots nothing can touch this round move in closed form, not by Box2D (not bit-identical)
+  bool adaptive_substeps = false;  ///< robots nothing can touch this round skip Box2D's substeps (not bit-identical)
 };
 
 /// The distribution of distance-reading errors.
