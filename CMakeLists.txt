@@ -29,6 +29,13 @@ if(BRISTLE_MCU)
   return()
 endif()
 
+# Position-independent code (for the Python module) lets GCC assume any exported function may be
+# replaced at load time, so it would not inline one call of a library function into another (a
+# per-reading helper in a loop stayed a call). Nothing here is interposed.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # Engine and controller API: the exported package needs only these.
 find_package(box2d 2.4 CONFIG REQUIRED)
 find_package(Eigen3 3.4 CONFIG REQUIRED NO_MODULE)

@@ -11,6 +11,9 @@ target_include_directories(bristle_engine PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(bristle_engine PUBLIC bristle_api PRIVATE box2d::box2d Eigen3::Eigen)
 bristle_warnings(bristle_engine)
+# Perception's batch distances are a square root per pair in a loop: without errno to set,
+# GCC vectorises it (the results are the same correctly rounded square roots).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/senses.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 install(TARGETS bristle_engine EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

@@ -29,10 +29,9 @@ std::size_t ComRendezvousController::TouchSlotOf(Uid other) const {
                                                  : m_touchKeys.size();
 }
 
-void ComRendezvousController::FeedTouch(Uid other, std::optional<double> reading) {
+void ComRendezvousController::FeedTouch(Uid other, double reading) {
   // A median window per robot, as a FilterBank of Median filters keeps it: a missing reading
-  // empties that robot's window; a robot not read this round keeps its window unchanged.
-  const auto window = static_cast<std::size_t>(m_config.touch_window);
+  // (NaN) empties that robot's window; a robot not read this round keeps its window unchanged.
   std::size_t slot = m_touchKeys.size();
   if (m_touchCursor < m_touchKeys.size() && m_touchKeys[m_touchCursor] == other) {
     slot = m_touchCursor;
@@ -40,36 +39,104 @@ void ComRendezvousController::FeedTouch(Uid other, std::optional<double> reading
     slot = TouchSlotOf(other);
   }
   if (slot == m_touchKeys.size()) {
-    if (!reading) return;
+    if (std::isnan(reading)) return;
     // First reading of this robot: a new window, at its place in UID order.
     const auto it = std::lower_bound(m_touchKeys.begin(), m_touchKeys.end(), other);
     slot = static_cast<std::size_t>(it - m_touchKeys.begin());
-    m_touchKeys.insert(it, other);
-    m_touchSlots.insert(m_touchSlots.begin() + static_cast<std::ptrdiff_t>(slot), TouchSlot{});
-    m_touchRing.insert(m_touchRing.begin() + static_cast<std::ptrdiff_t>(slot * window), window, 0.0);
+    InsertTouchSlot(slot, other);
   }
   m_touchCursor = slot + 1;
-  TouchSlot& entry = m_touchSlots[slot];
-  if (!reading) {
-    entry.head = 0;
-    entry.filled = 0;
-    return;
-  }
-  m_touchRing[slot * window + entry.head] = *reading;
-  entry.head = entry.head + 1 == window ? 0 : entry.head + 1;
-  if (entry.filled < window) ++entry.filled;
-  entry.fed = m_decides;
+  FeedWindow(m_touchSlots[slot], m_touchRing.data() + slot, m_touchCapacity,
+             static_cast<std::uint8_t>(m_config.touch_window), FarDistance(), reading);
 }
 
-std::optional<double> ComRendezvousController::TouchDistance(const Perception& perception, Uid other) const {
-  if (m_config.touch_window <= 1) return perception.Distance(other);
-  // Only a full window of consecutive readings, the last one from this round, counts: the
-  // median of a few readings would still be as noisy as one.
+void ComRendezvousController::FeedWindow(TouchSlot& entry, double* column, std::size_t stride, std::uint8_t window,
+                                         double far, double reading) {
+  if (std::isnan(reading)) {
+    entry = TouchSlot{};
+    return;
+  }
+  const bool is_far = reading >= far;
+  if (is_far && entry.far_run >= window) {
+    // The window held only far readings and still does: its planes are left as they are (all
+    // far), so most robots of a large swarm cost a read of this entry and no write.
+    if (entry.filled < window) ++entry.filled;
+    return;
+  }
+  column[entry.head * stride] = reading;
+  entry.head = static_cast<std::uint8_t>(entry.head + 1 == window ? 0 : entry.head + 1);
+  if (entry.filled < window) ++entry.filled;
+  entry.far_run = is_far ? static_cast<std::uint8_t>(entry.far_run + 1) : std::uint8_t{0};
+}
+
+void ComRendezvousController::InsertTouchSlot(std::size_t slot, Uid other) {
   const auto window = static_cast<std::size_t>(m_config.touch_window);
+  const std::size_t size = m_touchKeys.size();
+  if (size == m_touchCapacity) {
+    // Planes grow geometrically, but never past the n - 1 robots there are to read (a small
+    // swarm's windows take no more memory than one flat ring would).
+    const std::size_t most = static_cast<std::size_t>(std::max(1, m_n - 1));
+    const std::size_t capacity = std::max(size + 1, std::min(most, std::max<std::size_t>(8, 2 * m_touchCapacity)));
+    std::vector<double> ring(window * capacity, 0.0);
+    for (std::size_t plane = 0; plane < window; ++plane) {
+      std::copy_n(m_touchRing.begin() + static_cast<std::ptrdiff_t>(plane * m_touchCapacity), size,
+                  ring.begin() + static_cast<std::ptrdiff_t>(plane * capacity));
+    }
+    m_touchRing.swap(ring);
+    m_touchCapacity = capacity;
+  }
+  for (std::size_t plane = 0; plane < window; ++plane) {
+    const auto first = m_touchRing.begin() + static_cast<std::ptrdiff_t>(plane * m_touchCapacity);
+    std::copy_backward(first + static_cast<std::ptrdiff_t>(slot), first + static_cast<std::ptrdiff_t>(size),
+                       first + static_cast<std::ptrdiff_t>(size + 1));
+    first[static_cast<std::ptrdiff_t>(slot)] = 0.0;
+  }
+  m_touchKeys.insert(m_touchKeys.begin() + static_cast<std::ptrdiff_t>(slot), other);
+  m_touchSlots.insert(m_touchSlots.begin() + static_cast<std::ptrdiff_t>(slot), TouchSlot{});
+}
+
+void ComRendezvousController::FeedTouches() {
+  // Every robot read before is read again (all-pairs sensing after the first round): the keys
+  // are this round's neighbours, slot by slot, and no search is needed.
+  // n - 1 distinct UIDs other than this robot's are all of them, so then no comparison is needed.
+  const std::size_t others = static_cast<std::size_t>(std::max(0, m_n - 1));
+  const bool same =
+      m_roundUids.size() == m_touchKeys.size() &&
+      (m_roundUids.size() == others || std::equal(m_roundUids.begin(), m_roundUids.end(), m_touchKeys.begin()));
+  if (same) {
+    // Pointers and sizes in locals: the loop's stores cannot then make the compiler reload them.
+    const auto window = static_cast<std::uint8_t>(m_config.touch_window);
+    const double far = FarDistance();
+    const std::size_t stride = m_touchCapacity;
+    const std::size_t count = m_roundReadings.size();
+    double* ring = m_touchRing.data();
+    TouchSlot* slots = m_touchSlots.data();
+    const double* readings = m_roundReadings.data();
+    for (std::size_t slot = 0; slot < count; ++slot)
+      FeedWindow(slots[slot], ring + slot, stride, window, far, readings[slot]);
+    return;
+  }
+  for (std::size_t i = 0; i < m_roundReadings.size(); ++i) FeedTouch(m_roundUids[i], m_roundReadings[i]);
+}
+
+bool ComRendezvousController::Touching(const Perception& perception, Uid other, double touch) const {
+  if (m_config.touch_window <= 1) {
+    const std::optional<double> d = perception.Distance(other);
+    return d && *d < touch;
+  }
+  // Only a full window of consecutive readings, the last one from this round, counts: the
+  // median of a few readings would still be as noisy as one. Read this round means listed
+  // this round (a dropped reading emptied its window).
+  const auto window = static_cast<std::size_t>(m_config.touch_window);
+  if (!std::binary_search(m_roundUids.begin(), m_roundUids.end(), other)) return false;
   const std::size_t slot = TouchSlotOf(other);
-  if (slot == m_touchKeys.size()) return std::nullopt;
+  if (slot == m_touchKeys.size()) return false;
   const TouchSlot& entry = m_touchSlots[slot];
-  if (entry.fed != m_decides || entry.filled < window) return std::nullopt;
+  if (entry.filled < window) return false;
+  // A window's far readings may be older far readings (FeedWindow stops writing a window of
+  // far ones). The test is the same: readings are never negative, so a median that takes a
+  // far reading (>= 2 * touch) is at least touch whichever far readings it takes, and the
+  // near readings, all below every far one, sit at the same ranks.
   std::array<double, 128> stack{};
   std::vector<double> heap;
   double* scratch = stack.data();
@@ -77,8 +144,17 @@ std::optional<double> ComRendezvousController::TouchDistance(const Perception& p
     heap.resize(window);
     scratch = heap.data();
   }
-  std::copy_n(m_touchRing.begin() + static_cast<std::ptrdiff_t>(slot * window), window, scratch);
-  return MedianInPlace(scratch, window);
+  for (std::size_t k = 0; k < window; ++k) scratch[k] = m_touchRing[k * m_touchCapacity + slot];
+  return MedianInPlace(scratch, window) < touch;
+}
+
+void ComRendezvousController::ReadRound(const Perception& perception) {
+  const std::size_t neighbors = perception.NeighborCount();
+  m_roundReadings.resize(neighbors);
+  m_roundUids.resize(neighbors);
+  perception.NeighborDistances(m_roundReadings);
+  perception.Neighbors(m_roundUids);
+  m_readingsRound = perception.Round();
 }
 
 std::optional<double> ComRendezvousController::SumOfDistances(const Perception& perception) {
@@ -87,21 +163,15 @@ std::optional<double> ComRendezvousController::SumOfDistances(const Perception& 
   const std::size_t neighbors = perception.NeighborCount();
   const bool complete = neighbors + 1 >= static_cast<std::size_t>(m_n);
   if (m_config.touch_window > 1) {
-    // The touch windows take every neighbour's reading this round anyway: read each once here.
-    m_roundReadings.resize(neighbors);
-    m_readingsRound = perception.Round();
+    // The touch windows take every neighbour's reading this round anyway: read them all here.
+    ReadRound(perception);
+    // In reading order, as the readings came; a dropped reading (NaN) makes the sum NaN, and
+    // readings are finite, so nothing else can.
     double sum = 0.0;
-    bool all = complete;
-    for (std::size_t i = 0; i < neighbors; ++i) {
-      m_roundReadings[i] = perception.Distance(perception.NeighborAt(i));
-      if (m_roundReadings[i]) {
-        sum += *m_roundReadings[i];
-      } else {
-        all = false;
-      }
-    }
-    return all ? std::optional<double>(sum) : std::nullopt;
+    for (const double d : m_roundReadings) sum += d;
+    return complete && !std::isnan(sum) ? std::optional<double>(sum) : std::nullopt;
   }
+  // Literal: the rule as written reads robot by robot and gives up at the first missing one.
   if (!complete) return std::nullopt;
   double sum = 0.0;
   for (std::size_t i = 0; i < neighbors; ++i) {
@@ -122,17 +192,13 @@ std::optional<Message> ComRendezvousController::Communicate(const Perception& pe
 
 Decision ComRendezvousController::Decide(const Perception& perception) {
   const double others = static_cast<double>(std::max(1, m_n - 1));
-  ++m_decides;
   if (m_config.touch_window > 1) {
     // Robust touch windows: every robot's readings feed its own median window each round.
     // Communicate read them this round (unless it was not called, e.g. a dead radio).
     m_touchCursor = 0;
     const std::size_t neighbors = perception.NeighborCount();
-    const bool read = m_readingsRound == perception.Round() && m_roundReadings.size() == neighbors;
-    for (std::size_t i = 0; i < neighbors; ++i) {
-      const Uid other = perception.NeighborAt(i);
-      FeedTouch(other, read ? m_roundReadings[i] : perception.Distance(other));
-    }
+    if (m_readingsRound != perception.Round() || m_roundReadings.size() != neighbors) ReadRound(perception);
+    FeedTouches();
   }
   // Leader election: lowest D_i among this round's broadcasts and the robot's own (ties: lower UID).
   Uid leader = 0;
@@ -196,14 +262,10 @@ Decision ComRendezvousController::Decide(const Perception& perception) {
   if (goalSmall) {
     const double touch = m_config.diameter + m_config.touch_gap;
     bool touching = false;
-    if (leaderStopped && !iLead) {
-      const std::optional<double> d = TouchDistance(perception, leader);
-      touching = d && *d < touch;
-    }
+    if (leaderStopped && !iLead) touching = Touching(perception, leader, touch);
     for (const Uid other : stoppedOthers) {
       if (touching) break;
-      const std::optional<double> d = TouchDistance(perception, other);
-      touching = d && *d < touch;
+      touching = Touching(perception, other, touch);
     }
     if (touching) {
       m_stopped = true;
@@ -219,7 +281,13 @@ std::vector<std::pair<std::string, std::int64_t>> ComRendezvousController::Count
 }
 
 std::optional<std::size_t> ComRendezvousController::StateBytes() const {
-  return sizeof(*this) - sizeof(decltype(m_roundReadings)) - sizeof(m_readingsRound);
+  // The round's readings are scratch (their vectors' headers left out). The touch windows are
+  // state: a key, an entry and touch_window readings for every robot read so far (the ring's
+  // spare capacity is the allocator's, as a robot would size the ring to what it keeps).
+  const std::size_t window = m_config.touch_window > 1 ? static_cast<std::size_t>(m_config.touch_window) : 0;
+  const std::size_t windows = m_touchKeys.size() * (sizeof(Uid) + sizeof(TouchSlot) + window * sizeof(double));
+  return sizeof(*this) - sizeof(decltype(m_roundReadings)) - sizeof(decltype(m_roundUids)) - sizeof(m_readingsRound) +
+         windows;
 }
 
 std::vector<ParamSpec> ComRendezvousParams() {

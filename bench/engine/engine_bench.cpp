@@ -106,11 +106,41 @@ class ReadAllController final : public bristle::Controller {
   double m_sum = 0.0;  // kept so the readings cannot be optimised away
 };
 
+// "read_batch": the same readings in one Perception::NeighborDistances call a round.
+class ReadBatchController final : public bristle::Controller {
+ public:
+  std::optional<bristle::Message> Communicate(const bristle::Perception& perception) override {
+    (void)perception;
+    return std::nullopt;
+  }
+  bristle::Decision Decide(const bristle::Perception& perception) override {
+    m_readings.resize(perception.NeighborCount());
+    perception.NeighborDistances(m_readings);
+    // The readings must be written, but no loop of the robot's own is timed with them.
+    benchmark::DoNotOptimize(m_readings.data());
+    benchmark::ClobberMemory();
+    return {{0.05, 0.07}, bristle::Status::Searching};
+  }
+
+ private:
+  std::vector<double> m_readings;
+};
+
 const bristle::BehaviorInfo& ReadAllInfo() {
   static const bristle::BehaviorInfo info{
       "read_all", "reads every distance each round", {}, [](const bristle::ControllerContext&, const bristle::Params&) {
         return std::make_unique<ReadAllController>();
       }};
+  return info;
+}
+
+const bristle::BehaviorInfo& ReadBatchInfo() {
+  static const bristle::BehaviorInfo info{"read_batch",
+                                          "reads every distance each round in one batch",
+                                          {},
+                                          [](const bristle::ControllerContext&, const bristle::Params&) {
+                                            return std::make_unique<ReadBatchController>();
+                                          }};
   return info;
 }
 
@@ -149,7 +179,9 @@ Scene MakeScene(const std::string& behavior, int n, const Sensing& sensing) {
   scene.def.sensing.sigma = sensing.sigma;
   scene.def.physics.adaptive_substeps = sensing.adaptive;
   scene.def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
-  scene.info = behavior == "read_all" ? &ReadAllInfo() : bristle::FindBehavior(behavior);
+  scene.info = behavior == "read_all"     ? &ReadAllInfo()
+               : behavior == "read_batch" ? &ReadBatchInfo()
+                                          : bristle::FindBehavior(behavior);
   if (scene.info == nullptr) return scene;
   std::map<std::string, bristle::ParamValue, std::less<>> given;
   if (behavior == "scripted") given["turn_deg"] = 4.0;  // wandering circles that meet each other
@@ -244,9 +276,12 @@ int main(int argc, char** argv) {
   for (const auto& behavior : behaviors) {
     if (behavior != "scripted") RegisterPair(behavior, paper_range, {1000, 10000});
   }
-  // The sensing alone: every robot reads every other robot's distance, noise-free and with noise.
-  RegisterPair("read_all", all_pairs, {1000});
-  RegisterPair("read_all", Sensing{false, 0.0, 0.1}, {1000});
+  // The sensing alone: every robot reads every other robot's distance, noise-free and with noise,
+  // call by call (read_all) and in one batch (read_batch).
+  for (const char* reader : {"read_all", "read_batch"}) {
+    RegisterPair(reader, all_pairs, {1000});
+    RegisterPair(reader, Sensing{false, 0.0, 0.1}, {1000});
+  }
   // Range 1.0 at densities 0.4, 1.0 and 2.0 robots per square unit, every behavior, n = 1,000 and
   // 10,000 (issue 18: engine cost above the physics must not grow with density); then the same
   // with physics.adaptive_substeps (robots nothing can touch skip Box2D's substeps).

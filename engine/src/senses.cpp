@@ -33,6 +33,71 @@ std::optional<double> World::Impl::Senses::Distance(Uid target) const {
   const double dy = m_impl.sy[other] - m_impl.sy[m_index];
   return Read(std::sqrt(dx * dx + dy * dy), readable, target, false, target);
 }
+std::size_t World::Impl::Senses::Neighbors(std::span<Uid> out) const {
+  const std::size_t count = NeighborCount();
+  const std::size_t written = std::min(count, out.size());
+  if (m_impl.neighbor_lists) {
+    std::copy_n(m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index], written, out.begin());
+  } else {
+    for (std::size_t i = 0; i < written; ++i) out[i] = static_cast<Uid>(i < m_index ? i + 1 : i + 2);
+  }
+  return count;
+}
+
+// The same numbers as Distance(NeighborAt(i)) for every i, without a virtual call, a list
+// search and an optional per reading. Noise-free readings without quantization, dropout or a
+// reading log are the plain distance, in a loop the compiler vectorises; the rest go through
+// Read, reading by reading, in NeighborAt order (so the log and the counts match per-call use).
+std::size_t World::Impl::Senses::NeighborDistances(std::span<double> out) const {
+  const std::size_t count = NeighborCount();
+  const std::size_t written = std::min(count, out.size());
+  if (written == 0) return count;
+  const SensingDef& sensing = m_impl.def.sensing;
+  const double* xs = m_impl.sx.data();
+  const double* ys = m_impl.sy.data();
+  const double x0 = xs[m_index];
+  const double y0 = ys[m_index];
+  const bool plain = m_impl.noise_free && sensing.bits == 0 && sensing.dropout <= 0.0 && !m_impl.record_readings;
+  double* result = out.data();
+  if (plain && !m_impl.neighbor_lists) {
+    // Everyone but this robot: indices 0..m_index-1, then m_index+1..count-1 (UID order).
+    const std::size_t before = std::min(written, m_index);
+    for (std::size_t j = 0; j < before; ++j) {
+      const double dx = xs[j] - x0;
+      const double dy = ys[j] - y0;
+      result[j] = std::sqrt(dx * dx + dy * dy);
+    }
+    for (std::size_t j = before; j < written; ++j) {
+      const double dx = xs[j + 1] - x0;
+      const double dy = ys[j + 1] - y0;
+      result[j] = std::sqrt(dx * dx + dy * dy);
+    }
+    m_taken += written;
+    return count;
+  }
+  const std::uint32_t* uids =
+      m_impl.neighbor_lists ? m_impl.neighbor_uids.data() + m_impl.neighbor_start[m_index] : nullptr;
+  if (plain) {
+    for (std::size_t i = 0; i < written; ++i) {
+      const std::size_t other = uids[i] - 1;
+      const double dx = xs[other] - x0;
+      const double dy = ys[other] - y0;
+      result[i] = std::sqrt(dx * dx + dy * dy);
+    }
+    m_taken += written;
+    return count;
+  }
+  for (std::size_t i = 0; i < written; ++i) {
+    const Uid target = uids != nullptr ? uids[i] : static_cast<Uid>(i < m_index ? i + 1 : i + 2);
+    const std::size_t other = target - 1;
+    const double dx = xs[other] - x0;
+    const double dy = ys[other] - y0;
+    result[i] = Read(std::sqrt(dx * dx + dy * dy), true, target, false, target)
+                    .value_or(std::numeric_limits<double>::quiet_NaN());
+  }
+  return count;
+}
+
 std::optional<double> World::Impl::Senses::BeaconDistance(std::string_view name) const {
   const auto& beacons = m_impl.def.beacons;
   for (std::size_t b = 0; b < beacons.size(); ++b) {

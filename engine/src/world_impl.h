@@ -98,6 +98,8 @@ struct World::Impl final : b2ContactListener {
     std::size_t NeighborCount() const override;
     Uid NeighborAt(std::size_t i) const override;
     std::optional<double> Distance(Uid target) const override;
+    std::size_t Neighbors(std::span<Uid> out) const override;
+    std::size_t NeighborDistances(std::span<double> out) const override;
     std::optional<double> BeaconDistance(std::string_view name) const override;
     std::size_t InboxSize() const override;
     const Message& InboxAt(std::size_t i) const override;

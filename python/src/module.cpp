@@ -335,6 +335,16 @@ void BindControllerApi(py::module_& m) {
           },
           "UIDs of the robots readable this round, ascending")
       .def(
+          "neighbor_distances",
+          [](const PerceptionHandle& p) {
+            const Perception& senses = p.Get();
+            py::array_t<double> out(static_cast<py::ssize_t>(senses.NeighborCount()));
+            senses.NeighborDistances(std::span<double>(out.mutable_data(), static_cast<std::size_t>(out.size())));
+            return out;
+          },
+          "noisy distances to the robots of neighbors(), in that order, as a numpy array (room units; NaN where a "
+          "reading dropped out): one call instead of one distance(uid) per robot")
+      .def(
           "distance", [](const PerceptionHandle& p, Uid uid) { return p.Get().Distance(uid); }, py::arg("uid"),
           "noisy distance to robot uid (room units), or None when it is not readable")
       .def(

@@ -182,14 +182,12 @@ def main():
     w("")
     w("## The commands")
     w("")
-    w("- `bristle budget SCENARIO [--seed S] [--noise SIGMA] [--robots N] [--rounds R] [--set key=value]... [--out DIR] "
-      "[--json]` runs the scenario once with every controller probed and prints sensing, radio and memory per robot "
-      "per round (with `--out`, DIR/budget.json; bad input exits 2 before anything is written).")
-    w("- `bench_budget_compute SCENARIO [key=value]...` (`-DBRISTLE_BUILD_BENCH=ON`) prints one JSON line with calls, "
-      "instructions (from `perf_event_open` where the kernel allows it, else run it under callgrind as compute.sh "
-      "does), heap allocations and scratch.")
-    w("- `scripts/budget/study.sh BUILD_DIR OUT_DIR [SEEDS] [REPORT]` runs all of it and rewrites this page "
-      "(about 8 minutes on 2 busy cores, half of it callgrind).")
+    w("- `bristle budget SCENARIO [--seed S] [--noise SIGMA] [--robots N] [--rounds R] [--set key=value]... [--out DIR] [--json]` runs the scenario once with every controller probed and prints sensing, radio and memory per robot per round, the median ns per Decide, and (`--instructions auto|on|off`, default auto) instructions per robot-round from a second run under callgrind when valgrind is installed (with `--out`, DIR/budget.json; bad input exits 2 before anything is written). A build with AddressSanitizer (the asan preset) never counts: valgrind cannot run it, so auto leaves the count null and `on` exits 2 saying so.")
+    w("- `bench_budget_compute SCENARIO [key=value]...` (`-DBRISTLE_BUILD_BENCH=ON`) prints one JSON line with calls, instructions (from `perf_event_open` where the kernel allows it, else run it under callgrind as compute.sh does), heap allocations and scratch.")
+    w("- `scripts/budget/study.sh BUILD_DIR OUT_DIR [SEEDS] [REPORT]` runs all of it and rewrites this page (about 8 minutes on 2 busy cores, half of it callgrind).")
+    w("- `bash scripts/setup mcu` once installs the cross toolchain, newlib and qemu-system-arm (scripts/packages-mcu.txt); then `scripts/mcu-budget OUT_DIR [--docs docs/budgets.md]` builds the replay images (the `mcu` preset), records and replays the five shipped scenarios and writes OUT_DIR/mcu.json and OUT_DIR/mcu.md (with `--docs`, the \"On a Cortex-M0+\" section above). No OUT_DIR, or a tool missing, exits 2 with the usage or the tool's name.")
+    w("- `mcu.json`: `machine`, `compiler`, `counting`, `harness_flash_bytes`, `harness_static_ram_bytes`, and per behavior (`behaviors[]`): `behavior`, `algorithm`, `scenario`, `robots`; `flash_bytes` (the image), `behavior_flash_bytes` (the image less the bare harness), `harness_flash_bytes`; `static_ram_bytes` (the behavior's static data), `heap_peak_bytes`, `heap_state_bytes`, `heap_setup_peak_bytes`, `stack_peak_bytes` and `ram_per_robot_bytes` (static + heap peak + stack peak, the most of any robot of the run); `communicate_instructions_median`/`_max` and `decide_instructions_median`/`_max` (per call, under `-icount`); `replay_rounds`, `replay_robot_rounds`, `replay_identical`, `mismatches`, `first_mismatch` and `notes`.")
+    w("- ctest label `mcu` (`ctest --preset release -L mcu`): `mcu.replay` replays 60 rounds of fig2 and requires a flipped status to be reported; `mcu.report` runs mcu-budget's steps on 20-round recordings of every behavior and checks mcu.json's fields and that an unfinished replay is refused. Both are skipped (exit 77, with a message) when the toolchain is missing.")
     w("")
     w("## Reading the table")
     w("")
@@ -197,9 +195,10 @@ def main():
       "`max_neighbors` budget therefore depends on the leader being among the nearest robots.")
     w("- B and D read every robot (D sums all n - 1 distances every round), so their readings, instructions and "
       "channel bytes grow with n; C reads the beacon and every robot to build its nearest-robot list.")
-    w("- State bytes include each controller's copy of its configuration (constants a real robot keeps in flash); "
-      "none of the behaviors keeps state that grows with n between rounds. What grows with n is per-round scratch "
-      "(C's digest of heard lists, D's filter buffers) and work.")
+    w("- State bytes include each controller's copy of its configuration (constants a real robot keeps in flash). "
+      "D (robust) is the one behavior whose state grows with n: a touch window of 12 readings for every robot it "
+      "has read, 103 bytes each, so 19 windows at n = 20 and 199 at n = 200. What else grows with n is per-round "
+      "scratch (C's digest of heard lists, D's round of readings) and work.")
     w("- Radio budgets are hard floors: no behavior degrades to a shorter message; each refuses a smaller cap.")
     text = "\n".join(lines) + "\n"
     # The "On a Cortex-M0+" section is scripts/mcu-budget's (from mcu.json): kept as it is.

@@ -222,9 +222,13 @@ TEST(BudgetCounts, ComRendezvousMatchesHandCounts) {
   EXPECT_EQ(report.messages_peak, 3);
   EXPECT_DOUBLE_EQ(report.channel_bytes_mean, 18.0);
   EXPECT_EQ(report.channel_bytes_peak, 18);
-  // The round's reading buffer (a vector and its round number) is scratch, not state.
-  EXPECT_EQ(report.probe.state_bytes_min,
-            sizeof(ComRendezvousController) - sizeof(std::vector<std::optional<double>>) - sizeof(std::int64_t));
+  // The round's reading buffers (readings, their UIDs and their round number) are scratch, not state.
+  const std::size_t object =
+      sizeof(ComRendezvousController) - sizeof(std::vector<double>) - sizeof(std::vector<Uid>) - sizeof(std::int64_t);
+  // From the first round on, both others have a touch window: a UID, a 3-byte entry and 12 readings.
+  const std::size_t windows = 2 * (sizeof(Uid) + 3 + 12 * sizeof(double));
+  EXPECT_EQ(report.probe.state_bytes_min, object + windows);
+  EXPECT_EQ(report.probe.state_bytes_max, object + windows);
 }
 
 // A meter sees balanced Resume/Pause pairs, one per controller call plus one per sensor call.

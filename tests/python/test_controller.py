@@ -107,7 +107,32 @@ def test_perception_has_the_c_plus_plus_senses_and_nothing_else():
     assert seen[("communicate inbox", 1)] == []
     # Positions and the world are not senses.
     names = {name for name in dir(bristle.Perception) if not name.startswith("_")}
-    assert names == {"uid", "round", "robot_count", "neighbors", "distance", "beacon", "inbox"}
+    assert names == {"uid", "round", "robot_count", "neighbors", "neighbor_distances", "distance", "beacon", "inbox"}
+
+
+def test_neighbor_distances_are_the_per_robot_distances_in_one_array():
+    rows = []
+
+    class Batch(Still):
+        def decide(self, p):
+            batch = p.neighbor_distances()
+            single = [p.distance(uid) for uid in p.neighbors()]
+            rows.append((batch, single))
+            return super().decide(p)
+
+    # Noise and dropouts: NaN in the array exactly where distance() gives None.
+    bristle.run(SCENARIO, robots=6, rounds=3, seed=4, noise=0.1, set={"sensing.dropout": 0.3}, controller=Batch)
+    assert len(rows) == 6 * 3
+    dropped = 0
+    for batch, single in rows:
+        assert isinstance(batch, np.ndarray) and batch.dtype == np.float64 and batch.shape == (len(single),)
+        for got, want in zip(batch, single):
+            if want is None:
+                assert math.isnan(got)
+                dropped += 1
+            else:
+                assert got == want
+    assert dropped > 0
 
 
 def test_noise_free_distance_is_the_true_distance():

@@ -25,7 +25,11 @@ SCRIPT_RUN = textwrap.dedent("""
     import sys, bristle
     print("starting", flush=True)
     try:
-        bristle.run("fig4_com_rendezvous", robots=300, rounds=1000000, set={"output.figure": True})
+        # A leader threshold no cluster can reach (mean distance 0.01 < one diameter): the run
+        # cannot end before the signal, however fast the machine.
+        bristle.run("fig4_com_rendezvous", robots=300, rounds=1000000,
+                    set={"output.figure": True, "behavior.params.stop_scale": 0.0,
+                         "behavior.params.stop_mean_distance": 0.01})
     except KeyboardInterrupt:
         print("stopped")
         sys.exit(3)

@@ -37,7 +37,7 @@ class ComRendezvousController final : public Controller {
   Decision Decide(const Perception& perception) override;
   /// "restarts" (search restarts) and "resumes" (stopped robots that restarted).
   std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
-  /// Bytes kept between rounds: the object plus its containers' contents.
+  /// Bytes kept between rounds: the object plus its touch windows (bytes; the round's readings are scratch).
   std::optional<std::size_t> StateBytes() const override;
   /// True while this robot stands stopped.
   bool Stopped() const { return m_stopped; }
@@ -48,36 +48,48 @@ class ComRendezvousController final : public Controller {
 
  private:
   std::optional<double> SumOfDistances(const Perception& perception);
-  std::optional<double> TouchDistance(const Perception& perception, Uid other) const;
+  void ReadRound(const Perception& perception);  // every neighbour's reading and UID, in one batch each
   Uid m_self;
   int m_n;
   ComRendezvousConfig m_config;
   DerivativeSeeker m_seeker;
   bool m_stopped = false;
   Uid m_leader = 0;
-  // Touch windows: the last touch_window readings of each robot read so far, in one flat
-  // ring per robot. Every reading is stored each round but a median is only taken for the
-  // few robots the touch test asks about (the median of a window changes nothing else).
-  // Keys ascend, so the round's neighbour list (ascending UIDs) walks them with a cursor.
+  // Touch windows: the last touch_window readings of each robot read so far. Every reading is
+  // fed each round but a median is only taken for the few robots the touch test asks about
+  // (the median of a window changes nothing else). Keys ascend, so the round's neighbour list
+  // (ascending UIDs) walks them with a cursor. The ring is touch_window planes of
+  // m_touchCapacity readings, reading k of slot s at [k * m_touchCapacity + s]: robots read every
+  // round share a head, so a round's readings of all of them are written side by side.
+  // Far readings (at least FarDistance(), twice the touch distance) all decide the touch test
+  // alike (see Touching), so once a window holds nothing else it is no longer written.
   struct TouchSlot {
-    std::uint32_t head = 0;    // ring slot the next reading goes to
-    std::uint32_t filled = 0;  // consecutive readings held (<= touch_window)
-    std::int64_t fed = -1;     // Decide count of the last reading stored (-1: none yet)
+    std::uint8_t head = 0;     // plane the next reading goes to
+    std::uint8_t filled = 0;   // consecutive readings held (<= touch_window)
+    std::uint8_t far_run = 0;  // consecutive far readings at the end (saturates at touch_window)
   };
   std::size_t TouchSlotOf(Uid other) const;  // index in m_touchKeys, or m_touchKeys.size()
-  void FeedTouch(Uid other, std::optional<double> reading);
+  bool Touching(const Perception& perception, Uid other, double touch) const;  // the "directly next to" test
+  void FeedTouch(Uid other, double reading);  // NaN: a missing reading (empties the window)
+  // One reading into one window: `column` is the slot's reading in plane 0, planes `stride` apart.
+  static void FeedWindow(TouchSlot& entry, double* column, std::size_t stride, std::uint8_t window, double far,
+                         double reading);
+  void FeedTouches();  // this round's m_roundReadings into the windows
+  double FarDistance() const { return 2.0 * (m_config.diameter + m_config.touch_gap); }  // room units
+  void InsertTouchSlot(std::size_t slot, Uid other);  // a new, empty window at `slot`
   std::vector<Uid> m_touchKeys;             // ascending UIDs that have a window
   std::vector<TouchSlot> m_touchSlots;      // per key
-  std::vector<double> m_touchRing;          // touch_window readings per key
+  std::vector<double> m_touchRing;          // touch_window planes of m_touchCapacity readings
+  std::size_t m_touchCapacity = 0;          // slots per plane (>= m_touchKeys.size(), at most n - 1)
   std::size_t m_touchCursor = 0;            // slot after the last one fed
-  std::int64_t m_decides = 0;               // Decide calls so far
   std::vector<Uid> m_stoppedOthers;         // this round's stopped senders (buffer kept across rounds)
   std::optional<double> m_sentSum;  // D_i as broadcast this round (the same value the others use)
   // Robust: this round's readings of every neighbour (by neighbour index), taken in Communicate
   // and fed to the touch windows in Decide. A sensor is read once a round, and a second read in
   // the same round returns the same value, so this halves the readings without changing one.
   // Scratch, not state: StateBytes leaves it out.
-  std::vector<std::optional<double>> m_roundReadings;
+  std::vector<double> m_roundReadings;  // NaN: not read (a dropout)
+  std::vector<Uid> m_roundUids;         // the neighbours' UIDs, by neighbour index
   std::int64_t m_readingsRound = -1;  // Perception::Round() of m_roundReadings (-1: none)
   std::int64_t m_resumes = 0;
 };

@@ -4,12 +4,15 @@
 // remembers what it chooses to; it never sees positions, headings or the world.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -151,6 +154,11 @@ class Perception {
   virtual Uid NeighborAt(std::size_t i) const = 0;
   /// Noisy centre-to-centre distance to robot `target` (room units); nullopt when not readable.
   virtual std::optional<double> Distance(Uid target) const = 0;
+  /// Batch form of NeighborAt: the readable robots' UIDs into out[0..), as many as fit; returns NeighborCount().
+  virtual std::size_t Neighbors(std::span<Uid> out) const;
+  /// Batch form of Distance: out[i] = Distance(NeighborAt(i)) (room units), NaN where it is nullopt (a dropout), as
+  /// many as fit; returns NeighborCount().
+  virtual std::size_t NeighborDistances(std::span<double> out) const;
   /// Noisy distance to the named beacon, such as "P" (room units); nullopt when absent or not readable.
   virtual std::optional<double> BeaconDistance(std::string_view name) const = 0;
   /// Messages delivered this round, in ascending sender UID; always empty during Communicate.
@@ -170,6 +178,24 @@ inline InboxView InboxView::Of(const Perception& perception) {
 }
 
 inline const Message& InboxView::Slow(std::size_t i) const { return m_source->InboxAt(i); }
+
+// The defaults go through the per-call API, so a Perception that overrides NeighborAt or
+// Distance (a wrapper that meters or faults readings) gets its batches from its own overrides.
+inline std::size_t Perception::Neighbors(std::span<Uid> out) const {
+  const std::size_t count = NeighborCount();
+  const std::size_t written = std::min(count, out.size());
+  for (std::size_t i = 0; i < written; ++i) out[i] = NeighborAt(i);
+  return count;
+}
+
+inline std::size_t Perception::NeighborDistances(std::span<double> out) const {
+  const std::size_t count = NeighborCount();
+  const std::size_t written = std::min(count, out.size());
+  for (std::size_t i = 0; i < written; ++i) {
+    out[i] = Distance(NeighborAt(i)).value_or(std::numeric_limits<double>::quiet_NaN());
+  }
+  return count;
+}
 
 /// What a controller decides in a round.
 struct Decision {

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 // A Perception that passes every sense on to another one: derive from it and override what
 // a wrapper changes (count, meter or fault the readings) without restating the rest.
+// The batch calls (Neighbors, NeighborDistances, Inbox) are not forwarded: the base class's
+// defaults build them from this wrapper's per-call senses, so an override of Distance or
+// InboxAt also governs them.
 #pragma once
 
 #include "bristle/api/controller.h"
