@@ -18,3 +18,15 @@ add_test(NAME bench_engine_replica_matches_world
 set_tests_properties(bench_engine_replica_matches_world PROPERTIES
                      FAIL_REGULAR_EXPRESSION "diverged;ERROR OCCURRED"
                      PASS_REGULAR_EXPRESSION "Physics/com_rendezvous/allpairs/20")
+
+# compare.sh runs two builds' bench_engine interleaved and reports each (here the same binary
+# twice, on the smallest benchmarks: the script's flow and its output, no timing judged); a
+# missing binary exits 2 with the reason.
+add_test(NAME bench_engine_compare_reports_both
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare.sh $<TARGET_FILE:bench_engine> $<TARGET_FILE:bench_engine>
+                 "^(Full|Physics)/scripted/allpairs/8$" 2 ${CMAKE_CURRENT_BINARY_DIR}/compare-test)
+set_tests_properties(bench_engine_compare_reports_both PROPERTIES
+                     PASS_REGULAR_EXPRESSION "== after .*fastest of 2.*\\| scripted \\| allpairs \\| 8 \\|")
+add_test(NAME bench_engine_compare_rejects_a_missing_binary
+         COMMAND bash -c "out=$(bash \"$0\" /nonexistent/bench_engine \"$1\" x 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && [[ $out == *'compare.sh: /nonexistent/bench_engine is not an executable bench_engine'* ]]"
+                 ${CMAKE_CURRENT_SOURCE_DIR}/compare.sh $<TARGET_FILE:bench_engine>)
