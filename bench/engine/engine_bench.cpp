@@ -126,21 +126,13 @@ class ReadBatchController final : public bristle::Controller {
   std::vector<double> m_readings;
 };
 
-const bristle::BehaviorInfo& ReadAllInfo() {
+// A bench-only behavior around controller type `C`, built once.
+template <class C>
+const bristle::BehaviorInfo& BenchInfo(const char* name, const char* summary) {
   static const bristle::BehaviorInfo info{
-      "read_all", "reads every distance each round", {}, [](const bristle::ControllerContext&, const bristle::Params&) {
-        return std::make_unique<ReadAllController>();
+      name, summary, {}, [](const bristle::ControllerContext&, const bristle::Params&) {
+        return std::make_unique<C>();
       }};
-  return info;
-}
-
-const bristle::BehaviorInfo& ReadBatchInfo() {
-  static const bristle::BehaviorInfo info{"read_batch",
-                                          "reads every distance each round in one batch",
-                                          {},
-                                          [](const bristle::ControllerContext&, const bristle::Params&) {
-                                            return std::make_unique<ReadBatchController>();
-                                          }};
   return info;
 }
 
@@ -179,9 +171,10 @@ Scene MakeScene(const std::string& behavior, int n, const Sensing& sensing) {
   scene.def.sensing.sigma = sensing.sigma;
   scene.def.physics.adaptive_substeps = sensing.adaptive;
   scene.def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
-  scene.info = behavior == "read_all"     ? &ReadAllInfo()
-               : behavior == "read_batch" ? &ReadBatchInfo()
-                                          : bristle::FindBehavior(behavior);
+  scene.info = behavior == "read_all" ? &BenchInfo<ReadAllController>("read_all", "reads every distance each round")
+               : behavior == "read_batch"
+                   ? &BenchInfo<ReadBatchController>("read_batch", "reads every distance each round in one batch")
+                   : bristle::FindBehavior(behavior);
   if (scene.info == nullptr) return scene;
   std::map<std::string, bristle::ParamValue, std::less<>> given;
   if (behavior == "scripted") given["turn_deg"] = 4.0;  // wandering circles that meet each other

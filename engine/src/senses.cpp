@@ -9,6 +9,16 @@
 #include "world_impl.h"
 
 namespace bristle {
+namespace {
+
+// Centre distance from (x0, y0) to robot index `other` of the sensing snapshot (room units).
+inline double SnapshotGap(const double* xs, const double* ys, std::size_t other, double x0, double y0) {
+  const double dx = xs[other] - x0;
+  const double dy = ys[other] - y0;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+}  // namespace
 
 std::size_t World::Impl::Senses::NeighborCount() const {
   if (m_impl.SensorDead(m_index)) return 0;
@@ -17,7 +27,7 @@ std::size_t World::Impl::Senses::NeighborCount() const {
 }
 Uid World::Impl::Senses::NeighborAt(std::size_t i) const {
   if (i >= NeighborCount()) throw std::out_of_range("Perception::NeighborAt: index past NeighborCount()");
-  if (!m_impl.neighbor_lists) return static_cast<Uid>(i < m_index ? i + 1 : i + 2);
+  if (!m_impl.neighbor_lists) return OtherUid(i);
   return m_impl.neighbor_uids[m_impl.neighbor_start[m_index] + i];
 }
 std::optional<double> World::Impl::Senses::Distance(Uid target) const {
@@ -29,9 +39,8 @@ std::optional<double> World::Impl::Senses::Distance(Uid target) const {
     const auto last = m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index + 1];
     readable = std::binary_search(first, last, target);
   }
-  const double dx = m_impl.sx[other] - m_impl.sx[m_index];
-  const double dy = m_impl.sy[other] - m_impl.sy[m_index];
-  return Read(std::sqrt(dx * dx + dy * dy), readable, target, false, target);
+  const double truth = SnapshotGap(m_impl.sx.data(), m_impl.sy.data(), other, m_impl.sx[m_index], m_impl.sy[m_index]);
+  return Read(truth, readable, target, false, target);
 }
 std::size_t World::Impl::Senses::Neighbors(std::span<Uid> out) const {
   const std::size_t count = NeighborCount();
@@ -39,7 +48,7 @@ std::size_t World::Impl::Senses::Neighbors(std::span<Uid> out) const {
   if (m_impl.neighbor_lists) {
     std::copy_n(m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index], written, out.begin());
   } else {
-    for (std::size_t i = 0; i < written; ++i) out[i] = static_cast<Uid>(i < m_index ? i + 1 : i + 2);
+    for (std::size_t i = 0; i < written; ++i) out[i] = OtherUid(i);
   }
   return count;
 }
@@ -62,37 +71,21 @@ std::size_t World::Impl::Senses::NeighborDistances(std::span<double> out) const 
   if (plain && !m_impl.neighbor_lists) {
     // Everyone but this robot: indices 0..m_index-1, then m_index+1..count-1 (UID order).
     const std::size_t before = std::min(written, m_index);
-    for (std::size_t j = 0; j < before; ++j) {
-      const double dx = xs[j] - x0;
-      const double dy = ys[j] - y0;
-      result[j] = std::sqrt(dx * dx + dy * dy);
-    }
-    for (std::size_t j = before; j < written; ++j) {
-      const double dx = xs[j + 1] - x0;
-      const double dy = ys[j + 1] - y0;
-      result[j] = std::sqrt(dx * dx + dy * dy);
-    }
+    for (std::size_t j = 0; j < before; ++j) result[j] = SnapshotGap(xs, ys, j, x0, y0);
+    for (std::size_t j = before; j < written; ++j) result[j] = SnapshotGap(xs, ys, j + 1, x0, y0);
     m_taken += written;
     return count;
   }
   const std::uint32_t* uids =
       m_impl.neighbor_lists ? m_impl.neighbor_uids.data() + m_impl.neighbor_start[m_index] : nullptr;
   if (plain) {
-    for (std::size_t i = 0; i < written; ++i) {
-      const std::size_t other = uids[i] - 1;
-      const double dx = xs[other] - x0;
-      const double dy = ys[other] - y0;
-      result[i] = std::sqrt(dx * dx + dy * dy);
-    }
+    for (std::size_t i = 0; i < written; ++i) result[i] = SnapshotGap(xs, ys, uids[i] - 1, x0, y0);
     m_taken += written;
     return count;
   }
   for (std::size_t i = 0; i < written; ++i) {
-    const Uid target = uids != nullptr ? uids[i] : static_cast<Uid>(i < m_index ? i + 1 : i + 2);
-    const std::size_t other = target - 1;
-    const double dx = xs[other] - x0;
-    const double dy = ys[other] - y0;
-    result[i] = Read(std::sqrt(dx * dx + dy * dy), true, target, false, target)
+    const Uid target = uids != nullptr ? uids[i] : OtherUid(i);
+    result[i] = Read(SnapshotGap(xs, ys, target - 1, x0, y0), true, target, false, target)
                     .value_or(std::numeric_limits<double>::quiet_NaN());
   }
   return count;

@@ -106,6 +106,8 @@ struct World::Impl final : b2ContactListener {
     InboxView Inbox() const override;
 
    private:
+    // UID of the i-th other robot when every robot is readable (no neighbour lists).
+    Uid OtherUid(std::size_t i) const { return static_cast<Uid>(i < m_index ? i + 1 : i + 2); }
     std::optional<double> Read(double truth, bool readable, std::uint32_t key_target, bool beacon,
                                Uid logged_target) const;
 

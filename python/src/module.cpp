@@ -330,7 +330,7 @@ void BindControllerApi(py::module_& m) {
           [](const PerceptionHandle& p) {
             const Perception& senses = p.Get();
             std::vector<Uid> uids(senses.NeighborCount());
-            for (std::size_t i = 0; i < uids.size(); ++i) uids[i] = senses.NeighborAt(i);
+            senses.Neighbors(uids);
             return uids;
           },
           "UIDs of the robots readable this round, ascending")
