@@ -20,6 +20,9 @@ CLI::App* AddReproduceCommand(CLI::App& app, ReproduceArgs& args) {
   command->add_option("--out", args.out, "output folder (resumable)")->required();
   command->add_option("-j,--jobs", args.jobs, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
   command->add_flag("--quiet", args.quiet, "no progress bars");
+  command->add_option("--set", args.sets,
+                      "set a scenario key in every sweep, one value: --set key.path=value (repeatable; e.g. "
+                      "physics.lazy_joints=true)");
   return command;
 }
 
@@ -29,6 +32,7 @@ int CommandReproduce(const ReproduceArgs& args) {
   options.out = args.out;
   PrepareOutputDir(options.out);
   options.quick = args.quick;
+  options.sets = args.sets;
   options.threads = args.jobs > 0 ? args.jobs : DefaultJobs();
   const bool bar = !args.quiet && StderrIsTerminal();
   options.stop = [] { return InterruptSignal() != 0; };

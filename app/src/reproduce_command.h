@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 namespace bristle::app {
 
@@ -14,6 +15,7 @@ struct ReproduceArgs {
   std::string out;     ///< output folder
   int jobs = 0;        ///< worker threads; 0 = all cores
   bool quiet = false;  ///< no progress bars
+  std::vector<std::string> sets;  ///< --set key=value for every sweep
 };
 
 /// Adds the `reproduce` subcommand to `app`, filling `args`; returns it.

@@ -14,7 +14,8 @@
 // 0.4 robots per square unit), "range" (sensing and radio range 1.0 in a room grown to the
 // paper's density, 15 robots per 100 square units) or "d<density>" (range 1.0 in a room of
 // <density> robots per square unit: d0.4, d1.0, d2.0; issue 18's density target); a suffix
-// "-adaptive" runs the density series with physics.adaptive_substeps.
+// "-adaptive" runs the density series with physics.adaptive_substeps, "-lazy" with
+// physics.lazy_joints, "-adaptive-lazy" with both.
 // items_per_second is robot-rounds per second; bench/engine/report.py turns the JSON output
 // into ratios, ns per (robot, other robot) pair above the physics, and log-log slopes.
 #include <benchmark/benchmark.h>
@@ -68,6 +69,7 @@ struct Sensing {
   double density = 0.0;  // robots per square unit; 0 = the mode's own (all-pairs 0.4, range the paper's)
   double sigma = 0.0;    // distance noise (room units)
   bool adaptive = false;  // physics.adaptive_substeps
+  bool lazy = false;      // physics.lazy_joints
   std::string Name() const {
     char name[32];
     if (density > 0.0) {
@@ -81,6 +83,7 @@ struct Sensing {
       text += name;
     }
     if (adaptive) text += "-adaptive";
+    if (lazy) text += "-lazy";
     return text;
   }
 };
@@ -170,6 +173,7 @@ Scene MakeScene(const std::string& behavior, int n, const Sensing& sensing) {
   scene.def.radio.range = range;
   scene.def.sensing.sigma = sensing.sigma;
   scene.def.physics.adaptive_substeps = sensing.adaptive;
+  scene.def.physics.lazy_joints = sensing.lazy;
   scene.def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
   scene.info = behavior == "read_all" ? &BenchInfo<ReadAllController>("read_all", "reads every distance each round")
                : behavior == "read_batch"
@@ -277,11 +281,14 @@ int main(int argc, char** argv) {
   }
   // Range 1.0 at densities 0.4, 1.0 and 2.0 robots per square unit, every behavior, n = 1,000 and
   // 10,000 (issue 18: engine cost above the physics must not grow with density); then the same
-  // with physics.adaptive_substeps (robots nothing can touch skip Box2D's substeps).
-  for (const bool adaptive : {false, true}) {
-    for (const double density : {0.4, 1.0, 2.0}) {
-      for (const auto& behavior : behaviors) {
-        RegisterPair(behavior, Sensing{true, density, 0.0, adaptive}, {1000, 10000});
+  // with physics.adaptive_substeps (robots nothing can touch skip Box2D's substeps), with
+  // physics.lazy_joints (a drive joint only where a contact can couple it) and with both.
+  for (const bool lazy : {false, true}) {
+    for (const bool adaptive : {false, true}) {
+      for (const double density : {0.4, 1.0, 2.0}) {
+        for (const auto& behavior : behaviors) {
+          RegisterPair(behavior, Sensing{true, density, 0.0, adaptive, lazy}, {1000, 10000});
+        }
       }
     }
   }

@@ -65,6 +65,8 @@ void RoomPhysics::Populate(const WorldDef& def, std::span<const Pose> poses) {
   m_bodies.reserve(poses.size());
   m_controls.reserve(poses.size());
   m_joints.reserve(poses.size());
+  m_maxForce.reserve(poses.size());
+  m_maxTorque.reserve(poses.size());
   for (const Pose& pose : poses) AddRobot(def, pose);
 }
 
@@ -121,23 +123,79 @@ void RoomPhysics::AddRobot(const WorldDef& def, const Pose& pose) {
   fixture.userData.pointer = m_bodies.size() + 1;
   body->CreateFixture(&fixture);
 
+  m_bodies.push_back(body);
+  m_controls.push_back(nullptr);
+  m_joints.push_back(nullptr);
+  m_maxForce.push_back(0.0F);
+  m_maxTorque.push_back(0.0F);
+  if (!def.physics.lazy_joints) Attach(m_bodies.size() - 1);
+}
+
+// Gives robot `i` its kinematic control body, on the robot, and the friction joint that ties the
+// two with this round's caps.
+void RoomPhysics::Attach(std::size_t i) {
   b2BodyDef control_def;
   control_def.type = b2_kinematicBody;
-  control_def.position = body_def.position;
-  control_def.angle = body_def.angle;
-  b2Body* control = m_world.CreateBody(&control_def);
-
+  control_def.position = m_bodies[i]->GetPosition();
+  control_def.angle = m_bodies[i]->GetAngle();
+  m_controls[i] = m_world.CreateBody(&control_def);
   b2FrictionJointDef joint_def;
-  joint_def.bodyA = control;
-  joint_def.bodyB = body;
+  joint_def.bodyA = m_controls[i];
+  joint_def.bodyB = m_bodies[i];
   joint_def.localAnchorA.SetZero();
   joint_def.localAnchorB.SetZero();
   joint_def.collideConnected = false;
-  auto* joint = static_cast<b2FrictionJoint*>(m_world.CreateJoint(&joint_def));
+  m_joints[i] = static_cast<b2FrictionJoint*>(m_world.CreateJoint(&joint_def));
+  m_joints[i]->SetMaxForce(m_maxForce[i]);
+  m_joints[i]->SetMaxTorque(m_maxTorque[i]);
+}
 
-  m_bodies.push_back(body);
-  m_controls.push_back(control);
-  m_joints.push_back(joint);
+// Removes robot `i`'s control body and with it the joint (physics.lazy_joints): Box2D's every
+// step walks all its bodies, so one not needed is better gone than asleep.
+void RoomPhysics::Detach(std::size_t i) {
+  m_world.DestroyBody(m_controls[i]);
+  m_controls[i] = nullptr;
+  m_joints[i] = nullptr;
+}
+
+// physics.lazy_joints: a robot Box2D steps has its joint only while something is about to touch
+// it. Box2D's narrow phase, at the start of the coming substep, decides which of a robot's
+// contacts touch from the positions it has now, and it only solves touching contacts: a robot
+// whose contacts (pairs of overlapping fat bounding boxes) all have a gap of at least kAttachGap
+// is alone in its island for the substep. There the joint's 8 velocity iterations come to its
+// clamped impulse towards the command, which DriveAlone applies in closed form, so the joint's
+// cost is only paid where a contact can couple it to something. A joint is kept until every gap
+// is kKeepGap or more, so robots grazing at the threshold do not make and drop joints each substep.
+void RoomPhysics::MatchJoints() {
+  // Bodies moved outside a step (a landed free robot) get their contacts at the next step's
+  // start; make them now so the test below sees them. Without such moves this finds nothing.
+  // The manager is the world's own non-const member; b2World only hands out a const view of it.
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast)
+  auto& contacts = const_cast<b2ContactManager&>(m_world.GetContactManager());
+  contacts.FindNewContacts();
+  // Gaps in metres. The narrow phase sees the same positions, so any positive gap would do; 0.02
+  // is what two robots driving head-on close in one substep, so a joint is usually made a substep
+  // before the touch and, as by default, enters it with the impulse of a lone solve to warm-start.
+  constexpr float kAttachGap = 0.02F * kMetersPerUnit;
+  constexpr float kKeepGap = 0.05F * kMetersPerUnit;
+  const auto radius = static_cast<float>(0.5 * m_diameter * kMetersPerUnit);
+  const auto room = static_cast<float>(m_room * kMetersPerUnit);
+  for (const std::size_t i : m_active) {
+    const b2Vec2 p = m_bodies[i]->GetPosition();
+    float gap = kKeepGap;  // the smallest gap to anything it has a contact with, up to kKeepGap
+    for (const b2ContactEdge* edge = m_bodies[i]->GetContactList(); edge != nullptr; edge = edge->next) {
+      // Walls are the only static bodies: take the nearest wall, whichever this contact is with.
+      const float to = edge->other->GetType() == b2_staticBody
+                           ? std::min({p.x, p.y, room - p.x, room - p.y}) - radius
+                           : b2Distance(p, edge->other->GetPosition()) - 2.0F * radius;
+      gap = std::min(gap, to);
+    }
+    if (m_joints[i] == nullptr) {
+      if (gap < kAttachGap) Attach(i);
+    } else if (gap >= kKeepGap) {
+      Detach(i);
+    }
+  }
 }
 
 void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> commands) {
@@ -148,11 +206,15 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
   const std::size_t count = m_bodies.size();
   for (std::size_t i = 0; i < count; ++i) {
     const bool standing = commands[i].speed == 0.0;
-    m_joints[i]->SetMaxForce(standing ? force * hold : force);
-    m_joints[i]->SetMaxTorque(standing && commands[i].turn == 0.0 ? torque * hold : torque);
+    m_maxForce[i] = standing ? force * hold : force;
+    m_maxTorque[i] = standing && commands[i].turn == 0.0 ? torque * hold : torque;
+    if (m_joints[i] != nullptr) {
+      m_joints[i]->SetMaxForce(m_maxForce[i]);
+      m_joints[i]->SetMaxTorque(m_maxTorque[i]);
+    }
     // The control body's position is irrelevant to the joint (anchors at the centres);
     // keeping it on the robot avoids float drift over very long runs.
-    m_controls[i]->SetTransform(m_bodies[i]->GetPosition(), m_bodies[i]->GetAngle());
+    if (m_controls[i] != nullptr) m_controls[i]->SetTransform(m_bodies[i]->GetPosition(), m_bodies[i]->GetAngle());
   }
   m_active.clear();
   if (physics.adaptive_substeps) {
@@ -160,16 +222,62 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
   } else {
     for (std::size_t i = 0; i < count; ++i) m_active.push_back(i);
   }
+  const auto h = static_cast<float>(dt);
   for (int step = 0; step < physics.substeps; ++step) {
+    if (physics.lazy_joints) MatchJoints();
     for (const std::size_t i : m_active) {
-      m_controls[i]->SetLinearVelocity(ControlVelocity(m_bodies[i]->GetAngle(), commands[i], dt));
+      b2Body* body = m_bodies[i];
+      if (m_joints[i] == nullptr) {
+        Motion motion{body->GetAngle(), body->GetLinearVelocity(), body->GetAngularVelocity()};
+        DriveAlone(motion, commands[i], i, dt);
+        body->SetLinearVelocity(motion.velocity);
+        body->SetAngularVelocity(motion.spin);
+        continue;
+      }
+      m_controls[i]->SetLinearVelocity(ControlVelocity(body->GetAngle(), commands[i], dt));
       m_controls[i]->SetAngularVelocity(static_cast<float>(commands[i].turn));
     }
-    m_world.Step(static_cast<float>(dt), physics.velocity_iterations, physics.position_iterations);
+    m_world.Step(h, physics.velocity_iterations, physics.position_iterations);
+    if (physics.lazy_joints) CountLazyMisses();
     if (physics.no_reverse) Ratchet();
     if (!m_free.empty()) AdvanceFree(physics.no_reverse, commands, dt);
   }
   LandFree();
+}
+
+// A robot stepped without its joint must not have touched anything in the substep (MatchJoints);
+// counted, not assumed, so tests can hold Box2D to it.
+void RoomPhysics::CountLazyMisses() {
+  for (const std::size_t i : m_active) {
+    if (m_joints[i] != nullptr) continue;
+    for (const b2ContactEdge* edge = m_bodies[i]->GetContactList(); edge != nullptr; edge = edge->next) {
+      if (edge->contact->IsTouching()) {
+        ++m_lazyMisses;
+        break;
+      }
+    }
+  }
+}
+
+// What robot `i`'s friction joint does to `motion` in one substep when the robot
+// is alone in its Box2D island, substeps of `dt` seconds: the velocity moves towards the command by at most the joint's
+// cap (the joint's accumulated impulse, clamped, whatever the iteration count).
+void RoomPhysics::DriveAlone(Motion& motion, const Command& command, std::size_t i, double dt) const {
+  const auto h = static_cast<float>(dt);
+  const b2Body* body = m_bodies[i];
+  const float max_spin_impulse = h * m_maxTorque[i];
+  const float inertia = body->GetInertia();
+  const float spin_impulse =
+      std::clamp(inertia * (static_cast<float>(command.turn) - motion.spin), -max_spin_impulse, max_spin_impulse);
+  motion.spin += spin_impulse / inertia;
+  const float mass = body->GetMass();
+  b2Vec2 impulse = mass * (ControlVelocity(motion.angle, command, dt) - motion.velocity);
+  const float max_impulse = h * m_maxForce[i];
+  if (impulse.LengthSquared() > max_impulse * max_impulse) {
+    impulse.Normalize();
+    impulse *= max_impulse;
+  }
+  motion.velocity += (1.0F / mass) * impulse;
 }
 
 // Marks as free every robot that nothing can touch this round: no wall within its radius plus
@@ -212,36 +320,24 @@ void RoomPhysics::SplitFree(std::span<const Command> commands) {
     m_free.push_back(
         {i, body->GetWorldCenter(), body->GetAngle(), body->GetLinearVelocity(), body->GetAngularVelocity()});
     body->SetAwake(false);  // also zeroes its Box2D velocity; the flight keeps the real one
-    m_controls[i]->SetAwake(false);
+    if (m_controls[i] != nullptr) m_controls[i]->SetAwake(false);
   }
   m_freeRobotRounds += m_free.size();
 }
 
 // One substep of every free robot, as Box2D would step it alone with its control body: the
-// friction joint changes the velocity towards the command by at most its cap (the joint's
-// accumulated impulse, clamped, whatever the iteration count), then the position integrates
-// the new velocity and the bristles remove backward sliding. A free robot Box2D has woken
-// (something touched it after all) is set where its flight has got to and stepped from then on.
+// joint's drive (DriveAlone), then the position integrates the new velocity and the bristles
+// remove backward sliding. A free robot Box2D has woken (something touched it after all) is set
+// where its flight has got to and stepped from then on.
 void RoomPhysics::AdvanceFree(bool no_reverse, std::span<const Command> commands, double dt) {
   const auto h = static_cast<float>(dt);
   std::size_t kept = 0;
   for (FreeFlight& flight : m_free) {
-    const Command& command = commands[flight.index];
     const b2Body* body = m_bodies[flight.index];
-    const b2FrictionJoint* joint = m_joints[flight.index];  // its caps are this round's (Round)
-    const float max_spin_impulse = h * joint->GetMaxTorque();
-    const float inertia = body->GetInertia();
-    const float spin_impulse =
-        std::clamp(inertia * (static_cast<float>(command.turn) - flight.spin), -max_spin_impulse, max_spin_impulse);
-    flight.spin += spin_impulse / inertia;
-    const float mass = body->GetMass();
-    b2Vec2 impulse = mass * (ControlVelocity(flight.angle, command, dt) - flight.velocity);
-    const float max_impulse = h * joint->GetMaxForce();
-    if (impulse.LengthSquared() > max_impulse * max_impulse) {
-      impulse.Normalize();
-      impulse *= max_impulse;
-    }
-    flight.velocity += (1.0F / mass) * impulse;
+    Motion motion{flight.angle, flight.velocity, flight.spin};
+    DriveAlone(motion, commands[flight.index], flight.index, dt);
+    flight.velocity = motion.velocity;
+    flight.spin = motion.spin;
     flight.centre += h * flight.velocity;
     flight.angle += h * flight.spin;
     if (no_reverse)
@@ -265,7 +361,7 @@ void RoomPhysics::Land(const FreeFlight& flight) {
   body->SetAwake(true);
   body->SetLinearVelocity(flight.velocity);
   body->SetAngularVelocity(flight.spin);
-  m_controls[flight.index]->SetAwake(true);
+  if (m_controls[flight.index] != nullptr) m_controls[flight.index]->SetAwake(true);
 }
 
 void RoomPhysics::LandFree() {

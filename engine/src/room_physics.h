@@ -55,6 +55,10 @@ class RoomPhysics {
   std::uint64_t FreeRobotRounds() const { return m_freeRobotRounds; }
   /// Robot-rounds moved in closed form that something touched after all (Box2D took them over).
   std::uint64_t AdaptiveMisses() const { return m_adaptiveMisses; }
+  /// Robots tied to their control body by a drive joint now (all of them unless physics.lazy_joints).
+  std::size_t JointCount() const { return m_world.GetJointCount(); }
+  /// Robot-substeps physics.lazy_joints stepped without a joint that touched something anyway (0 if sound).
+  std::uint64_t LazyMisses() const { return m_lazyMisses; }
   /// Slack of the free test beyond two radii and twice the round's reach (room units; tests
   /// shrink it to force misses).
   void SetFreeMargin(double margin) { m_freeMargin = margin; }
@@ -70,6 +74,17 @@ class RoomPhysics {
   };
   void BuildWalls(const WorldDef& def);
   void AddRobot(const WorldDef& def, const Pose& pose);
+  // A robot's motion state for the closed-form drive.
+  struct Motion {
+    float angle = 0.0F;  // radians
+    b2Vec2 velocity;     // metres per second
+    float spin = 0.0F;   // radians per second
+  };
+  void Attach(std::size_t i);
+  void Detach(std::size_t i);
+  void MatchJoints();
+  void CountLazyMisses();
+  void DriveAlone(Motion& motion, const Command& command, std::size_t i, double dt) const;
   void SplitFree(std::span<const Command> commands);
   void AdvanceFree(bool no_reverse, std::span<const Command> commands, double dt);
   void Land(const FreeFlight& flight);
@@ -82,14 +97,17 @@ class RoomPhysics {
   double m_freeMargin = 0.05;
   b2World m_world{b2Vec2(0.0F, 0.0F)};
   std::vector<b2Body*> m_bodies;
-  std::vector<b2Body*> m_controls;
-  std::vector<b2FrictionJoint*> m_joints;
+  std::vector<b2Body*> m_controls;         // null while a lazy joint is not needed
+  std::vector<b2FrictionJoint*> m_joints;  // null while a lazy joint is not needed
+  std::vector<float> m_maxForce;           // this round's joint caps (Box2D units)
+  std::vector<float> m_maxTorque;
   std::vector<std::size_t> m_active;  // robots Box2D steps this round, ascending
   std::vector<FreeFlight> m_free;     // robots moved in closed form this round
   std::vector<double> m_x, m_y;       // round-start centres (room units), for the split
   UniformGrid m_grid;
   std::uint64_t m_freeRobotRounds = 0;
   std::uint64_t m_adaptiveMisses = 0;
+  std::uint64_t m_lazyMisses = 0;
 };
 
 }  // namespace bristle::detail

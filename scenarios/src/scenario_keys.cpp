@@ -142,6 +142,8 @@ std::vector<KeySpec> PhysicsKeys(const WorldDef& d) {
        "bristles block sliding backwards"},
       {"physics.adaptive_substeps", KeyType::Bool, d.physics.adaptive_substeps ? "true" : "false", "true, false", "",
        "robots nothing can touch within the round skip the Box2D substeps (faster, not bit-identical)"},
+      {"physics.lazy_joints", KeyType::Bool, d.physics.lazy_joints ? "true" : "false", "true, false", "",
+       "a robot has its drive joint only while Box2D has a contact for it (faster, not bit-identical)"},
   };
 }
 

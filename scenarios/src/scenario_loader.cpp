@@ -389,6 +389,7 @@ class Loader {
     if (auto value = Real(scenario, "physics.contact_friction", 0.0, 10.0)) world.physics.contact_friction = *value;
     if (auto value = Bool(scenario, "physics.no_reverse")) world.physics.no_reverse = *value;
     if (auto value = Bool(scenario, "physics.adaptive_substeps")) world.physics.adaptive_substeps = *value;
+    if (auto value = Bool(scenario, "physics.lazy_joints")) world.physics.lazy_joints = *value;
   }
 
   void ReadPlacement(Scenario& scenario) {

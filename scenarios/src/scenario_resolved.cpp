@@ -106,7 +106,8 @@ toml::table PhysicsTable(const PhysicsDef& physics) {
                      {"ground_friction", physics.ground_friction},
                      {"contact_friction", physics.contact_friction},
                      {"no_reverse", physics.no_reverse},
-                     {"adaptive_substeps", physics.adaptive_substeps}};
+                     {"adaptive_substeps", physics.adaptive_substeps},
+                     {"lazy_joints", physics.lazy_joints}};
 }
 
 // [placement]: the placement seed, and the listed poses when the scenario lists them (headings in degrees).

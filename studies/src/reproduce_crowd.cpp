@@ -298,6 +298,11 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
   spec.noise = noise;
   spec.robots = robots;
   AddSetOption(spec, std::string(kRuleKey) + "=" + kRules[0].value + "," + kRules[1].value);
+  std::string extra;
+  for (const std::string& set : options.sets) {
+    AddSetOption(spec, set);
+    extra += " --set " + set;
+  }
   const SweepPlan plan = SweepPlan::Expand(spec);
   const auto start = std::chrono::steady_clock::now();
   const SweepResult result = RunJobSweep(plan, out / "sweeps" / kId, kId, options);
@@ -305,9 +310,9 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
   CrowdReport report;
   report.runs = result.total;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.command = fmt::format("bristle sweep {} --noise {} --robots {} --seeds 1..{} --set {}={},{} --out sweeps/{}",
+  report.command = fmt::format("bristle sweep {} --noise {} --robots {} --seeds 1..{} --set {}={},{}{} --out sweeps/{}",
                                kScenario, fmt::join(noise, ","), fmt::join(robots, ","), seeds, kRuleKey,
-                               kRules[0].value, kRules[1].value, kId);
+                               kRules[0].value, kRules[1].value, extra, kId);
 
   CrowdRuns runs = GatherRuns(plan, result);
   std::string& md = report.section;

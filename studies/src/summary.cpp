@@ -31,12 +31,13 @@ nlohmann::json RunSummary(const Scenario& scenario, const World& world, const Ou
       {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world.BytesSent()) / robot_rounds : 0.0},
       {"wall_seconds", wall_seconds},
   };
-  // Only with physics.adaptive_substeps, so default summaries keep their bytes.
+  // Only with physics.adaptive_substeps or physics.lazy_joints, so default summaries keep their bytes.
   if (scenario.world.physics.adaptive_substeps) {
     summary["physics"] = {{"adaptive_substeps", true},
                           {"free_robot_rounds", world.FreeRobotRounds()},
                           {"adaptive_misses", world.AdaptiveMisses()}};
   }
+  if (scenario.world.physics.lazy_joints) summary["physics"]["lazy_joints"] = true;
   return summary;
 }
 

@@ -11,9 +11,17 @@ bristle_add_test(engine_threads_test SOURCES threads_test.cpp LIBS bristle_engin
 bristle_add_test(engine_adaptive_test SOURCES adaptive_test.cpp LIBS bristle_engine box2d::box2d)
 # RoomPhysics (engine/src) directly, to force a miss of the free test.
 target_include_directories(engine_adaptive_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+bristle_add_test(engine_lazy_joints_test SOURCES lazy_joints_test.cpp LIBS bristle_engine box2d::box2d)
+target_include_directories(engine_lazy_joints_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 # The contact, motion and determinism tests again with physics.adaptive_substeps (test::Def() reads
 # the variable): robots nothing can touch move in closed form, and every guarantee must still hold.
+# Then with physics.lazy_joints (drive joints only where a contact can couple them), alone and
+# together with adaptive substeps.
 foreach(_target engine_motion_test engine_contact_test engine_contact_location_test engine_threads_test)
   gtest_discover_tests(${_target} TEST_PREFIX "adaptive_substeps." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1)
+  gtest_discover_tests(${_target} TEST_PREFIX "lazy_joints." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_LAZY_JOINTS=1)
+  gtest_discover_tests(${_target} TEST_PREFIX "adaptive_lazy." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT "BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1;BRISTLE_TEST_LAZY_JOINTS=1")
 endforeach()

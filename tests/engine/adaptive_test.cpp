@@ -14,44 +14,13 @@ namespace bristle {
 namespace {
 using test::kDeg;
 
-// A lone robot near the room's centre on a changing command: full speed and turns both ways, a
-// slow stretch and a stop, so the closed form meets every case of the drive.
-Command ChangingCommand(int round) {
-  switch (round % 4) {
-    case 0:
-      return {0.1, 10.0 * kDeg};
-    case 1:
-      return {0.05, -5.0 * kDeg};
-    case 2:
-      return {0.0, 0.0};
-    default:
-      return {0.1, 3.0 * kDeg};
-  }
-}
-
-std::unique_ptr<World> LoneRobot(bool adaptive) {
-  WorldDef def;
-  def.physics.adaptive_substeps = adaptive;
-  const std::vector<Pose> poses{{5.0, 5.0, 0.3}};
-  return std::make_unique<World>(def, poses, [](const ControllerContext&) -> std::unique_ptr<Controller> {
-    auto round = std::make_shared<int>(0);
-    return std::make_unique<test::LambdaController>([round](const Perception&) { return ChangingCommand((*round)++); });
-  });
-}
-
 TEST(AdaptiveSubsteps, LoneRobotFliesTheDefaultStepsPath) {
-  const auto stepped = LoneRobot(false);
-  const auto flown = LoneRobot(true);
-  for (int round = 1; round <= 200; ++round) {
-    stepped->Step();
-    flown->Step();
-    const RobotState& a = stepped->Robots()[0];
-    const RobotState& b = flown->Robots()[0];
-    // Float rounding only: Box2D warm-starts the joint's impulse, the closed form takes its sum.
-    ASSERT_NEAR(a.x, b.x, 1e-5) << "round " << round;
-    ASSERT_NEAR(a.y, b.y, 1e-5) << "round " << round;
-    ASSERT_NEAR(std::remainder(a.heading - b.heading, 2.0 * std::numbers::pi), 0.0, 1e-5) << "round " << round;
-  }
+  WorldDef def;
+  const auto stepped = test::LoneChangingRobot(def);
+  def.physics.adaptive_substeps = true;
+  const auto flown = test::LoneChangingRobot(def);
+  // Float rounding only: Box2D warm-starts the joint's impulse, the closed form takes its sum.
+  test::ExpectSamePath(*stepped, *flown, 200, 1e-5);
   EXPECT_EQ(flown->FreeRobotRounds(), 200U) << "the robot never came near a wall, so it flew every round";
   EXPECT_EQ(flown->AdaptiveMisses(), 0U);
   EXPECT_EQ(stepped->FreeRobotRounds(), 0U) << "off by default";

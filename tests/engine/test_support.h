@@ -2,6 +2,8 @@
 // Small controllers and world builders shared by the engine tests.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -16,13 +18,19 @@ namespace bristle::test {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+/// Whether the environment variable `name` is "1".
+inline bool EnvironmentFlag(const char* name) {
+  const char* flag = std::getenv(name);  // NOLINT(concurrency-mt-unsafe): read before any thread starts
+  return flag != nullptr && std::string_view(flag) == "1";
+}
+
 /// The default definition, with physics.adaptive_substeps on when the environment has
-/// BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1 (ctest runs the contact and motion tests both ways).
+/// BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1 and physics.lazy_joints on with BRISTLE_TEST_LAZY_JOINTS=1
+/// (ctest runs the contact and motion tests with each).
 inline WorldDef Def() {
   WorldDef def;
-  const char* flag =
-      std::getenv("BRISTLE_TEST_ADAPTIVE_SUBSTEPS");  // NOLINT(concurrency-mt-unsafe): read before any thread starts
-  def.physics.adaptive_substeps = flag != nullptr && std::string_view(flag) == "1";
+  def.physics.adaptive_substeps = EnvironmentFlag("BRISTLE_TEST_ADAPTIVE_SUBSTEPS");
+  def.physics.lazy_joints = EnvironmentFlag("BRISTLE_TEST_LAZY_JOINTS");
   return def;
 }
 
@@ -86,6 +94,41 @@ inline bool AllInside(const World& world) {
     if (!(robot.x > 0.0 && robot.y > 0.0 && robot.x < size && robot.y < size)) return false;
   }
   return true;
+}
+
+/// A lone robot at (5, 5), heading 0.3 rad, in a world of `def`, whose command cycles through full
+/// speed with turns both ways, a slow stretch and a stop: every case of a closed-form drive.
+inline std::unique_ptr<World> LoneChangingRobot(const WorldDef& def) {
+  const std::vector<Pose> poses{{5.0, 5.0, 0.3}};
+  return std::make_unique<World>(def, poses, [](const ControllerContext&) -> std::unique_ptr<Controller> {
+    auto round = std::make_shared<int>(0);
+    return std::make_unique<LambdaController>([round](const Perception&) -> Command {
+      switch ((*round)++ % 4) {
+        case 0:
+          return {0.1, 10.0 * kDeg};
+        case 1:
+          return {0.05, -5.0 * kDeg};
+        case 2:
+          return {0.0, 0.0};
+        default:
+          return {0.1, 3.0 * kDeg};
+      }
+    });
+  });
+}
+
+/// Steps both worlds `rounds` times; fails at the first round robot 0's position or heading differs
+/// by more than `tolerance` (room units, radians).
+inline void ExpectSamePath(World& a, World& b, int rounds, double tolerance) {
+  for (int round = 1; round <= rounds; ++round) {
+    a.Step();
+    b.Step();
+    const RobotState& p = a.Robots()[0];
+    const RobotState& q = b.Robots()[0];
+    ASSERT_NEAR(p.x, q.x, tolerance) << "round " << round;
+    ASSERT_NEAR(p.y, q.y, tolerance) << "round " << round;
+    ASSERT_NEAR(std::remainder(p.heading - q.heading, 2.0 * std::numbers::pi), 0.0, tolerance) << "round " << round;
+  }
 }
 
 }  // namespace bristle::test

@@ -7,4 +7,7 @@ if(TARGET testing_contacts_test)
   # Again with physics.adaptive_substeps (tests/engine/test_support.h, test::Def()).
   gtest_discover_tests(testing_contacts_test TEST_PREFIX "adaptive_substeps." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1)
+  # And with physics.lazy_joints.
+  gtest_discover_tests(testing_contacts_test TEST_PREFIX "lazy_joints." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_LAZY_JOINTS=1)
 endif()

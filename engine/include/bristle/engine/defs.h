@@ -29,6 +29,7 @@ struct PhysicsDef {
   double contact_friction = 0.1;   ///< Coulomb friction between bodies (robot-robot and robot-wall)
   bool no_reverse = true;          ///< bristles block backward sliding along the robot's own heading
   bool adaptive_substeps = false;  ///< robots nothing can touch this round skip Box2D's substeps (not bit-identical)
+  bool lazy_joints = false;  ///< a robot has its drive joint only while Box2D has a contact for it (not bit-identical)
 };
 
 /// The distribution of distance-reading errors.

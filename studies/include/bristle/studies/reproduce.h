@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "bristle/studies/sweep.h"
 
@@ -19,6 +20,9 @@ struct ReproduceOptions {
   std::filesystem::path out;  ///< output folder (resumable: each sweep lives in OUT/sweeps/<id>/); must exist
   bool quick = false;         ///< fewer seeds and noise levels (under a minute; run in CI)
   int threads = 1;            ///< worker threads of every sweep
+  /// Scenario settings ("key=value", one value each) added to every sweep and to the budget runs, e.g. to check
+  /// the claims under physics.lazy_joints; keys a sweep sweeps or sets itself are refused (SweepError).
+  std::vector<std::string> sets;
   /// Asked between rounds and between sweeps; once true, the reproduction throws SweepStopped (every finished run
   /// is kept in its sweep's runs.jsonl, and no report is written over a partial set). Empty = never.
   StopRequest stop;
