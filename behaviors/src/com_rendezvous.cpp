@@ -39,11 +39,14 @@ void ComRendezvousController::FeedTouch(Uid other, double reading) {
     slot = TouchSlotOf(other);
   }
   if (slot == m_touchKeys.size()) {
+    // No window: the first reading of this robot (a new, empty window), or one whose window of
+    // far readings was dropped (it comes back as it was: full of far readings). A missing reading
+    // would have emptied a window, so it forgets a dropped one.
+    const auto dropped = std::lower_bound(m_farDropped.begin(), m_farDropped.end(), other);
+    const bool was_far = dropped != m_farDropped.end() && *dropped == other;
+    if (was_far) m_farDropped.erase(dropped);
     if (std::isnan(reading)) return;
-    // First reading of this robot: a new window, at its place in UID order.
-    const auto it = std::lower_bound(m_touchKeys.begin(), m_touchKeys.end(), other);
-    slot = static_cast<std::size_t>(it - m_touchKeys.begin());
-    InsertTouchSlot(slot, other);
+    slot = InsertTouchSlot(other, was_far);
   }
   m_touchCursor = slot + 1;
   FeedWindow(m_touchSlots[slot], m_touchRing.data() + slot, m_touchCapacity,
@@ -69,8 +72,9 @@ void ComRendezvousController::FeedWindow(TouchSlot& entry, double* column, std::
   entry.far_run = is_far ? static_cast<std::uint8_t>(entry.far_run + 1) : std::uint8_t{0};
 }
 
-void ComRendezvousController::InsertTouchSlot(std::size_t slot, Uid other) {
+std::size_t ComRendezvousController::InsertTouchSlot(Uid other, bool far) {
   const auto window = static_cast<std::size_t>(m_config.touch_window);
+  if (m_touchKeys.size() == m_touchCapacity) DropFarWindows();
   const std::size_t size = m_touchKeys.size();
   if (size == m_touchCapacity) {
     // Planes grow geometrically, but never past the n - 1 robots there are to read (a small
@@ -85,14 +89,46 @@ void ComRendezvousController::InsertTouchSlot(std::size_t slot, Uid other) {
     m_touchRing.swap(ring);
     m_touchCapacity = capacity;
   }
+  const std::size_t slot =
+      static_cast<std::size_t>(std::lower_bound(m_touchKeys.begin(), m_touchKeys.end(), other) - m_touchKeys.begin());
   for (std::size_t plane = 0; plane < window; ++plane) {
     const auto first = m_touchRing.begin() + static_cast<std::ptrdiff_t>(plane * m_touchCapacity);
     std::copy_backward(first + static_cast<std::ptrdiff_t>(slot), first + static_cast<std::ptrdiff_t>(size),
                        first + static_cast<std::ptrdiff_t>(size + 1));
-    first[static_cast<std::ptrdiff_t>(slot)] = 0.0;
+    first[static_cast<std::ptrdiff_t>(slot)] = far ? FarDistance() : 0.0;
   }
   m_touchKeys.insert(m_touchKeys.begin() + static_cast<std::ptrdiff_t>(slot), other);
-  m_touchSlots.insert(m_touchSlots.begin() + static_cast<std::ptrdiff_t>(slot), TouchSlot{});
+  const auto full = static_cast<std::uint8_t>(window);
+  m_touchSlots.insert(m_touchSlots.begin() + static_cast<std::ptrdiff_t>(slot),
+                      far ? TouchSlot{0, full, full} : TouchSlot{});
+  return slot;
+}
+
+// With a range, robots come and go, and a window kept for every robot ever read would make the
+// planes (and every insertion's shift) grow with the run. A window of only far readings of a
+// robot not read this round is dropped instead, and its UID remembered: such a window decides
+// the touch test as any full window of far readings does (Touching), so it is rebuilt as one when
+// the robot is read again, and the test, the windows' counts and every decision stay the same.
+void ComRendezvousController::DropFarWindows() {
+  const auto window = static_cast<std::uint8_t>(m_config.touch_window);
+  std::size_t kept = 0;
+  for (std::size_t slot = 0; slot < m_touchKeys.size(); ++slot) {
+    const Uid key = m_touchKeys[slot];
+    if (m_touchSlots[slot].far_run >= window && !std::binary_search(m_roundUids.begin(), m_roundUids.end(), key)) {
+      m_farDropped.insert(std::lower_bound(m_farDropped.begin(), m_farDropped.end(), key), key);
+      continue;
+    }
+    if (kept != slot) {
+      m_touchKeys[kept] = key;
+      m_touchSlots[kept] = m_touchSlots[slot];
+      for (std::size_t plane = 0; plane < window; ++plane) {
+        m_touchRing[plane * m_touchCapacity + kept] = m_touchRing[plane * m_touchCapacity + slot];
+      }
+    }
+    ++kept;
+  }
+  m_touchKeys.resize(kept);
+  m_touchSlots.resize(kept);
 }
 
 void ComRendezvousController::FeedTouches() {
@@ -282,10 +318,12 @@ std::vector<std::pair<std::string, std::int64_t>> ComRendezvousController::Count
 
 std::optional<std::size_t> ComRendezvousController::StateBytes() const {
   // The round's readings are scratch (their vectors' headers left out). The touch windows are
-  // state: a key, an entry and touch_window readings for every robot read so far (the ring's
-  // spare capacity is the allocator's, as a robot would size the ring to what it keeps).
+  // state: a key, an entry and touch_window readings for every robot with a window, and a UID for
+  // every dropped window of far readings (the ring's spare capacity is the allocator's, as a
+  // robot would size the ring to what it keeps).
   const std::size_t window = m_config.touch_window > 1 ? static_cast<std::size_t>(m_config.touch_window) : 0;
-  const std::size_t windows = m_touchKeys.size() * (sizeof(Uid) + sizeof(TouchSlot) + window * sizeof(double));
+  const std::size_t windows = m_touchKeys.size() * (sizeof(Uid) + sizeof(TouchSlot) + window * sizeof(double)) +
+                              m_farDropped.size() * sizeof(Uid);
   return sizeof(*this) - sizeof(decltype(m_roundReadings)) - sizeof(decltype(m_roundUids)) - sizeof(m_readingsRound) +
          windows;
 }

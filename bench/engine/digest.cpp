@@ -83,15 +83,24 @@ int main(int argc, char** argv) {
       {"n15_sigma0.1", 15, 10.0, 0.1, 0.0, 0.0, 1, {}},
       {"n15_sigma0.3_literal", 15, 10.0, 0.3, 0.0, 0.0, 1, P{{"variant", std::string("literal")}}},
       {"n15_sigma0.2_median", 15, 10.0, 0.2, 0.0, 0.0, 1, P{{"filter", std::string("median")}}},
-      {"n15_sigma0.2_hampel", 15, 10.0, 0.2, 0.0, 0.0, 1, P{{"filter", std::string("hampel")}, {"filter_window", std::int64_t{6}}}},
+      {"n15_sigma0.2_hampel", 15, 10.0, 0.2, 0.0, 0.0, 1,
+       P{{"filter", std::string("hampel")}, {"filter_window", std::int64_t{6}}}},
       {"n15_sigma0.2_alphabeta", 15, 10.0, 0.2, 0.0, 0.0, 1, P{{"filter", std::string("alphabeta")}}},
       {"n20_sigma0.1_dropout0.1", 20, 10.0, 0.1, 0.0, 0.1, 1, {}},
       {"n60_range2_sigma0.05_dropout0.05_t2", 60, 20.0, 0.05, 2.0, 0.05, 2, {}},
       {"n200_sigma0.05_t2", 200, 22.0, 0.05, 0.0, 0.0, 2, {}},
+      // Density 1.0 with range 1.0: neighbours come and go, so com_rendezvous drops and rebuilds
+      // touch windows of far readings (with dropouts too, which forget a dropped window).
+      {"n400_range1_sigma0.05_t2", 400, 20.0, 0.05, 1.0, 0.0, 2, {}},
+      {"n400_range1_sigma0.05_dropout0.02_t2", 400, 20.0, 0.05, 1.0, 0.02, 2, {}},
+      // A range of 6 in a room of 10: sums are complete in some rounds only, so com_rendezvous
+      // elects, stops and tests touches while robots leave and re-enter range.
+      {"n30_range6_sigma0.05", 30, 10.0, 0.05, 6.0, 0.0, 1, {}},
+      {"n30_range6_sigma0.05_dropout0.01", 30, 10.0, 0.05, 6.0, 0.01, 1, {}},
   };
   for (const char* behavior : {"scripted", "rendezvous_leader", "follow_leader", "circle", "com_rendezvous"}) {
     for (const Case& c : cases) {
-      const int r = c.n >= 200 ? rounds / 3 : rounds;
+      const int r = c.n >= 200 && c.range == 0.0 ? rounds / 3 : rounds;
       const auto [digest, readings] = Digest(behavior, c, r);
       std::printf("%-18s %-40s %016" PRIx64 " %12" PRIu64 "\n", behavior, c.label, digest, readings);
       std::fflush(stdout);

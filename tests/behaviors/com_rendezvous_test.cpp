@@ -178,5 +178,43 @@ TEST(ComRendezvous, MissingReadingsOrMessagesDoNotCrash) {
   EXPECT_EQ(robot.Decide(p).status, Status::Searching);
 }
 
+// With a range, a window of far readings of a robot out of range is dropped when the windows need
+// room, and rebuilt full of far readings when the robot is read again: the touch test must come
+// out as if the window had been kept. Robot 2 reads robot 1 far for 12 rounds, then robot 1 is out
+// of range while 38 others pass by (their windows fill the planes, so robot 1's is dropped), then
+// robot 1 is back, touching and stopped. The median of 12 then turns near at its 7th near
+// reading, as with the kept window of 12 far ones; a rebuilt empty window would wait for 12.
+TEST(ComRendezvous, ADroppedWindowOfFarReadingsComesBackAsIfKept) {
+  constexpr int kN = 40;
+  const ComRendezvousConfig config = Config(kN);
+  ASSERT_EQ(config.touch_window, 12);
+  ComRendezvousController robot(2, kN, config);
+  StaticPerception p;
+  p.self = 2;
+  p.robot_count = kN;
+  std::int64_t round = 0;
+  auto step = [&](std::map<Uid, double> distances, std::vector<Message> inbox) {
+    p.round = ++round;
+    p.distances = std::move(distances);
+    p.inbox = std::move(inbox);
+    robot.Communicate(p);
+    return robot.Decide(p);
+  };
+  for (int k = 0; k < 12; ++k) step({{1, 0.8}}, {});
+  for (Uid first = 3; first + 2 <= kN; first += 3) {  // three passers-by a round, each read once
+    step({{first, 0.8}, {first + 1, 0.8}, {first + 2, 0.8}}, {});
+  }
+  std::map<Uid, double> everyone{{1, 0.26}};
+  std::vector<Message> inbox{Broadcast(1, true, 20.0F)};
+  for (Uid other = 3; other <= kN; ++other) {
+    everyone[other] = 0.8;
+    inbox.push_back(Broadcast(other, false, 40.0F));
+  }
+  for (int near = 1; near < 7; ++near) {
+    EXPECT_EQ(step(everyone, inbox).status, Status::Searching) << "near reading " << near;
+  }
+  EXPECT_EQ(step(everyone, inbox).status, Status::Close) << "the 7th near reading makes the median near";
+}
+
 }  // namespace
 }  // namespace bristle

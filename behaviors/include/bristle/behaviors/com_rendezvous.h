@@ -37,7 +37,8 @@ class ComRendezvousController final : public Controller {
   Decision Decide(const Perception& perception) override;
   /// "restarts" (search restarts) and "resumes" (stopped robots that restarted).
   std::vector<std::pair<std::string, std::int64_t>> Counters() const override;
-  /// Bytes kept between rounds: the object plus its touch windows (bytes; the round's readings are scratch).
+  /// Bytes kept between rounds: the object plus its touch windows and dropped windows' UIDs (bytes; the round's
+  /// readings are scratch).
   std::optional<std::size_t> StateBytes() const override;
   /// True while this robot stands stopped.
   bool Stopped() const { return m_stopped; }
@@ -62,7 +63,9 @@ class ComRendezvousController final : public Controller {
   // m_touchCapacity readings, reading k of slot s at [k * m_touchCapacity + s]: robots read every
   // round share a head, so a round's readings of all of them are written side by side.
   // Far readings (at least FarDistance(), twice the touch distance) all decide the touch test
-  // alike (see Touching), so once a window holds nothing else it is no longer written.
+  // alike (see Touching), so once a window holds nothing else it is no longer written, and when
+  // the planes are full such a window of a robot not read this round is dropped (DropFarWindows)
+  // and rebuilt full of far readings if the robot is read again.
   struct TouchSlot {
     std::uint8_t head = 0;     // plane the next reading goes to
     std::uint8_t filled = 0;   // consecutive readings held (<= touch_window)
@@ -76,12 +79,15 @@ class ComRendezvousController final : public Controller {
                          double reading);
   void FeedTouches();  // this round's m_roundReadings into the windows
   double FarDistance() const { return 2.0 * (m_config.diameter + m_config.touch_gap); }  // room units
-  void InsertTouchSlot(std::size_t slot, Uid other);  // a new, empty window at `slot`
+  std::size_t InsertTouchSlot(Uid other, bool far);  // a new window (empty, or full of far readings); its slot
+  void DropFarWindows();                             // windows of far readings of robots not read this round
+
   std::vector<Uid> m_touchKeys;             // ascending UIDs that have a window
   std::vector<TouchSlot> m_touchSlots;      // per key
   std::vector<double> m_touchRing;          // touch_window planes of m_touchCapacity readings
   std::size_t m_touchCapacity = 0;          // slots per plane (>= m_touchKeys.size(), at most n - 1)
   std::size_t m_touchCursor = 0;            // slot after the last one fed
+  std::vector<Uid> m_farDropped;            // ascending UIDs whose window of far readings was dropped
   std::vector<Uid> m_stoppedOthers;         // this round's stopped senders (buffer kept across rounds)
   std::optional<double> m_sentSum;  // D_i as broadcast this round (the same value the others use)
   // Robust: this round's readings of every neighbour (by neighbour index), taken in Communicate
