@@ -147,8 +147,9 @@ std::string DescribeCharacter(std::string_view text, std::size_t i) {
 // (marzer/tomlplusplus #190 and #295, fixed upstream by PR #305, after 3.3). Valid TOML 1.0 has no
 // non-ASCII character in any of those places except first on a line after a line-ending backslash, so
 // the scan refuses them all before toml++ sees the text. It follows strings and comments as toml++
-// does; toml++ stops at its first error, so where the two could disagree (after malformed text)
-// toml++ never gets that far.
+// does, a quote opening a string only where a key or value may start; toml++ stops at its first
+// error, so where the two could disagree (after malformed text) toml++ never gets that far, except
+// inside a bare value, which toml++ scans to its end before judging it (hence that rule).
 UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
   int line = 1;
   std::size_t line_start = 0;
@@ -166,13 +167,23 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
   };
   const auto blank = [&](std::size_t at) { return at < text.size() && (text[at] == ' ' || text[at] == '\t'); };
   std::size_t i = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a byte-order mark, which toml++ skips
+  // The last character outside strings and comments that was not a blank ('\n' at a line's start).
+  // A quote opens a string only where a key or value may start: toml++ scans a bare value such as
+  // "0a'b" to its end, testing every character, quotes included, as a possible terminator.
+  char previous = '\n';
+  const auto opens_string = [&] {
+    return previous == '\n' || previous == '=' || previous == '[' || previous == ',' || previous == '{' ||
+           previous == '.';
+  };
   while (i < text.size()) {
     const char c = text[i];
     if (c == '\n') {
       newline(i++);
+      previous = '\n';
     } else if (c == '#') {
       while (i < text.size() && text[i] != '\n') ++i;
-    } else if (c == '"' || c == '\'') {
+    } else if ((c == '"' || c == '\'') && opens_string()) {
+      previous = c;
       const std::string closing(text.substr(i, 3) == std::string(3, c) ? 3 : 1, c);
       const bool multi_line = closing.size() == 3;
       i += closing.size();
@@ -211,6 +222,7 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
     } else if (non_ascii(i)) {
       return found(i, " outside a string or comment");
     } else {
+      if (!blank(i)) previous = c;
       ++i;
     }
   }

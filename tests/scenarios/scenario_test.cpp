@@ -93,6 +93,15 @@ TEST(ScenarioTest, NonAsciiWhereTomlAllowsOnlyAsciiIsRefusedWithItsPlace) {
 
   const ScenarioError not_utf8 = ErrorOf("robots = 3 \xFF\n");
   EXPECT_NE(std::string(not_utf8.what()).find("byte 0xFF"), std::string::npos);
+
+  // A quote inside a bare value opens no string: toml++ scans "0a'..." to its end, testing each
+  // character as a possible terminator (the CLI fuzzer found this through --set).
+  const ScenarioError bare = ErrorOf("robots = 0a'\xD1\x89'\n");
+  EXPECT_EQ(bare.Line(), 1);
+  EXPECT_NE(std::string(bare.what()).find("U+0449 outside a string or comment"), std::string::npos) << bare.what();
+  const Scenario text = ParseScenario("behavior.name = \"scripted\"\n", "t.toml",
+                                      std::vector<Override>{ParseSetOption("name=0a'\xD1\x89'")});
+  EXPECT_EQ(text.name, "0a'\xD1\x89'") << "taken as text, never handed to toml++";
 }
 
 // A --set value taken as text must be UTF-8 like a file: a stray byte would be written back as a \u escape
