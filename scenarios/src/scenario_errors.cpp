@@ -17,6 +17,7 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 #include "scenario_internal.h"
 
@@ -147,9 +148,9 @@ std::string DescribeCharacter(std::string_view text, std::size_t i) {
 // (marzer/tomlplusplus #190 and #295, fixed upstream by PR #305, after 3.3). Valid TOML 1.0 has no
 // non-ASCII character in any of those places except first on a line after a line-ending backslash, so
 // the scan refuses them all before toml++ sees the text. It follows strings and comments as toml++
-// does, a quote opening a string only where a key or value may start; toml++ stops at its first
-// error, so where the two could disagree (after malformed text) toml++ never gets that far, except
-// inside a bare value, which toml++ scans to its end before judging it (hence that rule).
+// does, and bare values as toml++ does (to a value terminator, with no string inside); toml++ stops
+// at its first error, so where the two could disagree (after malformed text) toml++ never gets that
+// far, except inside a bare value, which toml++ scans to its end before judging it.
 UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
   int line = 1;
   std::size_t line_start = 0;
@@ -167,23 +168,48 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
   };
   const auto blank = [&](std::size_t at) { return at < text.size() && (text[at] == ' ' || text[at] == '\t'); };
   std::size_t i = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a byte-order mark, which toml++ skips
-  // The last character outside strings and comments that was not a blank ('\n' at a line's start).
-  // A quote opens a string only where a key or value may start: toml++ scans a bare value such as
-  // "0a'b" to its end, testing every character, quotes included, as a possible terminator.
-  char previous = '\n';
-  const auto opens_string = [&] {
-    return previous == '\n' || previous == '=' || previous == '[' || previous == ',' || previous == '{' ||
-           previous == '.';
+  // Where a value starts (after '=', or in an array after '[' or ','), a bare value (anything but a
+  // quote, '[' or '{') runs to a value terminator, and toml++ tests each of its characters as a
+  // possible terminator, quotes and brackets included: no string opens inside one.
+  bool expect_value = false;
+  std::vector<char> open;  // the '[' arrays and '{' inline tables the current value is inside
+  const auto terminates_value = [&](std::size_t at) {
+    const char t = text[at];
+    return t == ' ' || t == '\t' || t == ']' || t == '}' || t == ',' || t == '#' || t == '\n' || t == '\r';
   };
   while (i < text.size()) {
     const char c = text[i];
     if (c == '\n') {
       newline(i++);
-      previous = '\n';
+      if (open.empty()) expect_value = false;
     } else if (c == '#') {
       while (i < text.size() && text[i] != '\n') ++i;
-    } else if ((c == '"' || c == '\'') && opens_string()) {
-      previous = c;
+    } else if (blank(i) || c == '\r') {
+      ++i;
+    } else if (expect_value && c == '[') {
+      open.push_back(c);  // an array: its first element is a value too
+      ++i;
+    } else if (expect_value && c == '{') {
+      open.push_back(c);  // an inline table: keys first
+      expect_value = false;
+      ++i;
+    } else if (expect_value && c != '"' && c != '\'' && c != ']' && c != ',') {
+      for (; i < text.size() && !terminates_value(i); ++i) {
+        if (non_ascii(i)) return found(i, " in a bare value");
+      }
+      expect_value = false;
+    } else if (c == '=') {
+      expect_value = true;
+      ++i;
+    } else if (c == ',') {
+      expect_value = !open.empty() && open.back() == '[';
+      ++i;
+    } else if (c == ']' || c == '}') {
+      if (!open.empty()) open.pop_back();
+      expect_value = false;
+      ++i;
+    } else if (c == '"' || c == '\'') {
+      expect_value = false;
       const std::string closing(text.substr(i, 3) == std::string(3, c) ? 3 : 1, c);
       const bool multi_line = closing.size() == 3;
       i += closing.size();
@@ -222,7 +248,6 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
     } else if (non_ascii(i)) {
       return found(i, " outside a string or comment");
     } else {
-      if (!blank(i)) previous = c;
       ++i;
     }
   }

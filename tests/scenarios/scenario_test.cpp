@@ -98,7 +98,15 @@ TEST(ScenarioTest, NonAsciiWhereTomlAllowsOnlyAsciiIsRefusedWithItsPlace) {
   // character as a possible terminator (the CLI fuzzer found this through --set).
   const ScenarioError bare = ErrorOf("robots = 0a'\xD1\x89'\n");
   EXPECT_EQ(bare.Line(), 1);
-  EXPECT_NE(std::string(bare.what()).find("U+0449 outside a string or comment"), std::string::npos) << bare.what();
+  EXPECT_EQ(bare.Column(), 13);
+  EXPECT_NE(std::string(bare.what()).find("U+0449 in a bare value"), std::string::npos) << bare.what();
+  for (const char* inside :
+       {"robots = 1a['\xD1\x89']\n", "robots = [1, 2a\"\xD1\x89\"]\n", "a = {b = 1c'\xD1\x89'}\n"}) {
+    EXPECT_NE(std::string(ErrorOf(inside).what()).find("U+0449 in a bare value"), std::string::npos) << inside;
+  }
+  // A string where an array element starts still holds any character: the scan lets it through.
+  EXPECT_NE(std::string(ErrorOf("name = [\"\xD1\x89\", '\xD1\x89']\n").what()).find("must be a string, found an array"),
+            std::string::npos);
   const Scenario text = ParseScenario("behavior.name = \"scripted\"\n", "t.toml",
                                       std::vector<Override>{ParseSetOption("name=0a'\xD1\x89'")});
   EXPECT_EQ(text.name, "0a'\xD1\x89'") << "taken as text, never handed to toml++";
