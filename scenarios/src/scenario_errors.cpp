@@ -184,8 +184,6 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
       if (open.empty()) expect_value = false;
     } else if (c == '#') {
       while (i < text.size() && text[i] != '\n') ++i;
-    } else if (blank(i) || c == '\r') {
-      ++i;
     } else if (expect_value && c == '[') {
       open.push_back(c);  // an array: its first element is a value too
       ++i;
@@ -193,7 +191,7 @@ UnsafeCharacter FirstUnsafeCharacter(std::string_view text) {
       open.push_back(c);  // an inline table: keys first
       expect_value = false;
       ++i;
-    } else if (expect_value && c != '"' && c != '\'' && c != ']' && c != ',') {
+    } else if (expect_value && !terminates_value(i) && c != '"' && c != '\'') {
       for (; i < text.size() && !terminates_value(i); ++i) {
         if (non_ascii(i)) return found(i, " in a bare value");
       }
