@@ -259,9 +259,9 @@ void RoomPhysics::CountLazyMisses() {
   }
 }
 
-// What robot `i`'s friction joint does to `motion` in one substep when the robot
-// is alone in its Box2D island, substeps of `dt` seconds: the velocity moves towards the command by at most the joint's
-// cap (the joint's accumulated impulse, clamped, whatever the iteration count).
+// What robot `i`'s friction joint does to `motion` in one substep of `dt` seconds when the robot
+// is alone in its Box2D island: the velocity moves towards the command by at most the joint's cap
+// (the joint's accumulated impulse, clamped, whatever the iteration count).
 void RoomPhysics::DriveAlone(Motion& motion, const Command& command, std::size_t i, double dt) const {
   const auto h = static_cast<float>(dt);
   const b2Body* body = m_bodies[i];

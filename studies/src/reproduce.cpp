@@ -346,7 +346,8 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
   study.setups = Setups(options.quick);
   study.jobs = PlanJobs(study.setups, options.quick);
   for (const std::string& set : options.sets) {
-    if (ParseSweepList(ParseSetOption(set).value, "--set " + ParseSetOption(set).key).size() != 1) {
+    const Override parsed = ParseSetOption(set);
+    if (ParseSweepList(parsed.value, "--set " + parsed.key).size() != 1) {
       throw SweepError("reproduce --set " + set + ": give one value (the reproduction sweeps its own axes)");
     }
     for (Job& job : study.jobs) job.sets.push_back(set);  // so each sweep's listed command has it too
