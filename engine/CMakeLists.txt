@@ -12,8 +12,11 @@ target_include_directories(bristle_engine PUBLIC
 target_link_libraries(bristle_engine PUBLIC bristle_api PRIVATE box2d::box2d Eigen3::Eigen)
 bristle_warnings(bristle_engine)
 # Perception's batch distances are a square root per pair in a loop: without errno to set,
-# GCC vectorises it (the results are the same correctly rounded square roots).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/senses.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# GCC vectorises it (the results are the same correctly rounded square roots). The ziggurat
+# batch has an x86-64-v4 clone; with contraction off in it and in the scalar noise, no build
+# flag or clone can fuse a multiply-add on one path and not the other (BatchSensing checks).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/senses.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/ziggurat_batch.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/noise.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 install(TARGETS bristle_engine EXPORT bristleTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 

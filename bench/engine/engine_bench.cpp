@@ -70,6 +70,7 @@ struct Sensing {
   double sigma = 0.0;    // distance noise (room units)
   bool adaptive = false;  // physics.adaptive_substeps
   bool lazy = false;      // physics.lazy_joints
+  bool ziggurat = false;  // sensing.normal_sampler = "ziggurat"
   std::string Name() const {
     char name[32];
     if (density > 0.0) {
@@ -84,6 +85,7 @@ struct Sensing {
     }
     if (adaptive) text += "-adaptive";
     if (lazy) text += "-lazy";
+    if (ziggurat) text += "-ziggurat";
     return text;
   }
 };
@@ -174,6 +176,7 @@ Scene MakeScene(const std::string& behavior, int n, const Sensing& sensing) {
   scene.def.sensing.sigma = sensing.sigma;
   scene.def.physics.adaptive_substeps = sensing.adaptive;
   scene.def.physics.lazy_joints = sensing.lazy;
+  if (sensing.ziggurat) scene.def.sensing.normal_sampler = bristle::NormalSampler::Ziggurat;
   scene.def.beacons.push_back({"P", room / 2.0, room / 2.0, 0.0, 0.0});
   scene.info = behavior == "read_all" ? &BenchInfo<ReadAllController>("read_all", "reads every distance each round")
                : behavior == "read_batch"
@@ -275,10 +278,18 @@ int main(int argc, char** argv) {
   }
   // The sensing alone: every robot reads every other robot's distance, noise-free and with noise,
   // call by call (read_all) and in one batch (read_batch).
+  // Noise drawn by Box-Muller (the default) and by the ziggurat (sensing.normal_sampler), for the
+  // readers and for com_rendezvous, which reads every robot each round.
+  const Sensing noisy{false, 0.0, 0.1};
+  Sensing noisy_ziggurat = noisy;
+  noisy_ziggurat.ziggurat = true;
   for (const char* reader : {"read_all", "read_batch"}) {
     RegisterPair(reader, all_pairs, {1000});
-    RegisterPair(reader, Sensing{false, 0.0, 0.1}, {1000});
+    RegisterPair(reader, noisy, {1000});
+    RegisterPair(reader, noisy_ziggurat, {1000});
   }
+  RegisterPair("com_rendezvous", noisy, {1000});
+  RegisterPair("com_rendezvous", noisy_ziggurat, {1000});
   // Range 1.0 at densities 0.4, 1.0 and 2.0 robots per square unit, every behavior, n = 1,000 and
   // 10,000 (issue 18: engine cost above the physics must not grow with density); then the same
   // with physics.adaptive_substeps (robots nothing can touch skip Box2D's substeps), with

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "world_impl.h"
+#include "ziggurat.h"
 
 namespace bristle {
 namespace {
@@ -80,6 +81,15 @@ std::size_t World::Impl::Senses::NeighborDistances(std::span<double> out) const 
       m_impl.neighbor_lists ? m_impl.neighbor_uids.data() + m_impl.neighbor_start[m_index] : nullptr;
   if (plain) {
     for (std::size_t i = 0; i < written; ++i) result[i] = SnapshotGap(xs, ys, uids[i] - 1, x0, y0);
+    m_taken += written;
+    return count;
+  }
+  if (!m_impl.noise_free && sensing.noise == NoiseKind::Gaussian && sensing.normal_sampler == NormalSampler::Ziggurat &&
+      sensing.bits == 0 && sensing.dropout <= 0.0 && !m_impl.record_readings) {
+    // Read's value without its per-reading branches (BatchSensing checks the bits).
+    const ziggurat::Batch batch{
+        xs, ys, x0, y0, m_impl.snap_key, static_cast<std::uint64_t>(m_index + 1) << 32U, sensing.sigma};
+    ziggurat::GaussianReadings(batch, uids, m_index, written, result);
     m_taken += written;
     return count;
   }

@@ -90,6 +90,10 @@ std::vector<KeySpec> SensingKeys(const WorldDef& d) {
        "only the nearest k robots are readable in a round"},
       {"sensing.dropout", KeyType::Real, N(d.sensing.dropout), "0 .. 1", "",
        "probability that one reading is missing in a round"},
+      {"sensing.normal_sampler", KeyType::Text, "\"box_muller\"", "\"box_muller\", \"ziggurat\"", "",
+       "how noise draws its normal deviates: box_muller = the stream of every earlier result; ziggurat = a "
+       "different stream, 2.35 against 34 ns a noisy reading in one batch, 13 against 36 call by call "
+       "(docs/performance.md)"},
       {"radio.max_bytes", KeyType::Int, N(static_cast<double>(d.radio.max_bytes)), "0 .. 64", "bytes",
        "payload cap of one broadcast"},
       {"radio.loss", KeyType::Real, N(d.radio.loss), "0 .. 1", "",

@@ -356,6 +356,16 @@ class Loader {
     if (auto value = Int(scenario, "sensing.max_neighbors", 0, 10000000))
       world.sensing.max_neighbors = static_cast<int>(*value);
     if (auto value = Real(scenario, "sensing.dropout", 0.0, 1.0)) world.sensing.dropout = *value;
+    if (auto value = Text(scenario, "sensing.normal_sampler")) {
+      const std::vector<std::string> samplers{"box_muller", "ziggurat"};
+      const auto found = std::find(samplers.begin(), samplers.end(), *value);
+      if (found == samplers.end()) {
+        throw ErrorAt("sensing.normal_sampler", Node("sensing.normal_sampler"),
+                      "unknown normal sampler '" + *value + "'", "\"box_muller\" or \"ziggurat\"",
+                      NearestKey(*value, samplers));
+      }
+      world.sensing.normal_sampler = static_cast<NormalSampler>(found - samplers.begin());
+    }
     if (auto value = Real(scenario, "radio.loss", 0.0, 1.0)) world.radio.loss = *value;
     FaultDef& faults = world.faults;
     if (auto value = UidList(scenario, "faults.dead_sensors")) faults.dead_sensors = *value;

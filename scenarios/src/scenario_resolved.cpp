@@ -31,6 +31,10 @@ toml::array ParamArray(const ParamTable& table) {
   return rows;
 }
 
+std::string SamplerName(NormalSampler sampler) {
+  return sampler == NormalSampler::Ziggurat ? "ziggurat" : "box_muller";
+}
+
 std::string NoiseName(NoiseKind kind) {
   switch (kind) {
     case NoiseKind::Gaussian:
@@ -79,7 +83,8 @@ toml::table SensingTable(const SensingDef& sensing) {
                      {"bits", sensing.bits},
                      {"period", sensing.period},
                      {"max_neighbors", sensing.max_neighbors},
-                     {"dropout", sensing.dropout}};
+                     {"dropout", sensing.dropout},
+                     {"normal_sampler", SamplerName(sensing.normal_sampler)}};
 }
 
 // [faults]: the robots that fail, from when, and the motor biases and noise (angles in degrees).

@@ -38,6 +38,8 @@ nlohmann::json RunSummary(const Scenario& scenario, const World& world, const Ou
                           {"adaptive_misses", world.AdaptiveMisses()}};
   }
   if (scenario.world.physics.lazy_joints) summary["physics"]["lazy_joints"] = true;
+  if (scenario.world.sensing.normal_sampler == NormalSampler::Ziggurat)
+    summary["sensing"] = {{"normal_sampler", "ziggurat"}};
   return summary;
 }
 

@@ -4,6 +4,9 @@ bristle_add_test(engine_contact_test SOURCES contact_test.cpp LIBS bristle_engin
 bristle_add_test(engine_contact_location_test SOURCES contact_location_test.cpp LIBS bristle_engine)
 bristle_add_test(engine_sensing_test SOURCES sensing_test.cpp LIBS bristle_engine Eigen3::Eigen)
 bristle_add_test(engine_batch_sensing_test SOURCES batch_sensing_test.cpp LIBS bristle_engine)
+bristle_add_test(engine_normal_sampler_test SOURCES normal_sampler_test.cpp LIBS bristle_engine)
+# The ziggurat batch (engine/src/ziggurat.h): its CPU clone against its baseline code.
+target_include_directories(engine_normal_sampler_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 bristle_add_test(engine_radio_test SOURCES radio_test.cpp LIBS bristle_engine)
 bristle_add_test(engine_world_test SOURCES world_test.cpp LIBS bristle_engine)
 bristle_add_test(engine_faults_test SOURCES faults_test.cpp LIBS bristle_engine Eigen3::Eigen)

@@ -86,6 +86,27 @@ std::vector<SensingCase> SensingCases() {
     def.sensing.sigma = 0.05;
     def.sensing.outlier_fraction = 0.2;
   });
+  add("gaussian_ziggurat", [](WorldDef& def) {
+    def.sensing.sigma = 0.1;
+    def.sensing.normal_sampler = NormalSampler::Ziggurat;
+  });
+  add("range_noise_ziggurat", [](WorldDef& def) {
+    def.sensing.range = 2.5;
+    def.sensing.sigma = 0.3;
+    def.sensing.normal_sampler = NormalSampler::Ziggurat;
+  });
+  add("outliers_ziggurat", [](WorldDef& def) {
+    def.sensing.noise = NoiseKind::Outlier;
+    def.sensing.sigma = 0.05;
+    def.sensing.outlier_fraction = 0.2;
+    def.sensing.normal_sampler = NormalSampler::Ziggurat;
+  });
+  add("ziggurat_bits_dropout", [](WorldDef& def) {
+    def.sensing.sigma = 0.1;
+    def.sensing.bits = 6;
+    def.sensing.dropout = 0.2;
+    def.sensing.normal_sampler = NormalSampler::Ziggurat;
+  });
   add("dropout", [](WorldDef& def) { def.sensing.dropout = 0.3; });
   add("bits", [](WorldDef& def) { def.sensing.bits = 6; });
   add("period", [](WorldDef& def) {

@@ -395,6 +395,20 @@ TEST(ScenarioTest, AntialiasIsASquareSampleCount) {
   }
 }
 
+TEST(ScenarioTest, NormalSamplerIsBoxMullerUnlessZigguratIsAsked) {
+  EXPECT_EQ(ParseScenario("behavior.name = \"scripted\"\n", "t.toml").world.sensing.normal_sampler,
+            NormalSampler::BoxMuller);
+  EXPECT_EQ(ParseScenario("behavior.name = \"scripted\"\n[sensing]\nnormal_sampler = \"ziggurat\"\n", "t.toml")
+                .world.sensing.normal_sampler,
+            NormalSampler::Ziggurat);
+  const ScenarioError error = ErrorOf("behavior.name = \"scripted\"\n[sensing]\nnormal_sampler = \"zigurat\"\n");
+  EXPECT_EQ(error.Key(), "sensing.normal_sampler");
+  EXPECT_EQ(error.Line(), 3);
+  const std::string message = error.what();
+  EXPECT_NE(message.find("\"box_muller\" or \"ziggurat\""), std::string::npos) << message;
+  EXPECT_NE(message.find("ziggurat"), std::string::npos) << message;
+}
+
 TEST(ScenarioTest, DocsListEveryKey) {
   const std::filesystem::path page = std::filesystem::path(BRISTLE_SOURCE_DIR) / "docs" / "scenarios.md";
   ASSERT_TRUE(std::filesystem::is_regular_file(page)) << "docs/scenarios.md is missing";

@@ -39,6 +39,12 @@ enum class NoiseKind : std::uint8_t {
   Outlier,   ///< Gaussian, but a fraction outlier_fraction of readings is replaced by a uniform value in [0, outlier_max]
 };
 
+/// How a noisy reading's standard normal deviate is drawn from its key.
+enum class NormalSampler : std::uint8_t {
+  BoxMuller,  ///< Box-Muller on two uniforms: the stream every earlier Bristle result used (about 35 ns a reading)
+  Ziggurat,   ///< 256-layer ziggurat on the same key: one hash for 99% of draws (a few ns), a different stream
+};
+
 /// Distance sensing (paper II.A-B), with the hardware limits a real sensor has (all off by default).
 struct SensingDef {
   NoiseKind noise = NoiseKind::Gaussian;  ///< error distribution
@@ -50,6 +56,8 @@ struct SensingDef {
   int period = 1;                         ///< a fresh reading every `period` rounds; in between the last one is repeated
   int max_neighbors = 0;                  ///< only the nearest this many robots are readable each round; 0 = all
   double dropout = 0.0;                   ///< probability that a reading is missing in a round (0 .. 1)
+  NormalSampler normal_sampler =
+      NormalSampler::BoxMuller;  ///< how Gaussian, log-normal and outlier noise draw their normals
 };
 
 /// The broadcast radio (paper II.B: digital, error-free unless a loss is set).

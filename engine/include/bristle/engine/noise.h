@@ -9,8 +9,13 @@
 
 namespace bristle {
 
-/// SplitMix64's finalizer: a bijective 64-bit mix.
-std::uint64_t Mix64(std::uint64_t value);
+/// SplitMix64's finalizer: a bijective 64-bit mix (inline: it is a reading's hash).
+constexpr std::uint64_t Mix64(std::uint64_t value) {
+  value += 0x9E3779B97F4A7C15ULL;
+  value = (value ^ (value >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  value = (value ^ (value >> 27U)) * 0x94D049BB133111EBULL;
+  return value ^ (value >> 31U);
+}
 
 /// Key of one reading: a hash of (seed, round, observer, target).
 std::uint64_t ReadingKey(std::uint64_t seed, std::int64_t round, std::uint32_t observer, std::uint32_t target);
@@ -20,6 +25,13 @@ double UniformFromKey(std::uint64_t key);
 
 /// Standard normal number from a key (Box-Muller on two uniforms derived from it).
 double NormalFromKey(std::uint64_t key);
+
+/// Standard normal number from a key by a 256-layer ziggurat: the key's own bits for 99.3% of
+/// draws, further keys Mix64(key), Mix64(Mix64(key)), ... for the rest.
+double ZigguratNormalFromKey(std::uint64_t key);
+
+/// Standard normal number from a key by `sampler`.
+double NormalFromKey(std::uint64_t key, NormalSampler sampler);
 
 /// The distance a sensor reports for `true_distance` (room units) under `sensing`: noise, then
 /// outliers, then quantization over [0, full_scale] (full_scale: the sensing range, or the
