@@ -31,17 +31,36 @@ class UniformGrid {
     }
     for (std::size_t c = 1; c < m_start.size(); ++c) m_start[c] += m_start[c - 1];
     m_items.resize(count);
+    m_itemX.resize(count);
+    m_itemY.resize(count);
     m_fill.assign(m_start.begin(), m_start.end() - 1);
-    for (std::size_t i = 0; i < count; ++i) m_items[m_fill[m_cellOf[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t slot = m_fill[m_cellOf[i]]++;
+      m_items[slot] = static_cast<std::uint32_t>(i);
+      m_itemX[slot] = x[i];
+      m_itemY[slot] = y[i];
+    }
+  }
+
+  /// Calls visit(indices, xs, ys, count) once per row of cells within `radius` of (x, y): the
+  /// row's points as contiguous arrays of indices and of the coordinates Build was given (a
+  /// superset of the disc, as ForEachNear, without a call and a scattered load per point).
+  template <class Visit>
+  void ForEachRowNear(double x, double y, double radius, Visit&& visit) const {
+    const auto [cx0, cx1, cy0, cy1] = CellsNear(x, y, radius);
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m_side);
+      // Cells of one row are adjacent in the bucket order, so the row's points are one range.
+      const std::uint32_t first = m_start[row + static_cast<std::size_t>(cx0)];
+      const std::uint32_t last = m_start[row + static_cast<std::size_t>(cx1) + 1];
+      visit(m_items.data() + first, m_itemX.data() + first, m_itemY.data() + first, std::size_t{last - first});
+    }
   }
 
   /// Calls visit(index) for every bucketed point in cells within `radius` of (x, y) (a superset of the disc).
   template <class Visit>
   void ForEachNear(double x, double y, double radius, Visit&& visit) const {
-    const int cx0 = Clamp(static_cast<int>(std::floor((x - radius) / m_cell)));
-    const int cx1 = Clamp(static_cast<int>(std::floor((x + radius) / m_cell)));
-    const int cy0 = Clamp(static_cast<int>(std::floor((y - radius) / m_cell)));
-    const int cy1 = Clamp(static_cast<int>(std::floor((y + radius) / m_cell)));
+    const auto [cx0, cx1, cy0, cy1] = CellsNear(x, y, radius);
     for (int cy = cy0; cy <= cy1; ++cy) {
       for (int cx = cx0; cx <= cx1; ++cx) {
         const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m_side) + static_cast<std::size_t>(cx);
@@ -60,10 +79,7 @@ class UniformGrid {
   template <class Visit>
   void ForEachInsertedNear(double x, double y, double radius, Visit&& visit) const {
     if (m_dynamic.empty()) return;
-    const int cx0 = Clamp(static_cast<int>(std::floor((x - radius) / m_cell)));
-    const int cx1 = Clamp(static_cast<int>(std::floor((x + radius) / m_cell)));
-    const int cy0 = Clamp(static_cast<int>(std::floor((y - radius) / m_cell)));
-    const int cy1 = Clamp(static_cast<int>(std::floor((y + radius) / m_cell)));
+    const auto [cx0, cx1, cy0, cy1] = CellsNear(x, y, radius);
     for (int cy = cy0; cy <= cy1; ++cy) {
       for (int cx = cx0; cx <= cx1; ++cx) {
         for (std::uint32_t index : m_dynamic[static_cast<std::size_t>(cy) * static_cast<std::size_t>(m_side) +
@@ -76,6 +92,16 @@ class UniformGrid {
 
  private:
   int Clamp(int c) const { return std::clamp(c, 0, m_side - 1); }
+  struct CellSpan {
+    int x0, x1, y0, y1;  // first and last cell column and row
+  };
+  // The cells within `radius` of (x, y), clamped to the grid.
+  CellSpan CellsNear(double x, double y, double radius) const {
+    return {Clamp(static_cast<int>(std::floor((x - radius) / m_cell))),
+            Clamp(static_cast<int>(std::floor((x + radius) / m_cell))),
+            Clamp(static_cast<int>(std::floor((y - radius) / m_cell))),
+            Clamp(static_cast<int>(std::floor((y + radius) / m_cell)))};
+  }
   std::size_t CellIndex(double x, double y) const {
     const int cx = Clamp(static_cast<int>(std::floor(x / m_cell)));
     const int cy = Clamp(static_cast<int>(std::floor(y / m_cell)));
@@ -87,6 +113,8 @@ class UniformGrid {
   std::vector<std::uint32_t> m_start;
   std::vector<std::uint32_t> m_fill;
   std::vector<std::uint32_t> m_items;
+  std::vector<double> m_itemX;  // x of m_items[k], for ForEachRowNear
+  std::vector<double> m_itemY;  // y of m_items[k]
   std::vector<std::size_t> m_cellOf;
   std::vector<std::vector<std::uint32_t>> m_dynamic;
 };

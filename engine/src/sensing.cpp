@@ -33,6 +33,28 @@ void World::Impl::BuildNeighbors() {
   ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
     std::vector<std::pair<double, std::uint32_t>>& candidates = part_candidates[part];
     std::vector<std::uint32_t>& items = part_items[part];
+    if (range > 0.0 && limit == 0) {
+      // Everyone within range, row by row of the grid's cells: the same test on the same
+      // coordinates as below, without the candidate list that only max_neighbors needs.
+      const double range2 = range * range;
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::size_t first = items.size();
+        const double x = sx[i];
+        const double y = sy[i];
+        sense_grid.ForEachRowNear(
+            x, y, range,
+            [&](const std::uint32_t* near, const double* near_x, const double* near_y, std::size_t near_count) {
+              for (std::size_t k = 0; k < near_count; ++k) {
+                const double dx = near_x[k] - x;
+                const double dy = near_y[k] - y;
+                if (dx * dx + dy * dy <= range2 && near[k] != i) items.push_back(near[k] + 1);
+              }
+            });
+        std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
+        counts[i] = static_cast<std::uint32_t>(items.size() - first);
+      }
+      return;
+    }
     for (std::size_t i = begin; i < end; ++i) {
       candidates.clear();
       auto consider = [&](std::uint32_t j) {
