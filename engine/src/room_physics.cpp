@@ -56,7 +56,13 @@ b2Vec2 WithoutBackslide(b2Vec2 velocity, b2Vec2 forward) {
 
 }  // namespace
 
-RoomPhysics::RoomPhysics() { m_world.SetAllowSleeping(false); }
+// Nothing here applies a force or torque (the drive is a joint or a velocity), so every body's
+// accumulated force stays zero and Box2D's walk over all bodies after each step to clear it is
+// skipped: the same bits, one pass over 10,000 bodies fewer per substep.
+RoomPhysics::RoomPhysics() {
+  m_world.SetAllowSleeping(false);
+  m_world.SetAutoClearForces(false);
+}
 
 void RoomPhysics::Populate(const WorldDef& def, std::span<const Pose> poses) {
   m_room = def.room_size;

@@ -77,6 +77,19 @@ TEST(NormalSampler, ZigguratTailsMatchTheNormals) {
   EXPECT_NEAR(static_cast<double>(negative) / kDraws, 0.5, 5.0 * 0.5 / std::sqrt(kDraws));
 }
 
+// The ziggurat's stream is part of what a result with sensing.normal_sampler = "ziggurat" means:
+// these draws (core, wedge and tail ones) must not change from one Bristle version to the next.
+TEST(NormalSampler, ZigguratStreamIsPinned) {
+  const auto draw = [](std::uint32_t target) { return ZigguratNormalFromKey(ReadingKey(1, 2, 3, target)); };
+  EXPECT_EQ(draw(0), -0x1.b7f7a11e21258p-4);
+  EXPECT_EQ(draw(1), -0x1.0558966fecad4p+0);
+  EXPECT_EQ(draw(2), -0x1.fc176fc5fb416p+0);  // a wedge draw: its key missed layer 188's core
+  EXPECT_EQ(draw(3), -0x1.af0200699773fp-3);
+  EXPECT_EQ(draw(4), 0x1.31e1599568b85p+0);
+  EXPECT_EQ(draw(5), -0x1.05a122694ae9cp-5);
+  EXPECT_EQ(draw(406), -0x1.df3cae194d88dp+1);  // a tail draw, beyond the base layer's edge
+}
+
 TEST(NormalSampler, BoxMullerStaysTheDefaultStream) {
   EXPECT_EQ(SensingDef{}.normal_sampler, NormalSampler::BoxMuller);
   SensingDef box_muller;
