@@ -21,7 +21,7 @@ struct Tables {
 /// The tables, built before main.
 extern const Tables kTables;
 
-/// The rest of a draw whose first key fell outside its layer's rectangle core (0.7% of keys).
+/// The rest of a draw whose first key fell outside its layer's rectangle core (1.5% of keys).
 double Slow(std::uint64_t key);
 
 /// Standard normal deviate from `key`: bits 0-7 the layer, bit 8 the sign, bits 12-63 the magnitude.

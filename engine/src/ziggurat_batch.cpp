@@ -2,7 +2,7 @@
 // One observer's Gaussian readings with ziggurat normals, in two passes. The first is
 // branch-free, so the compiler vectorises it (in the x86-64-v4 clone: 64-bit multiplies and
 // gathers from the tables); it leaves NaN where a draw missed its layer's core, and the second
-// pass finishes those 0.7% with the scalar ziggurat. The value is NoisyDistance's,
+// pass finishes those 1.5% with the scalar ziggurat. The value is NoisyDistance's,
 // max(0, truth + sigma z) with z from SnapKey's key; this file is built with -ffp-contract=off
 // so that no clone fuses a multiply-add the scalar path rounds twice.
 #include <algorithm>
@@ -58,9 +58,17 @@ inline void Core(const Batch& batch, const std::uint32_t* uids, std::size_t self
   }
 }
 
-__attribute__((target_clones("arch=x86-64-v4", "default"))) void CoreCloned(const Batch& batch,
-                                                                            const std::uint32_t* uids, std::size_t self,
-                                                                            std::size_t count, double* out) {
+// GCC on x86-64 only: other targets have no x86-64-v4, and clang 14's dispatcher for
+// target_clones never picks the clone (it tests the CPU vendor field against 0), so there the
+// baseline code runs alone.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BRISTLE_ZIGGURAT_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
+#else
+#define BRISTLE_ZIGGURAT_CLONES
+#endif
+
+BRISTLE_ZIGGURAT_CLONES void CoreCloned(const Batch& batch, const std::uint32_t* uids, std::size_t self,
+                                        std::size_t count, double* out) {
   Core(batch, uids, self, count, out);
 }
 

@@ -31,7 +31,8 @@ nlohmann::json RunSummary(const Scenario& scenario, const World& world, const Ou
       {"bytes_per_robot_round", robot_rounds > 0.0 ? static_cast<double>(world.BytesSent()) / robot_rounds : 0.0},
       {"wall_seconds", wall_seconds},
   };
-  // Only with physics.adaptive_substeps or physics.lazy_joints, so default summaries keep their bytes.
+  // The physics and sensing objects only with the options they describe, so a default run's
+  // summary has no keys about them outside `resolved` (which lists every key).
   if (scenario.world.physics.adaptive_substeps) {
     summary["physics"] = {{"adaptive_substeps", true},
                           {"free_robot_rounds", world.FreeRobotRounds()},

@@ -42,7 +42,7 @@ enum class NoiseKind : std::uint8_t {
 /// How a noisy reading's standard normal deviate is drawn from its key.
 enum class NormalSampler : std::uint8_t {
   BoxMuller,  ///< Box-Muller on two uniforms: the stream every earlier Bristle result used (about 35 ns a reading)
-  Ziggurat,   ///< 256-layer ziggurat on the same key: one hash for 99% of draws (a few ns), a different stream
+  Ziggurat,   ///< 256-layer ziggurat on the same key: one hash for 98.5% of draws (a few ns), a different stream
 };
 
 /// Distance sensing (paper II.A-B), with the hardware limits a real sensor has (all off by default).

@@ -26,7 +26,7 @@ double UniformFromKey(std::uint64_t key);
 /// Standard normal number from a key (Box-Muller on two uniforms derived from it).
 double NormalFromKey(std::uint64_t key);
 
-/// Standard normal number from a key by a 256-layer ziggurat: the key's own bits for 99.3% of
+/// Standard normal number from a key by a 256-layer ziggurat: the key's own bits for 98.5% of
 /// draws, further keys Mix64(key), Mix64(Mix64(key)), ... for the rest.
 double ZigguratNormalFromKey(std::uint64_t key);
 
