@@ -42,30 +42,18 @@ class UniformGrid {
     }
   }
 
-  /// Calls visit(indices, xs, ys, count) once per row of cells within `radius` of (x, y): the
-  /// row's points as contiguous arrays of indices and of the coordinates Build was given (a
-  /// superset of the disc, as ForEachNear, without a call and a scattered load per point).
-  template <class Visit>
-  void ForEachRowNear(double x, double y, double radius, Visit&& visit) const {
-    const auto [cx0, cx1, cy0, cy1] = CellsNear(x, y, radius);
-    for (int cy = cy0; cy <= cy1; ++cy) {
-      const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m_side);
-      // Cells of one row are adjacent in the bucket order, so the row's points are one range.
-      const std::uint32_t first = m_start[row + static_cast<std::size_t>(cx0)];
-      const std::uint32_t last = m_start[row + static_cast<std::size_t>(cx1) + 1];
-      visit(m_items.data() + first, m_itemX.data() + first, m_itemY.data() + first, std::size_t{last - first});
-    }
-  }
-
-  /// Calls visit(index) for every bucketed point in cells within `radius` of (x, y) (a superset of the disc).
+  /// Calls visit(index, px, py) for every bucketed point in cells within `radius` of (x, y) (a
+  /// superset of the disc), with the point's coordinates as Build was given them. Cells of one row
+  /// are adjacent in the bucket order, so each row is one contiguous range of indices and of the
+  /// grid's own coordinate copies: no scattered load per point.
   template <class Visit>
   void ForEachNear(double x, double y, double radius, Visit&& visit) const {
     const auto [cx0, cx1, cy0, cy1] = CellsNear(x, y, radius);
     for (int cy = cy0; cy <= cy1; ++cy) {
-      for (int cx = cx0; cx <= cx1; ++cx) {
-        const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m_side) + static_cast<std::size_t>(cx);
-        for (std::uint32_t k = m_start[c]; k < m_start[c + 1]; ++k) visit(m_items[k]);
-      }
+      const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m_side);
+      const std::uint32_t first = m_start[row + static_cast<std::size_t>(cx0)];
+      const std::uint32_t last = m_start[row + static_cast<std::size_t>(cx1) + 1];
+      for (std::uint32_t k = first; k < last; ++k) visit(m_items[k], m_itemX[k], m_itemY[k]);
     }
   }
 
@@ -113,7 +101,7 @@ class UniformGrid {
   std::vector<std::uint32_t> m_start;
   std::vector<std::uint32_t> m_fill;
   std::vector<std::uint32_t> m_items;
-  std::vector<double> m_itemX;  // x of m_items[k], for ForEachRowNear
+  std::vector<double> m_itemX;  // x of m_items[k]
   std::vector<double> m_itemY;  // y of m_items[k]
   std::vector<std::size_t> m_cellOf;
   std::vector<std::vector<std::uint32_t>> m_dynamic;

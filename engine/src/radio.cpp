@@ -63,12 +63,13 @@ void World::Impl::BuildInboxes() {
     std::vector<std::uint32_t>& items = part_items[part];
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t first = items.size();
-      auto deliver = [&](std::uint32_t k) {
+      // Delivery of message k; within range when the sender's position (sender_x, sender_y) is.
+      auto deliver_from = [&](std::uint32_t k, double sender_x, double sender_y) {
         const std::size_t sender = message_sender[k];
         if (sender == i) return;
         if (range > 0.0) {
-          const double dx = xs[sender] - xs[i];
-          const double dy = ys[sender] - ys[i];
+          const double dx = sender_x - xs[i];
+          const double dy = sender_y - ys[i];
           if (dx * dx + dy * dy > range * range) return;
         }
         if (def.radio.loss > 0.0) {
@@ -78,6 +79,10 @@ void World::Impl::BuildInboxes() {
         }
         items.push_back(k);
       };
+      auto deliver = [&](std::uint32_t k) {
+        const std::size_t sender = message_sender[k];
+        deliver_from(k, xs[sender], ys[sender]);
+      };
       if (!RadioDead(i)) {
         if (from_neighbors) {
           // Ascending UIDs give ascending message indices: no sort needed.
@@ -86,7 +91,7 @@ void World::Impl::BuildInboxes() {
             if (k >= 0) deliver(static_cast<std::uint32_t>(k));
           }
         } else if (range > 0.0) {
-          radio_grid.ForEachNear(xs[i], ys[i], range, deliver);
+          radio_grid.ForEachNear(xs[i], ys[i], range, deliver_from);
           // Message indices ascend with sender UID, so sorting them gives delivery in sender order.
           std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
         } else {

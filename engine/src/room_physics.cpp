@@ -312,9 +312,9 @@ void RoomPhysics::SplitFree(std::span<const Command> commands) {
     const double y = m_y[i];
     bool crowded = std::min({x, y, m_room - x, m_room - y}) <= wall_cut;
     if (!crowded) {
-      m_grid.ForEachNear(x, y, pair_cut, [&](std::uint32_t j) {
-        const double dx = m_x[j] - x;
-        const double dy = m_y[j] - y;
+      m_grid.ForEachNear(x, y, pair_cut, [&](std::uint32_t j, double jx, double jy) {
+        const double dx = jx - x;
+        const double dy = jy - y;
         if (j != i && dx * dx + dy * dy <= pair_cut * pair_cut) crowded = true;
       });
     }

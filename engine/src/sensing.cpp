@@ -33,49 +33,39 @@ void World::Impl::BuildNeighbors() {
   ForRobots([&](std::size_t part, std::size_t begin, std::size_t end) {
     std::vector<std::pair<double, std::uint32_t>>& candidates = part_candidates[part];
     std::vector<std::uint32_t>& items = part_items[part];
-    if (range > 0.0 && limit == 0) {
-      // Everyone within range, row by row of the grid's cells: the same test on the same
-      // coordinates as below, without the candidate list that only max_neighbors needs.
-      const double range2 = range * range;
-      for (std::size_t i = begin; i < end; ++i) {
-        const std::size_t first = items.size();
-        const double x = sx[i];
-        const double y = sy[i];
-        sense_grid.ForEachRowNear(
-            x, y, range,
-            [&](const std::uint32_t* near, const double* near_x, const double* near_y, std::size_t near_count) {
-              for (std::size_t k = 0; k < near_count; ++k) {
-                const double dx = near_x[k] - x;
-                const double dy = near_y[k] - y;
-                if (dx * dx + dy * dy <= range2 && near[k] != i) items.push_back(near[k] + 1);
-              }
-            });
-        std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
-        counts[i] = static_cast<std::uint32_t>(items.size() - first);
-      }
-      return;
-    }
     for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t first = items.size();
+      const double x = sx[i];
+      const double y = sy[i];
       candidates.clear();
-      auto consider = [&](std::uint32_t j) {
+      // Only max_neighbors needs each robot's distance kept; otherwise a readable robot goes
+      // straight into the list.
+      auto consider = [&](std::uint32_t j, double jx, double jy) {
         if (j == i) return;
-        const double dx = sx[j] - sx[i];
-        const double dy = sy[j] - sy[i];
+        const double dx = jx - x;
+        const double dy = jy - y;
         const double d2 = dx * dx + dy * dy;
-        if (range <= 0.0 || d2 <= range * range) candidates.emplace_back(d2, j);
+        if (range > 0.0 && d2 > range * range) return;
+        if (limit > 0) {
+          candidates.emplace_back(d2, j);
+        } else {
+          items.push_back(j + 1);
+        }
       };
       if (range > 0.0) {
-        sense_grid.ForEachNear(sx[i], sy[i], range, consider);
+        sense_grid.ForEachNear(x, y, range, consider);
       } else {
-        for (std::uint32_t j = 0; j < count; ++j) consider(j);
+        for (std::uint32_t j = 0; j < count; ++j) consider(j, sx[j], sy[j]);
       }
-      if (limit > 0 && candidates.size() > limit) {
-        // Pairs compare by distance, then index: ties go to the lower UID.
-        std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(limit), candidates.end());
-        candidates.resize(limit);
+      if (limit > 0) {
+        if (candidates.size() > limit) {
+          // Pairs compare by distance, then index: ties go to the lower UID.
+          std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(limit),
+                           candidates.end());
+          candidates.resize(limit);
+        }
+        for (const auto& candidate : candidates) items.push_back(candidate.second + 1);
       }
-      const std::size_t first = items.size();
-      for (const auto& candidate : candidates) items.push_back(candidate.second + 1);
       std::sort(items.begin() + static_cast<std::ptrdiff_t>(first), items.end());
       counts[i] = static_cast<std::uint32_t>(items.size() - first);
     }

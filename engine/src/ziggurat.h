@@ -35,10 +35,6 @@ inline double Normal(std::uint64_t key) {
   return Slow(key);
 }
 
-}  // namespace bristle::ziggurat
-
-namespace bristle::ziggurat {
-
 /// One observer's Gaussian readings: snapshot positions, its own position, its keys and sigma.
 struct Batch {
   const double* xs;             ///< snapshot x of every robot (room units)

@@ -16,8 +16,13 @@
 namespace bristle::ziggurat {
 namespace {
 
+// The i-th robot other than index `self`, as a UID (World::Impl::Senses::OtherUid's order).
+inline std::uint32_t OtherTarget(std::size_t self, std::size_t i) {
+  return static_cast<std::uint32_t>(i + 1 + (i >= self ? 1U : 0U));
+}
+
 std::uint32_t Target(const std::uint32_t* uids, std::size_t self, std::size_t i) {
-  return uids != nullptr ? uids[i] : static_cast<std::uint32_t>(i + 1 + (i >= self ? 1U : 0U));
+  return uids != nullptr ? uids[i] : OtherTarget(self, i);
 }
 
 // Locals and restrict-qualified pointers: a store to out[i] then cannot change an input, which
@@ -35,7 +40,7 @@ inline void CoreLoop(const Batch& batch, const std::uint32_t* __restrict uids, s
   const std::uint64_t observer_bits = batch.observer_bits;
   const double sigma = batch.sigma;
   for (std::size_t i = 0; i < count; ++i) {
-    const std::uint32_t target = kListed ? uids[i] : static_cast<std::uint32_t>(i + 1 + (i >= self ? 1U : 0U));
+    const std::uint32_t target = kListed ? uids[i] : OtherTarget(self, i);
     const double dx = xs[target - 1] - x0;
     const double dy = ys[target - 1] - y0;
     const double truth = std::sqrt(dx * dx + dy * dy);
