@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-// World's Box2D contact listener: every robot-robot and robot-wall contact as a ContactEvent
-// (begin, end, peak impulse, point and approach speed) and the touched-this-round marks.
+// World's contact sink: every robot-robot and robot-wall contact RoomPhysics reports becomes a
+// ContactEvent in the log (begin, end, peak impulse, point and approach speed), and the robots it
+// touches are marked for the round.
 #include <algorithm>
 
 #include "world_impl.h"
 
 namespace bristle {
 
-using detail::kMetersPerUnit;
 using detail::kWallTag;
 
 namespace {
@@ -19,49 +19,15 @@ std::uintptr_t PartnerOf(const ContactEvent& event) {
 
 }  // namespace
 
-bool World::Impl::Classify(std::uintptr_t tag_a, std::uintptr_t tag_b, ContactEvent& event) {
-  const bool wall_a = (tag_a & kWallTag) != 0;
-  const bool wall_b = (tag_b & kWallTag) != 0;
-  if (wall_a && wall_b) return false;
-  if (wall_a || wall_b) {
-    event.kind = ContactKind::Wall;
-    event.a = static_cast<Uid>(wall_a ? tag_b : tag_a);
-    event.b = 0;
-    event.wall = static_cast<WallSide>((wall_a ? tag_a : tag_b) & ~kWallTag);
-    return true;
-  }
-  event.kind = ContactKind::Robot;
-  event.a = static_cast<Uid>(std::min(tag_a, tag_b));
-  event.b = static_cast<Uid>(std::max(tag_a, tag_b));
-  return true;
-}
-
-void World::Impl::BeginContact(b2Contact* contact) {
-  ContactEvent event;
-  if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer, event)) {
-    return;
-  }
+void World::Impl::Began(const ContactEvent& reported) {
+  ContactEvent event = reported;
   event.begin_round = round;
-  // The manifold is fresh when Box2D reports a beginning contact: its point lies midway between the
-  // two surfaces, its normal points from body A to body B. Velocities are those the bodies bring in.
-  b2WorldManifold manifold;
-  contact->GetWorldManifold(&manifold);
-  const b2Vec2 point = manifold.points[0];
-  event.x = point.x / kMetersPerUnit;
-  event.y = point.y / kMetersPerUnit;
-  const b2Vec2 closing =
-      contact->GetFixtureA()->GetBody()->GetLinearVelocity() - contact->GetFixtureB()->GetBody()->GetLinearVelocity();
-  event.approach_speed = b2Dot(closing, manifold.normal) / kMetersPerUnit;
   Touched(event);
   const std::size_t index = contacts.Begin(event);
   open_contacts[event.a - 1].push_back({PartnerOf(event), index, 0.0});
 }
 
-void World::Impl::EndContact(b2Contact* contact) {
-  ContactEvent event;
-  if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer, event)) {
-    return;
-  }
+void World::Impl::Ended(const ContactEvent& event) {
   OpenContact* open = FindOpen(event);
   if (open == nullptr) return;
   contacts.End(open->event, round);
@@ -77,20 +43,13 @@ void World::Impl::Touched(const ContactEvent& event) {
   if (event.kind == ContactKind::Robot && event.b >= 1 && event.b <= count) last_touch[event.b - 1] = round;
 }
 
-void World::Impl::PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) {
-  ContactEvent event;
-  if (!Classify(contact->GetFixtureA()->GetUserData().pointer, contact->GetFixtureB()->GetUserData().pointer, event)) {
-    return;
-  }
+void World::Impl::Pushed(const ContactEvent& event, double impulse) {
   OpenContact* open = FindOpen(event);
   if (open == nullptr) return;
-  float total = 0.0F;
-  for (int k = 0; k < impulse->count; ++k) total += impulse->normalImpulses[k];
-  const double value = total / kMetersPerUnit;  // mass 1, round = 1 s: impulse in room units / round
   // The log keeps the maximum, so only a new peak needs writing (ContactLog::Impulse takes the max too).
-  if (value > open->peak) {
-    open->peak = value;
-    contacts.Impulse(open->event, value);
+  if (impulse > open->peak) {
+    open->peak = impulse;
+    contacts.Impulse(open->event, impulse);
   }
 }
 

@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 
 #include "bristle/engine/contacts.h"
@@ -54,20 +55,144 @@ b2Vec2 WithoutBackslide(b2Vec2 velocity, b2Vec2 forward) {
   return along < 0.0F ? velocity - along * forward : velocity;
 }
 
+// The contact's kind and parties from its fixtures' tags; false for anything but robot-robot and
+// robot-wall.
+bool Classify(b2Contact* contact, ContactEvent& event) {
+  const std::uintptr_t tag_a = contact->GetFixtureA()->GetUserData().pointer;
+  const std::uintptr_t tag_b = contact->GetFixtureB()->GetUserData().pointer;
+  const bool wall_a = (tag_a & kWallTag) != 0;
+  const bool wall_b = (tag_b & kWallTag) != 0;
+  if (wall_a && wall_b) return false;
+  if (wall_a || wall_b) {
+    event.kind = ContactKind::Wall;
+    event.a = static_cast<Uid>(wall_a ? tag_b : tag_a);
+    event.b = 0;
+    event.wall = static_cast<WallSide>((wall_a ? tag_a : tag_b) & ~kWallTag);
+    return true;
+  }
+  event.kind = ContactKind::Robot;
+  event.a = static_cast<Uid>(std::min(tag_a, tag_b));
+  event.b = static_cast<Uid>(std::max(tag_a, tag_b));
+  return true;
+}
+
+// One number per contact pair: the lower robot's UID and its partner (the other UID, or the wall's tag).
+std::uint64_t PairKey(const ContactEvent& event) {
+  const std::uint64_t partner =
+      event.kind == ContactKind::Robot ? event.b : (kWallTag | static_cast<std::uintptr_t>(event.wall));
+  return (static_cast<std::uint64_t>(event.a) << 32U) | partner;
+}
+
+// Box2D fills its contact function table on the first contact any world creates (a plain static
+// flag, not thread-safe); regions step on several threads, so it is filled here first, once.
+void FillBox2dContactTable() {
+  static std::once_flag filled;
+  std::call_once(filled, [] {
+    b2World world(b2Vec2(0.0F, 0.0F));
+    b2CircleShape circle;
+    circle.m_radius = 1.0F;
+    for (int k = 0; k < 2; ++k) {
+      b2BodyDef body_def;
+      body_def.type = b2_dynamicBody;
+      body_def.position.Set(static_cast<float>(k), 0.0F);
+      world.CreateBody(&body_def)->CreateFixture(&circle, 1.0F);
+    }
+    world.Step(0.1F, 1, 1);
+  });
+}
+
+// Robots within this much of their region's strip stay in it (room units), so one that wanders
+// along a strip's edge is not moved between Box2D worlds every round.
+constexpr double kStripHysteresis = 0.5;
+
 }  // namespace
 
-// Nothing here applies a force or torque (the drive is a joint or a velocity), so every body's
-// accumulated force stays zero and Box2D's walk over all bodies after each step to clear it is
-// skipped: the same bits, one pass over 10,000 bodies fewer per substep.
-RoomPhysics::RoomPhysics() {
-  m_world.SetAllowSleeping(false);
-  m_world.SetAutoClearForces(false);
-}
+// One Box2D world of the room: the robots it steps this round, and the contacts it reported, which
+// go to the sink at once with one region and after the round, in region order, with several.
+struct RoomPhysics::Region final : b2ContactListener {
+  Region(RoomPhysics& owner, bool one_region) : room(owner), direct(one_region) {
+    world.SetAllowSleeping(false);
+    // Nothing here applies a force or torque (the drive is a joint or a velocity), so every body's
+    // accumulated force stays zero and Box2D's walk over all bodies after each step to clear it is
+    // skipped: the same bits, one pass over 10,000 bodies fewer per substep.
+    world.SetAutoClearForces(false);
+    world.SetContactListener(this);
+  }
+  Region(const Region&) = delete;
+  Region& operator=(const Region&) = delete;
+  ~Region() override { world.SetContactListener(nullptr); }
+
+  // A contact as Box2D reported it, kept until the round ends (several regions).
+  struct Report {
+    enum class Kind : std::uint8_t { Began, Ended, Pushed, Continued };
+    Kind kind = Kind::Began;
+    int substep = 0;  // -1: ended by a migration before the round's substeps
+    ContactEvent event;
+    double impulse = 0.0;
+  };
+
+  void BeginContact(b2Contact* contact) override {
+    ContactEvent event;
+    if (room.m_sink == nullptr || !Classify(contact, event)) return;
+    // The manifold is fresh when Box2D reports a beginning contact: its point lies midway between
+    // the two surfaces, its normal points from body A to body B. Velocities are those the bodies
+    // bring in.
+    b2WorldManifold manifold;
+    contact->GetWorldManifold(&manifold);
+    const b2Vec2 point = manifold.points[0];
+    event.x = point.x / kMetersPerUnit;
+    event.y = point.y / kMetersPerUnit;
+    const b2Vec2 closing =
+        contact->GetFixtureA()->GetBody()->GetLinearVelocity() - contact->GetFixtureB()->GetBody()->GetLinearVelocity();
+    event.approach_speed = b2Dot(closing, manifold.normal) / kMetersPerUnit;
+    Relay(Report::Kind::Began, event, 0.0);
+  }
+  void EndContact(b2Contact* contact) override {
+    ContactEvent event;
+    if (room.m_sink == nullptr || !Classify(contact, event)) return;
+    Relay(Report::Kind::Ended, event, 0.0);
+  }
+  void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override {
+    ContactEvent event;
+    if (room.m_sink == nullptr || !Classify(contact, event)) return;
+    float total = 0.0F;
+    for (int k = 0; k < impulse->count; ++k) total += impulse->normalImpulses[k];
+    Relay(Report::Kind::Pushed, event, total / kMetersPerUnit);  // mass 1, round = 1 s
+  }
+  void Relay(Report::Kind kind, const ContactEvent& event, double impulse) {
+    if (!direct) {
+      reports.push_back({kind, substep, event, impulse});
+      return;
+    }
+    if (kind == Report::Kind::Began) room.m_sink->Began(event);
+    if (kind == Report::Kind::Ended) room.m_sink->Ended(event);
+    if (kind == Report::Kind::Pushed) room.m_sink->Pushed(event, impulse);
+  }
+
+  RoomPhysics& room;
+  bool direct;  // one region: contacts go to the sink as Box2D reports them
+  b2World world{b2Vec2(0.0F, 0.0F)};
+  int substep = 0;
+  std::vector<std::size_t> active;  // robots Box2D steps this round, ascending
+  std::vector<FreeFlight> free;     // robots moved in closed form this round
+  std::vector<Report> reports;
+  std::uint64_t adaptive_misses = 0;
+  std::uint64_t lazy_misses = 0;
+};
+
+RoomPhysics::RoomPhysics() = default;
+RoomPhysics::~RoomPhysics() = default;
 
 void RoomPhysics::Populate(const WorldDef& def, std::span<const Pose> poses) {
   m_room = def.room_size;
   m_diameter = def.robot.diameter;
-  BuildWalls(def);
+  const auto regions = static_cast<std::size_t>(std::max(def.physics.regions, 1));
+  if (regions > 1) FillBox2dContactTable();
+  for (std::size_t r = 0; r < regions; ++r) {
+    m_regions.push_back(std::make_unique<Region>(*this, regions == 1));
+    BuildWalls(m_regions.back()->world, def);
+  }
+  m_regionOf.reserve(poses.size());
   m_bodies.reserve(poses.size());
   m_controls.reserve(poses.size());
   m_joints.reserve(poses.size());
@@ -76,12 +201,22 @@ void RoomPhysics::Populate(const WorldDef& def, std::span<const Pose> poses) {
   for (const Pose& pose : poses) AddRobot(def, pose);
 }
 
+b2World& RoomPhysics::Box2d(std::size_t region) { return m_regions[region]->world; }
+b2World& RoomPhysics::WorldOf(std::size_t i) { return m_regions[m_regionOf[i]]->world; }
+
+// The strip of the room (region) that x (room units) lies in.
+std::size_t RoomPhysics::StripOf(double x) const {
+  const auto strips = static_cast<double>(m_regions.size());
+  const double strip = std::floor(x / m_room * strips);
+  return static_cast<std::size_t>(std::clamp(strip, 0.0, strips - 1.0));
+}
+
 Pose RoomPhysics::PoseOf(std::size_t i) const {
   const b2Vec2 p = m_bodies[i]->GetPosition();
   return {p.x / kMetersPerUnit, p.y / kMetersPerUnit, m_bodies[i]->GetAngle()};
 }
 
-void RoomPhysics::BuildWalls(const WorldDef& def) {
+void RoomPhysics::BuildWalls(b2World& world, const WorldDef& def) const {
   const double size = def.room_size;
   const double t = kWallThickness;
   struct WallBox {
@@ -98,7 +233,7 @@ void RoomPhysics::BuildWalls(const WorldDef& def) {
     b2BodyDef body_def;
     body_def.type = b2_staticBody;
     body_def.position = ToBox2d(wall.cx, wall.cy);
-    b2Body* body = m_world.CreateBody(&body_def);
+    b2Body* body = world.CreateBody(&body_def);
     b2PolygonShape box;
     box.SetAsBox(static_cast<float>(wall.half_w * kMetersPerUnit), static_cast<float>(wall.half_h * kMetersPerUnit));
     b2FixtureDef fixture;
@@ -111,30 +246,37 @@ void RoomPhysics::BuildWalls(const WorldDef& def) {
 }
 
 void RoomPhysics::AddRobot(const WorldDef& def, const Pose& pose) {
-  const double r = def.robot.diameter / 2.0;
+  const auto radius = static_cast<float>(def.robot.diameter / 2.0 * kMetersPerUnit);
+  // Density for a mass of exactly 1, so forces in the definitions read as accelerations.
+  m_density = static_cast<float>(1.0 / (std::numbers::pi * radius * radius));
+  m_friction = static_cast<float>(def.physics.contact_friction);
   b2BodyDef body_def;
   body_def.type = b2_dynamicBody;
   body_def.position = ToBox2d(pose.x, pose.y);
   body_def.angle = static_cast<float>(pose.heading);
   body_def.allowSleep = false;  // controllers change commands every round; sleeping bodies would miss them
-  b2Body* body = m_world.CreateBody(&body_def);
-  b2CircleShape circle;
-  circle.m_radius = static_cast<float>(r * kMetersPerUnit);
-  b2FixtureDef fixture;
-  fixture.shape = &circle;
-  // Density for a mass of exactly 1, so forces in the definitions read as accelerations.
-  fixture.density = static_cast<float>(1.0 / (std::numbers::pi * circle.m_radius * circle.m_radius));
-  fixture.friction = static_cast<float>(def.physics.contact_friction);
-  fixture.restitution = 0.0F;
-  fixture.userData.pointer = m_bodies.size() + 1;
-  body->CreateFixture(&fixture);
-
-  m_bodies.push_back(body);
+  m_regionOf.push_back(static_cast<std::uint8_t>(m_regions.size() > 1 ? StripOf(pose.x) : 0));
+  m_bodies.push_back(CreateRobotBody(WorldOf(m_bodies.size()), body_def, m_bodies.size()));
   m_controls.push_back(nullptr);
   m_joints.push_back(nullptr);
   m_maxForce.push_back(0.0F);
   m_maxTorque.push_back(0.0F);
   if (!def.physics.lazy_joints) Attach(m_bodies.size() - 1);
+}
+
+// Robot `index`'s body and circle fixture (tagged index + 1) in `world`.
+b2Body* RoomPhysics::CreateRobotBody(b2World& world, const b2BodyDef& body_def, std::size_t index) const {
+  b2Body* body = world.CreateBody(&body_def);
+  b2CircleShape circle;
+  circle.m_radius = static_cast<float>(m_diameter / 2.0 * kMetersPerUnit);
+  b2FixtureDef fixture;
+  fixture.shape = &circle;
+  fixture.density = m_density;
+  fixture.friction = m_friction;
+  fixture.restitution = 0.0F;
+  fixture.userData.pointer = index + 1;
+  body->CreateFixture(&fixture);
+  return body;
 }
 
 // Gives robot `i` its kinematic control body, on the robot, and the friction joint that ties the
@@ -144,14 +286,15 @@ void RoomPhysics::Attach(std::size_t i) {
   control_def.type = b2_kinematicBody;
   control_def.position = m_bodies[i]->GetPosition();
   control_def.angle = m_bodies[i]->GetAngle();
-  m_controls[i] = m_world.CreateBody(&control_def);
+  b2World& world = WorldOf(i);
+  m_controls[i] = world.CreateBody(&control_def);
   b2FrictionJointDef joint_def;
   joint_def.bodyA = m_controls[i];
   joint_def.bodyB = m_bodies[i];
   joint_def.localAnchorA.SetZero();
   joint_def.localAnchorB.SetZero();
   joint_def.collideConnected = false;
-  m_joints[i] = static_cast<b2FrictionJoint*>(m_world.CreateJoint(&joint_def));
+  m_joints[i] = static_cast<b2FrictionJoint*>(world.CreateJoint(&joint_def));
   m_joints[i]->SetMaxForce(m_maxForce[i]);
   m_joints[i]->SetMaxTorque(m_maxTorque[i]);
 }
@@ -159,7 +302,7 @@ void RoomPhysics::Attach(std::size_t i) {
 // Removes robot `i`'s control body and with it the joint (physics.lazy_joints): Box2D's every
 // step walks all its bodies, so one not needed is better gone than asleep.
 void RoomPhysics::Detach(std::size_t i) {
-  m_world.DestroyBody(m_controls[i]);
+  WorldOf(i).DestroyBody(m_controls[i]);
   m_controls[i] = nullptr;
   m_joints[i] = nullptr;
 }
@@ -172,12 +315,12 @@ void RoomPhysics::Detach(std::size_t i) {
 // clamped impulse towards the command, which DriveAlone applies in closed form, so the joint's
 // cost is only paid where a contact can couple it to something. A joint is kept until every gap
 // is kKeepGap or more, so robots grazing at the threshold do not make and drop joints each substep.
-void RoomPhysics::MatchJoints() {
+void RoomPhysics::MatchJoints(Region& region) {
   // Bodies moved outside a step (a landed free robot) get their contacts at the next step's
   // start; make them now so the test below sees them. Without such moves this finds nothing.
   // The manager is the world's own non-const member; b2World only hands out a const view of it.
   // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast)
-  auto& contacts = const_cast<b2ContactManager&>(m_world.GetContactManager());
+  auto& contacts = const_cast<b2ContactManager&>(region.world.GetContactManager());
   contacts.FindNewContacts();
   // Gaps in metres. The narrow phase sees the same positions, so any positive gap would do; 0.02
   // is what two robots driving head-on close in one substep, so a joint is usually made a substep
@@ -186,7 +329,7 @@ void RoomPhysics::MatchJoints() {
   constexpr float kKeepGap = 0.05F * kMetersPerUnit;
   const auto radius = static_cast<float>(0.5 * m_diameter * kMetersPerUnit);
   const auto room = static_cast<float>(m_room * kMetersPerUnit);
-  for (const std::size_t i : m_active) {
+  for (const std::size_t i : region.active) {
     const b2Vec2 p = m_bodies[i]->GetPosition();
     float gap = kKeepGap;  // the smallest gap to anything it has a contact with, up to kKeepGap
     for (const b2ContactEdge* edge = m_bodies[i]->GetContactList(); edge != nullptr; edge = edge->next) {
@@ -205,7 +348,6 @@ void RoomPhysics::MatchJoints() {
 }
 
 void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> commands) {
-  const double dt = 1.0 / physics.substeps;  // one round is one Box2D second
   const auto force = static_cast<float>(physics.drive_force * kMetersPerUnit);
   const auto torque = static_cast<float>(physics.drive_torque * kMetersPerUnit * kMetersPerUnit);
   const auto hold = static_cast<float>(physics.ground_friction);
@@ -222,16 +364,27 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
     // keeping it on the robot avoids float drift over very long runs.
     if (m_controls[i] != nullptr) m_controls[i]->SetTransform(m_bodies[i]->GetPosition(), m_bodies[i]->GetAngle());
   }
-  m_active.clear();
-  if (physics.adaptive_substeps) {
-    SplitFree(commands);
+  PlanRound(physics, commands);
+  if (m_regions.size() == 1 || m_pool == nullptr || m_pool->Parts() == 1) {
+    for (const auto& region : m_regions) StepRegion(*region, physics, commands);
   } else {
-    for (std::size_t i = 0; i < count; ++i) m_active.push_back(i);
+    // Each region is its own Box2D world and touches only its own robots' bodies and slots.
+    auto job = [&](std::size_t /*part*/, std::size_t begin, std::size_t end) {
+      for (std::size_t r = begin; r < end; ++r) StepRegion(*m_regions[r], physics, commands);
+    };
+    m_pool->Run(m_regions.size(), job);
   }
+  if (m_regions.size() > 1) DeliverContacts();
+}
+
+// The substeps of one region's Box2D world, with its free robots moved beside them.
+void RoomPhysics::StepRegion(Region& region, const PhysicsDef& physics, std::span<const Command> commands) {
+  const double dt = 1.0 / physics.substeps;  // one round is one Box2D second
   const auto h = static_cast<float>(dt);
   for (int step = 0; step < physics.substeps; ++step) {
-    if (physics.lazy_joints) MatchJoints();
-    for (const std::size_t i : m_active) {
+    region.substep = step;
+    if (physics.lazy_joints) MatchJoints(region);
+    for (const std::size_t i : region.active) {
       b2Body* body = m_bodies[i];
       if (m_joints[i] == nullptr) {
         Motion motion{body->GetAngle(), body->GetLinearVelocity(), body->GetAngularVelocity()};
@@ -243,22 +396,23 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
       m_controls[i]->SetLinearVelocity(ControlVelocity(body->GetAngle(), commands[i], dt));
       m_controls[i]->SetAngularVelocity(static_cast<float>(commands[i].turn));
     }
-    m_world.Step(h, physics.velocity_iterations, physics.position_iterations);
-    if (physics.lazy_joints) CountLazyMisses();
-    if (physics.no_reverse) Ratchet();
-    if (!m_free.empty()) AdvanceFree(physics.no_reverse, commands, dt);
+    region.world.Step(h, physics.velocity_iterations, physics.position_iterations);
+    if (physics.lazy_joints) CountLazyMisses(region);
+    if (physics.no_reverse) Ratchet(region);
+    if (!region.free.empty()) AdvanceFree(region, physics.no_reverse, commands, dt);
   }
-  LandFree();
+  for (const FreeFlight& flight : region.free) Land(flight);
+  region.free.clear();
 }
 
 // A robot stepped without its joint must not have touched anything in the substep (MatchJoints);
 // counted, not assumed, so tests can hold Box2D to it.
-void RoomPhysics::CountLazyMisses() {
-  for (const std::size_t i : m_active) {
+void RoomPhysics::CountLazyMisses(Region& region) {
+  for (const std::size_t i : region.active) {
     if (m_joints[i] != nullptr) continue;
     for (const b2ContactEdge* edge = m_bodies[i]->GetContactList(); edge != nullptr; edge = edge->next) {
       if (edge->contact->IsTouching()) {
-        ++m_lazyMisses;
+        ++region.lazy_misses;
         break;
       }
     }
@@ -286,13 +440,24 @@ void RoomPhysics::DriveAlone(Motion& motion, const Command& command, std::size_t
   motion.velocity += (1.0F / mass) * impulse;
 }
 
-// Marks as free every robot that nothing can touch this round: no wall within its radius plus
-// the round's reach, and no other robot within two radii plus twice the reach, where the reach
-// is what the fastest robot can cover in the round (its command or its present speed), plus
-// m_freeMargin. A free robot that is touched anyway is a miss (AdvanceFree). Free
-// robots and their control bodies sleep in Box2D for the round, so its substeps skip them.
-void RoomPhysics::SplitFree(std::span<const Command> commands) {
+// Splits the round's robots over the regions and, with physics.adaptive_substeps, into those Box2D
+// steps and those it need not. Two robots can meet within the round only if they are within two
+// radii plus twice the reach, where the reach is what the fastest robot can cover in the round
+// (its command or its present speed), plus m_freeMargin; a robot can meet a wall only within its
+// radius plus the reach plus the margin.
+// - adaptive_substeps: a robot with no such partner and no such wall is free. A free robot that is
+//   touched anyway is a miss (AdvanceFree). Free robots and their control bodies sleep in Box2D for
+//   the round, so its substeps skip them.
+// - regions: robots that can meet are joined into components, and each component is stepped in one
+//   region's world (AssignRegions), so no contact can fall between two worlds.
+void RoomPhysics::PlanRound(const PhysicsDef& physics, std::span<const Command> commands) {
   const std::size_t count = m_bodies.size();
+  const bool regions = m_regions.size() > 1;
+  for (const auto& region : m_regions) region->active.clear();
+  if (!physics.adaptive_substeps && !regions) {
+    for (std::size_t i = 0; i < count; ++i) m_regions[0]->active.push_back(i);
+    return;
+  }
   m_x.resize(count);
   m_y.resize(count);
   double reach = 0.0;
@@ -307,38 +472,158 @@ void RoomPhysics::SplitFree(std::span<const Command> commands) {
   const double wall_cut = 0.5 * m_diameter + reach + m_freeMargin;
   m_grid.Reset(m_room, pair_cut);
   m_grid.Build(m_x, m_y);
+  m_crowded.assign(count, 0);
+  if (regions) {
+    m_component.resize(count);
+    for (std::size_t i = 0; i < count; ++i) m_component[i] = static_cast<std::uint32_t>(i);
+  }
+  // Union-find root of robot i, halving paths on the way; roots are the lowest index of their set.
+  auto root = [this](std::uint32_t i) {
+    while (m_component[i] != i) {
+      m_component[i] = m_component[m_component[i]];
+      i = m_component[i];
+    }
+    return i;
+  };
   for (std::size_t i = 0; i < count; ++i) {
     const double x = m_x[i];
     const double y = m_y[i];
     bool crowded = std::min({x, y, m_room - x, m_room - y}) <= wall_cut;
-    if (!crowded) {
-      m_grid.ForEachNear(x, y, pair_cut, [&](std::uint32_t j, double jx, double jy) {
-        const double dx = jx - x;
-        const double dy = jy - y;
-        if (j != i && dx * dx + dy * dy <= pair_cut * pair_cut) crowded = true;
-      });
+    if (crowded && !regions) {
+      m_crowded[i] = 1;
+      continue;
     }
-    if (crowded) {
-      m_active.push_back(i);
+    m_grid.ForEachNear(x, y, pair_cut, [&](std::uint32_t j, double jx, double jy) {
+      const double dx = jx - x;
+      const double dy = jy - y;
+      const double d2 = dx * dx + dy * dy;
+      if (j == i || d2 > pair_cut * pair_cut) return;
+      crowded = true;
+      if (!regions || j < i) return;
+      // Touching across two worlds means two bodies passed into each other unseen last round.
+      if (m_regionOf[i] != m_regionOf[j] && d2 < m_diameter * m_diameter) ++m_regionMisses;
+      const std::uint32_t a = root(static_cast<std::uint32_t>(i));
+      const std::uint32_t b = root(j);
+      if (a != b) m_component[std::max(a, b)] = std::min(a, b);
+    });
+    m_crowded[i] = crowded ? 1 : 0;
+  }
+  if (regions) AssignRegions();
+  std::size_t free = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    Region& region = *m_regions[m_regionOf[i]];
+    if (!physics.adaptive_substeps || m_crowded[i] != 0) {
+      region.active.push_back(i);
       continue;
     }
     b2Body* body = m_bodies[i];
-    m_free.push_back(
+    region.free.push_back(
         {i, body->GetWorldCenter(), body->GetAngle(), body->GetLinearVelocity(), body->GetAngularVelocity()});
     body->SetAwake(false);  // also zeroes its Box2D velocity; the flight keeps the real one
     if (m_controls[i] != nullptr) m_controls[i]->SetAwake(false);
+    ++free;
   }
-  m_freeRobotRounds += m_free.size();
+  m_freeRobotRounds += free;
+}
+
+// Gives every component of robots that can meet this round (PlanRound) one region: the one most of
+// its members want, ties to the lower region. A robot wants the strip of the room it is in, or its
+// present region while it is within kStripHysteresis of that strip. Members elsewhere move there.
+void RoomPhysics::AssignRegions() {
+  const std::size_t count = m_bodies.size();
+  const std::size_t regions = m_regions.size();
+  const double strip = m_room / static_cast<double>(regions);
+  // Roots are the lowest member (PlanRound), so one pass in index order finishes every path.
+  for (std::size_t i = 0; i < count; ++i) m_component[i] = m_component[m_component[i]];
+  m_votes.assign(count * regions, 0);  // only m_votes[root * regions + r] of roots are used
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t now = m_regionOf[i];
+    const double low = static_cast<double>(now) * strip - kStripHysteresis;
+    const double high = static_cast<double>(now + 1) * strip + kStripHysteresis;
+    const std::size_t wants = m_x[i] >= low && m_x[i] < high ? now : StripOf(m_x[i]);
+    ++m_votes[m_component[i] * regions + wants];
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t* votes = &m_votes[m_component[i] * regions];
+    const auto best = static_cast<std::uint8_t>(std::max_element(votes, votes + regions) - votes);
+    if (best != m_regionOf[i]) Migrate(i, best);
+  }
+}
+
+// Moves robot `i`'s body (and its control body and joint, if it has them) into region `to`'s Box2D
+// world, with its exact pose and velocities. The contacts its old world ends on the way are
+// reported at substep -1, so DeliverContacts can continue those the new world begins at once. The
+// joint restarts without the warm-start impulse it had built up.
+void RoomPhysics::Migrate(std::size_t i, std::uint8_t to) {
+  b2Body* old = m_bodies[i];
+  b2BodyDef body_def;
+  body_def.type = b2_dynamicBody;
+  body_def.position = old->GetPosition();
+  body_def.angle = old->GetAngle();
+  body_def.linearVelocity = old->GetLinearVelocity();
+  body_def.angularVelocity = old->GetAngularVelocity();
+  body_def.allowSleep = false;
+  const bool jointed = m_joints[i] != nullptr;
+  Region& from = *m_regions[m_regionOf[i]];
+  from.substep = -1;
+  if (jointed) Detach(i);
+  from.world.DestroyBody(old);
+  m_regionOf[i] = to;
+  m_bodies[i] = CreateRobotBody(m_regions[to]->world, body_def, i);
+  if (jointed) Attach(i);
+  ++m_migrations;
+}
+
+// Hands the round's contacts of every region to the sink: first those a migration ended and no
+// world began again in its first substep, then each region's reports in order. A contact a migration
+// ended and the new world began in its first substep is the same touch continued, so neither is
+// reported: the log sees one contact, not an end and a begin.
+void RoomPhysics::DeliverContacts() {
+  using Kind = Region::Report::Kind;
+  std::vector<std::uint64_t> moved;  // pairs a migration ended, sorted
+  for (const auto& region : m_regions) {
+    for (const Region::Report& report : region->reports)
+      if (report.substep < 0) moved.push_back(PairKey(report.event));
+  }
+  std::sort(moved.begin(), moved.end());
+  std::vector<std::uint64_t> continued;
+  if (!moved.empty()) {
+    for (const auto& region : m_regions) {
+      for (Region::Report& report : region->reports) {
+        if (report.substep != 0 || report.kind != Kind::Began) continue;
+        const std::uint64_t key = PairKey(report.event);
+        if (!std::binary_search(moved.begin(), moved.end(), key)) continue;
+        report.kind = Kind::Continued;
+        continued.push_back(key);
+      }
+    }
+    std::sort(continued.begin(), continued.end());
+  }
+  for (const auto& region : m_regions) {
+    for (const Region::Report& report : region->reports) {
+      if (report.substep < 0 && !std::binary_search(continued.begin(), continued.end(), PairKey(report.event)))
+        m_sink->Ended(report.event);
+    }
+  }
+  for (const auto& region : m_regions) {
+    for (const Region::Report& report : region->reports) {
+      if (report.substep < 0) continue;
+      if (report.kind == Kind::Began) m_sink->Began(report.event);
+      if (report.kind == Kind::Ended) m_sink->Ended(report.event);
+      if (report.kind == Kind::Pushed) m_sink->Pushed(report.event, report.impulse);
+    }
+    region->reports.clear();
+  }
 }
 
 // One substep of every free robot, as Box2D would step it alone with its control body: the
 // joint's drive (DriveAlone), then the position integrates the new velocity and the bristles
 // remove backward sliding. A free robot Box2D has woken (something touched it after all) is set
 // where its flight has got to and stepped from then on.
-void RoomPhysics::AdvanceFree(bool no_reverse, std::span<const Command> commands, double dt) {
+void RoomPhysics::AdvanceFree(Region& region, bool no_reverse, std::span<const Command> commands, double dt) {
   const auto h = static_cast<float>(dt);
   std::size_t kept = 0;
-  for (FreeFlight& flight : m_free) {
+  for (FreeFlight& flight : region.free) {
     const b2Body* body = m_bodies[flight.index];
     Motion motion{flight.angle, flight.velocity, flight.spin};
     DriveAlone(motion, commands[flight.index], flight.index, dt);
@@ -349,14 +634,14 @@ void RoomPhysics::AdvanceFree(bool no_reverse, std::span<const Command> commands
     if (no_reverse)
       flight.velocity = WithoutBackslide(flight.velocity, {std::cos(flight.angle), std::sin(flight.angle)});
     if (!body->IsAwake()) {
-      m_free[kept++] = flight;
+      region.free[kept++] = flight;
       continue;
     }
     Land(flight);
-    m_active.insert(std::upper_bound(m_active.begin(), m_active.end(), flight.index), flight.index);
-    ++m_adaptiveMisses;
+    region.active.insert(std::upper_bound(region.active.begin(), region.active.end(), flight.index), flight.index);
+    ++region.adaptive_misses;
   }
-  m_free.resize(kept);
+  region.free.resize(kept);
 }
 
 // Puts a free robot where its flight has got to, awake and with its velocity, so Box2D steps it
@@ -370,23 +655,36 @@ void RoomPhysics::Land(const FreeFlight& flight) {
   if (m_controls[flight.index] != nullptr) m_controls[flight.index]->SetAwake(true);
 }
 
-void RoomPhysics::LandFree() {
-  for (const FreeFlight& flight : m_free) Land(flight);
-  m_free.clear();
-}
-
 // Bristles block backward sliding: remove the velocity component against the heading.
 // (Undoing backward displacement too was tried and rejected: two robots meeting
 // head-on then both refuse to yield and their overlap never resolves.) Within the
 // substep of an impact the solver may still move a robot back a little: 0.0006 per
 // round at the default hold; below ground_friction 1.5 a pusher can win outright.
-void RoomPhysics::Ratchet() {
-  for (const std::size_t i : m_active) {
+void RoomPhysics::Ratchet(const Region& region) {
+  for (const std::size_t i : region.active) {
     b2Body* body = m_bodies[i];
     // The body's rotation already holds (cos, sin) of its angle (b2Rot::Set: cosf, sinf).
     const b2Rot& q = body->GetTransform().q;
     body->SetLinearVelocity(WithoutBackslide(body->GetLinearVelocity(), {q.c, q.s}));
   }
+}
+
+std::uint64_t RoomPhysics::AdaptiveMisses() const {
+  std::uint64_t misses = 0;
+  for (const auto& region : m_regions) misses += region->adaptive_misses;
+  return misses;
+}
+
+std::uint64_t RoomPhysics::LazyMisses() const {
+  std::uint64_t misses = 0;
+  for (const auto& region : m_regions) misses += region->lazy_misses;
+  return misses;
+}
+
+std::size_t RoomPhysics::JointCount() const {
+  std::size_t joints = 0;
+  for (const auto& region : m_regions) joints += static_cast<std::size_t>(region->world.GetJointCount());
+  return joints;
 }
 
 std::uint64_t RoomPhysics::StateHash() const {

@@ -64,7 +64,7 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   Impl& impl = *m_impl;
   impl.def = def;
   impl.CheckPoses(poses);
-  impl.room.Box2d().SetContactListener(&impl);
+  impl.room.SetContactSink(&impl);
   impl.room.Populate(def, poses);
   impl.count = poses.size();
   impl.states.resize(impl.count);
@@ -72,6 +72,7 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
   constexpr std::size_t kRobotsPerThread = 64;
   const int threads = std::clamp(static_cast<int>(poses.size() / kRobotsPerThread), 1, def.threads);
   impl.pool = std::make_unique<detail::PhasePool>(threads);
+  impl.room.SetPool(impl.pool.get());
   impl.part_taken.assign(impl.pool->Parts(), 0);
   impl.part_logs.resize(impl.pool->Parts());
   for (std::size_t part = 0; part < impl.pool->Parts(); ++part) {
@@ -125,7 +126,7 @@ World::World(const WorldDef& def, std::span<const Pose> poses, const ControllerF
 }
 
 World::~World() {
-  if (m_impl) m_impl->room.Box2d().SetContactListener(nullptr);
+  if (m_impl) m_impl->room.SetContactSink(nullptr);
 }
 
 void World::Step() {
@@ -168,6 +169,8 @@ std::span<const ReadingRecord> World::LastReadings() const { return m_impl->read
 std::uint64_t World::StateHash() const { return m_impl->room.StateHash(); }
 std::uint64_t World::FreeRobotRounds() const { return m_impl->room.FreeRobotRounds(); }
 std::uint64_t World::AdaptiveMisses() const { return m_impl->room.AdaptiveMisses(); }
+std::uint64_t World::Migrations() const { return m_impl->room.Migrations(); }
+std::uint64_t World::RegionMisses() const { return m_impl->room.RegionMisses(); }
 
 double World::TrueDistance(Uid a, Uid b) const {
   const auto& states = m_impl->states;

@@ -27,7 +27,7 @@
 
 namespace bristle {
 
-struct World::Impl final : b2ContactListener {
+struct World::Impl final : detail::ContactSink {
   // ---- definition and state
   WorldDef def;
   std::int64_t round = 0;
@@ -157,13 +157,12 @@ struct World::Impl final : b2ContactListener {
   void SetPose(std::size_t i);
   Command Actuate(std::size_t i) const;
 
-  // ---- contacts (b2ContactListener, contact_listener.cpp); called inside physics.Step
-  static bool Classify(std::uintptr_t tag_a, std::uintptr_t tag_b, ContactEvent& event);
-  void BeginContact(b2Contact* contact) override;
-  void EndContact(b2Contact* contact) override;
+  // ---- contacts (detail::ContactSink, contact_listener.cpp); called inside room.Round
+  void Began(const ContactEvent& event) override;
+  void Ended(const ContactEvent& event) override;
+  void Pushed(const ContactEvent& event, double impulse) override;
   void Touched(const ContactEvent& event);
   OpenContact* FindOpen(const ContactEvent& event);
-  void PostSolve(b2Contact* contact, const b2ContactImpulse* impulse) override;
 };
 
 /// `angle` wrapped into (-pi, pi] (radians).

@@ -112,7 +112,8 @@ toml::table PhysicsTable(const PhysicsDef& physics) {
                      {"contact_friction", physics.contact_friction},
                      {"no_reverse", physics.no_reverse},
                      {"adaptive_substeps", physics.adaptive_substeps},
-                     {"lazy_joints", physics.lazy_joints}};
+                     {"lazy_joints", physics.lazy_joints},
+                     {"regions", physics.regions}};
 }
 
 // [placement]: the placement seed, and the listed poses when the scenario lists them (headings in degrees).

@@ -39,6 +39,11 @@ nlohmann::json RunSummary(const Scenario& scenario, const World& world, const Ou
                           {"adaptive_misses", world.AdaptiveMisses()}};
   }
   if (scenario.world.physics.lazy_joints) summary["physics"]["lazy_joints"] = true;
+  if (scenario.world.physics.regions > 1) {
+    summary["physics"]["regions"] = scenario.world.physics.regions;
+    summary["physics"]["migrations"] = world.Migrations();
+    summary["physics"]["region_misses"] = world.RegionMisses();
+  }
   if (scenario.world.sensing.normal_sampler == NormalSampler::Ziggurat)
     summary["sensing"] = {{"normal_sampler", "ziggurat"}};
   return summary;

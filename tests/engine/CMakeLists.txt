@@ -16,6 +16,8 @@ bristle_add_test(engine_adaptive_test SOURCES adaptive_test.cpp LIBS bristle_eng
 target_include_directories(engine_adaptive_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 bristle_add_test(engine_lazy_joints_test SOURCES lazy_joints_test.cpp LIBS bristle_engine box2d::box2d)
 target_include_directories(engine_lazy_joints_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+bristle_add_test(engine_regions_test SOURCES regions_test.cpp LIBS bristle_engine box2d::box2d)
+target_include_directories(engine_regions_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 # The contact, motion and determinism tests again with physics.adaptive_substeps (test::Def() reads
 # the variable): robots nothing can touch move in closed form, and every guarantee must still hold.
 # Then with physics.lazy_joints (drive joints only where a contact can couple them), alone and
@@ -27,4 +29,10 @@ foreach(_target engine_motion_test engine_contact_test engine_contact_location_t
                        PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_LAZY_JOINTS=1)
   gtest_discover_tests(${_target} TEST_PREFIX "adaptive_lazy." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 ENVIRONMENT "BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1;BRISTLE_TEST_LAZY_JOINTS=1")
+  # Two Box2D worlds (physics.regions = 2), alone and with both options above.
+  gtest_discover_tests(${_target} TEST_PREFIX "regions." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_REGIONS=1)
+  gtest_discover_tests(${_target} TEST_PREFIX "regions_adaptive_lazy." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT
+                       "BRISTLE_TEST_REGIONS=1;BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1;BRISTLE_TEST_LAZY_JOINTS=1")
 endforeach()

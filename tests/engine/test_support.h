@@ -25,12 +25,13 @@ inline bool EnvironmentFlag(const char* name) {
 }
 
 /// The default definition, with physics.adaptive_substeps on when the environment has
-/// BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1 and physics.lazy_joints on with BRISTLE_TEST_LAZY_JOINTS=1
-/// (ctest runs the contact and motion tests with each).
+/// BRISTLE_TEST_ADAPTIVE_SUBSTEPS=1, physics.lazy_joints on with BRISTLE_TEST_LAZY_JOINTS=1 and
+/// physics.regions = 2 with BRISTLE_TEST_REGIONS=1 (ctest runs the contact and motion tests with each).
 inline WorldDef Def() {
   WorldDef def;
   def.physics.adaptive_substeps = EnvironmentFlag("BRISTLE_TEST_ADAPTIVE_SUBSTEPS");
   def.physics.lazy_joints = EnvironmentFlag("BRISTLE_TEST_LAZY_JOINTS");
+  if (EnvironmentFlag("BRISTLE_TEST_REGIONS")) def.physics.regions = 2;
   return def;
 }
 

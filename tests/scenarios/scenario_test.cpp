@@ -409,6 +409,21 @@ TEST(ScenarioTest, NormalSamplerIsBoxMullerUnlessZigguratIsAsked) {
   EXPECT_NE(message.find("ziggurat"), std::string::npos) << message;
 }
 
+TEST(ScenarioTest, PhysicsRegionsIsOneUnlessAsked) {
+  EXPECT_EQ(ParseScenario("behavior.name = \"scripted\"\n", "t.toml").world.physics.regions, 1);
+  EXPECT_EQ(ParseScenario("behavior.name = \"scripted\"\n[physics]\nregions = 2\n", "t.toml").world.physics.regions, 2);
+  for (const char* bad : {"0", "9", "\"two\"", "1.5"}) {
+    const ScenarioError error =
+        ErrorOf(std::string("behavior.name = \"scripted\"\n[physics]\nregions = ") + bad + "\n");
+    EXPECT_EQ(error.Key(), "physics.regions") << bad;
+    EXPECT_EQ(error.Line(), 3) << bad;
+    const std::string message = error.what();
+    EXPECT_NE(message.find("test.toml"), std::string::npos) << message;
+  }
+  const std::string message = ErrorOf("behavior.name = \"scripted\"\n[physics]\nregions = 9\n").what();
+  EXPECT_NE(message.find("8"), std::string::npos) << message;
+}
+
 TEST(ScenarioTest, DocsListEveryKey) {
   const std::filesystem::path page = std::filesystem::path(BRISTLE_SOURCE_DIR) / "docs" / "scenarios.md";
   ASSERT_TRUE(std::filesystem::is_regular_file(page)) << "docs/scenarios.md is missing";

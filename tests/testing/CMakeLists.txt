@@ -10,4 +10,7 @@ if(TARGET testing_contacts_test)
   # And with physics.lazy_joints.
   gtest_discover_tests(testing_contacts_test TEST_PREFIX "lazy_joints." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_LAZY_JOINTS=1)
+  # And in two Box2D worlds (physics.regions = 2).
+  gtest_discover_tests(testing_contacts_test TEST_PREFIX "regions." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT BRISTLE_TEST_REGIONS=1)
 endif()

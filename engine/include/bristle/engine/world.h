@@ -97,6 +97,10 @@ class World {
   std::uint64_t FreeRobotRounds() const;
   /// Of those, robot-rounds something touched after all, so Box2D took the robot over mid-round.
   std::uint64_t AdaptiveMisses() const;
+  /// Robots moved from one region's Box2D world to another's so far (physics.regions > 1).
+  std::uint64_t Migrations() const;
+  /// Pairs of robots found touching at a round's start in two different regions (0 if the split is sound).
+  std::uint64_t RegionMisses() const;
   /// The noise-free distance between two robots (room units; observer use only).
   double TrueDistance(Uid a, Uid b) const;
 
