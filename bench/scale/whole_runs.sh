@@ -34,8 +34,9 @@ settings=(
   "default|"
   "threads=2|--set threads=2"
   "regions=2, threads=2|--set physics.regions=2 --set threads=2"
+  "regions=8, threads=2|--set physics.regions=8 --set threads=2"
   "lazy+adaptive, threads=2|--set physics.lazy_joints=true --set physics.adaptive_substeps=true --set threads=2"
-  "regions=2 + lazy+adaptive, threads=2|--set physics.regions=2 --set physics.lazy_joints=true --set physics.adaptive_substeps=true --set threads=2"
+  "regions=8 + lazy+adaptive, threads=2|--set physics.regions=8 --set physics.lazy_joints=true --set physics.adaptive_substeps=true --set threads=2"
 )
 # seconds (wall, cpu) of one run of `rounds` rounds
 measure() {

@@ -35,7 +35,7 @@ void Validate(const WorldDef& def) {
                "room units per round (at most 4 diameters, so bodies cannot tunnel)");
   RequireRange("robot.max_turn_deg", def.robot.max_turn * 180.0 / std::numbers::pi, 0.0, 180.0, "degrees per round");
   RequireRange("physics.substeps", def.physics.substeps, 1, 1000, "");
-  RequireRange("physics.regions", def.physics.regions, 1, 8, "Box2D worlds");
+  RequireRange("physics.regions", def.physics.regions, 1, 16, "Box2D worlds");
   RequireRange("threads", def.threads, 1, 256, "threads");
   RequireRange("physics.velocity_iterations", def.physics.velocity_iterations, 1, 100, "");
   RequireRange("physics.position_iterations", def.physics.position_iterations, 1, 100, "");

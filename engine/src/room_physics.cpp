@@ -535,17 +535,34 @@ void RoomPhysics::AssignRegions() {
   const double strip = m_room / static_cast<double>(regions);
   // Roots are the lowest member (PlanRound), so one pass in index order finishes every path.
   for (std::size_t i = 0; i < count; ++i) m_component[i] = m_component[m_component[i]];
-  m_votes.assign(count * regions, 0);  // only m_votes[root * regions + r] of roots are used
+  m_wants.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t now = m_regionOf[i];
     const double low = static_cast<double>(now) * strip - kStripHysteresis;
     const double high = static_cast<double>(now + 1) * strip + kStripHysteresis;
-    const std::size_t wants = m_x[i] >= low && m_x[i] < high ? now : StripOf(m_x[i]);
-    ++m_votes[m_component[i] * regions + wants];
+    m_wants[i] = static_cast<std::uint8_t>(m_x[i] >= low && m_x[i] < high ? now : StripOf(m_x[i]));
+  }
+  // Votes only for components of two or more (most robots are alone): m_slot[root] is the
+  // component's row in m_votes, kAlone for a lone robot.
+  constexpr std::uint32_t kAlone = ~std::uint32_t{0};
+  m_slot.assign(count, 0);
+  for (std::size_t i = 0; i < count; ++i) ++m_slot[m_component[i]];
+  std::uint32_t rows = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (m_component[i] == i) m_slot[i] = m_slot[i] > 1 ? rows++ : kAlone;
+  }
+  m_votes.assign(static_cast<std::size_t>(rows) * regions, 0);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t row = m_slot[m_component[i]];
+    if (row != kAlone) ++m_votes[row * regions + m_wants[i]];
   }
   for (std::size_t i = 0; i < count; ++i) {
-    const std::uint32_t* votes = &m_votes[m_component[i] * regions];
-    const auto best = static_cast<std::uint8_t>(std::max_element(votes, votes + regions) - votes);
+    const std::uint32_t row = m_slot[m_component[i]];
+    std::uint8_t best = m_wants[i];
+    if (row != kAlone) {
+      const std::uint32_t* votes = &m_votes[row * regions];
+      best = static_cast<std::uint8_t>(std::max_element(votes, votes + regions) - votes);
+    }
     if (best != m_regionOf[i]) Migrate(i, best);
   }
 }

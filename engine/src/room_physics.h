@@ -147,7 +147,9 @@ class RoomPhysics {
   std::vector<std::uint8_t> m_crowded;     // this round: something may touch the robot (adaptive_substeps)
   std::vector<double> m_x, m_y;            // round-start centres (room units), for the split
   std::vector<std::uint32_t> m_component;  // union-find parents over robots that can meet this round
-  std::vector<std::uint32_t> m_votes;      // per component root and region: members that want it
+  std::vector<std::uint8_t> m_wants;       // this round: the region each robot wants
+  std::vector<std::uint32_t> m_slot;       // per component root: its row of m_votes (AssignRegions)
+  std::vector<std::uint32_t> m_votes;      // per component of two or more and region: members that want it
   UniformGrid m_grid;
   ContactSink* m_sink = nullptr;
   PhasePool* m_pool = nullptr;

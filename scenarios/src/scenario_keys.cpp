@@ -148,7 +148,7 @@ std::vector<KeySpec> PhysicsKeys(const WorldDef& d) {
        "robots nothing can touch within the round skip the Box2D substeps (faster, not bit-identical)"},
       {"physics.lazy_joints", KeyType::Bool, d.physics.lazy_joints ? "true" : "false", "true, false", "",
        "a robot has its drive joint only while Box2D has a contact for it (faster, not bit-identical)"},
-      {"physics.regions", KeyType::Int, N(d.physics.regions), "1 .. 8", "Box2D worlds",
+      {"physics.regions", KeyType::Int, N(d.physics.regions), "1 .. 16", "Box2D worlds",
        "vertical strips of the room stepped in parallel on `threads` (faster, not bit-identical to 1)"},
   };
 }

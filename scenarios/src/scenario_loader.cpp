@@ -400,7 +400,7 @@ class Loader {
     if (auto value = Bool(scenario, "physics.no_reverse")) world.physics.no_reverse = *value;
     if (auto value = Bool(scenario, "physics.adaptive_substeps")) world.physics.adaptive_substeps = *value;
     if (auto value = Bool(scenario, "physics.lazy_joints")) world.physics.lazy_joints = *value;
-    if (auto value = Int(scenario, "physics.regions", 1, 8)) world.physics.regions = static_cast<int>(*value);
+    if (auto value = Int(scenario, "physics.regions", 1, 16)) world.physics.regions = static_cast<int>(*value);
   }
 
   void ReadPlacement(Scenario& scenario) {

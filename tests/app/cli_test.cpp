@@ -189,6 +189,25 @@ TEST_F(CliTest, SameSeedGivesIdenticalTrace) {
   EXPECT_NE(a, ReadFile(m_dir / "c" / "trace.csv"));
 }
 
+// physics.regions from the command line: the same trace and contacts on one thread or two, and
+// summary.json says how many robots changed worlds and that none was missed.
+TEST_F(CliTest, RegionsRunTheSameOnOneThreadOrTwoAndReportTheirMoves) {
+  const std::string args =
+      " --robots 300 --set room.size=18 --set physics.regions=2 --rounds 120 --trace --contacts --quiet";
+  ASSERT_EQ(Bristle("run fig4_com_rendezvous --out one --set threads=1" + args).code, 0);
+  ASSERT_EQ(Bristle("run fig4_com_rendezvous --out two --set threads=2" + args).code, 0);
+  EXPECT_EQ(ReadFile(m_dir / "one" / "trace.csv"), ReadFile(m_dir / "two" / "trace.csv"));
+  EXPECT_EQ(ReadFile(m_dir / "one" / "contacts.csv"), ReadFile(m_dir / "two" / "contacts.csv"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(m_dir / "two" / "summary.json"));
+  ASSERT_TRUE(summary.contains("physics")) << summary.dump();
+  EXPECT_EQ(summary["physics"]["regions"], 2);
+  EXPECT_GT(summary["physics"]["migrations"].get<std::int64_t>(), 0) << "the swarm gathers across the strip edge";
+  EXPECT_EQ(summary["physics"]["region_misses"], 0);
+  EXPECT_EQ(summary["resolved"]["physics"]["regions"], 2);
+  ASSERT_EQ(Bristle("run fig4_com_rendezvous --out default --robots 30 --rounds 5 --quiet").code, 0);
+  EXPECT_FALSE(nlohmann::json::parse(ReadFile(m_dir / "default" / "summary.json")).contains("physics"));
+}
+
 TEST_F(CliTest, ListShowsBehaviorsParametersAndScenarios) {
   const Result r = Bristle("list");
   ASSERT_EQ(r.code, 0) << r.err;

@@ -150,3 +150,13 @@ def test_a_run_leaves_no_temporary_files_once_dropped(private_tmp):
     import gc
     gc.collect()
     assert os.listdir(private_tmp) == []
+
+
+def test_regions_run_the_same_on_one_thread_or_two():
+    """physics.regions from Python: two Box2D worlds give the same trace on 1 or 2 threads."""
+    runs = [bristle.run("fig4_com_rendezvous", robots=200, rounds=60,
+                        set={"room.size": 15, "physics.regions": 2, "threads": threads}) for threads in (1, 2)]
+    assert np.array_equal(runs[0].trace["x"], runs[1].trace["x"])
+    assert np.array_equal(runs[0].trace["heading"], runs[1].trace["heading"])
+    physics = runs[1].summary["physics"]
+    assert physics["regions"] == 2 and physics["region_misses"] == 0 and physics["migrations"] > 0

@@ -412,7 +412,7 @@ TEST(ScenarioTest, NormalSamplerIsBoxMullerUnlessZigguratIsAsked) {
 TEST(ScenarioTest, PhysicsRegionsIsOneUnlessAsked) {
   EXPECT_EQ(ParseScenario("behavior.name = \"scripted\"\n", "t.toml").world.physics.regions, 1);
   EXPECT_EQ(ParseScenario("behavior.name = \"scripted\"\n[physics]\nregions = 2\n", "t.toml").world.physics.regions, 2);
-  for (const char* bad : {"0", "9", "\"two\"", "1.5"}) {
+  for (const char* bad : {"0", "17", "\"two\"", "1.5"}) {
     const ScenarioError error =
         ErrorOf(std::string("behavior.name = \"scripted\"\n[physics]\nregions = ") + bad + "\n");
     EXPECT_EQ(error.Key(), "physics.regions") << bad;
@@ -420,8 +420,8 @@ TEST(ScenarioTest, PhysicsRegionsIsOneUnlessAsked) {
     const std::string message = error.what();
     EXPECT_NE(message.find("test.toml"), std::string::npos) << message;
   }
-  const std::string message = ErrorOf("behavior.name = \"scripted\"\n[physics]\nregions = 9\n").what();
-  EXPECT_NE(message.find("8"), std::string::npos) << message;
+  const std::string message = ErrorOf("behavior.name = \"scripted\"\n[physics]\nregions = 17\n").what();
+  EXPECT_NE(message.find("[1, 16]"), std::string::npos) << message;
 }
 
 TEST(ScenarioTest, DocsListEveryKey) {

@@ -30,8 +30,7 @@ struct PhysicsDef {
   bool no_reverse = true;          ///< bristles block backward sliding along the robot's own heading
   bool adaptive_substeps = false;  ///< robots nothing can touch this round skip Box2D's substeps (not bit-identical)
   bool lazy_joints = false;  ///< a robot has its drive joint only while Box2D has a contact for it (not bit-identical)
-  int regions =
-      1;  ///< Box2D worlds (vertical strips) stepped in parallel on `threads` (1 .. 8; not bit-identical to 1)
+  int regions = 1;  ///< Box2D worlds (vertical strips) stepped in parallel on `threads` (1 .. 16; not bit-identical)
 };
 
 /// The distribution of distance-reading errors.
