@@ -597,13 +597,15 @@ void RoomPhysics::Migrate(std::size_t i, std::uint8_t to) {
 // reported: the log sees one contact, not an end and a begin.
 void RoomPhysics::DeliverContacts() {
   using Kind = Region::Report::Kind;
-  std::vector<std::uint64_t> moved;  // pairs a migration ended, sorted
+  std::vector<std::uint64_t>& moved = m_movedPairs;  // pairs a migration ended, sorted
+  std::vector<std::uint64_t>& continued = m_continuedPairs;
+  moved.clear();
+  continued.clear();
   for (const auto& region : m_regions) {
     for (const Region::Report& report : region->reports)
       if (report.substep < 0) moved.push_back(PairKey(report.event));
   }
   std::sort(moved.begin(), moved.end());
-  std::vector<std::uint64_t> continued;
   if (!moved.empty()) {
     for (const auto& region : m_regions) {
       for (Region::Report& report : region->reports) {

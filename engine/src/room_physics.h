@@ -150,6 +150,7 @@ class RoomPhysics {
   std::vector<std::uint8_t> m_wants;       // this round: the region each robot wants
   std::vector<std::uint32_t> m_slot;       // per component root: its row of m_votes (AssignRegions)
   std::vector<std::uint32_t> m_votes;      // per component of two or more and region: members that want it
+  std::vector<std::uint64_t> m_movedPairs, m_continuedPairs;  // DeliverContacts' buffers, kept across rounds
   UniformGrid m_grid;
   ContactSink* m_sink = nullptr;
   PhasePool* m_pool = nullptr;

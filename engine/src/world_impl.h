@@ -5,7 +5,7 @@
 //   sensing.cpp     the sensor refresh, neighbour lists, CSR builders, reading counters
 //   radio.cpp       Communicate and the delivery lists
 //   actuation.cpp   Decide, faults, Move (commands to the physics) and the jam count
-//   contact_listener.cpp  the Box2D contact listener that fills the ContactLog
+//   contact_listener.cpp  the contact sink (RoomPhysics reports Box2D's contacts) that fills the ContactLog
 // The Box2D side (units, walls, bodies, the car force model) is in room_physics.cpp.
 #pragma once
 

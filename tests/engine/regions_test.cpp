@@ -91,6 +91,30 @@ TEST(Regions, ARobotMovesWorldOnlyWellPastItsStripEdge) {
   }
 }
 
+// A lone robot driving straight across the strip edge changes worlds with its exact pose: with
+// nothing to touch, its path is the one-world path to the bit, every round. (Its velocities are
+// copied too, but a lone robot does not show it: the drive restores the commanded velocity within
+// the first substep either way.)
+TEST(Regions, ALoneRobotCrossingAStripEdgeFollowsTheOneWorldPathToTheBit) {
+  for (const bool lazy : {false, true}) {
+    std::vector<std::uint64_t> hashes[2];
+    std::uint64_t migrations[2] = {0, 0};
+    for (const int regions : {1, 2}) {
+      WorldDef def = RegionsDef(regions);
+      def.physics.lazy_joints = lazy;
+      const std::vector<Pose> poses{{4.0, 5.0, 0.0}};
+      World world(def, poses, test::Everyone({0.1, 0.0}));
+      for (int round = 0; round < 30; ++round) {
+        world.Step();
+        hashes[regions - 1].push_back(world.StateHash());
+      }
+      migrations[regions - 1] = world.Migrations();
+    }
+    EXPECT_EQ(hashes[0], hashes[1]) << "lazy " << lazy;
+    EXPECT_EQ(migrations[1], 1U) << "it crossed x = 5.5 once";
+  }
+}
+
 // A robot slides along the bottom wall (heading 3 degrees into it) from strip 0 into strip 1: it
 // changes world with its wall contact touching, and the log keeps one contact, as in one world.
 TEST(Regions, AWallContactCarriedIntoAnotherWorldIsContinued) {
@@ -182,9 +206,14 @@ TEST(Regions, SameBitsOnOneThreadOrTwo) {
     for (std::size_t k = 0; k < logs[0].size(); ++k) {
       EXPECT_EQ(logs[0][k].a, logs[1][k].a);
       EXPECT_EQ(logs[0][k].b, logs[1][k].b);
+      EXPECT_EQ(logs[0][k].kind, logs[1][k].kind);
+      EXPECT_EQ(logs[0][k].wall, logs[1][k].wall);
       EXPECT_EQ(logs[0][k].begin_round, logs[1][k].begin_round);
       EXPECT_EQ(logs[0][k].end_round, logs[1][k].end_round);
       EXPECT_EQ(logs[0][k].peak_impulse, logs[1][k].peak_impulse);
+      EXPECT_EQ(logs[0][k].x, logs[1][k].x);
+      EXPECT_EQ(logs[0][k].y, logs[1][k].y);
+      EXPECT_EQ(logs[0][k].approach_speed, logs[1][k].approach_speed);
     }
     EXPECT_GT(migrations[0], 0U) << "the crowd never changed worlds, so the test shows nothing";
     EXPECT_EQ(migrations[0], migrations[1]);
