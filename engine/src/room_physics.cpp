@@ -186,6 +186,10 @@ RoomPhysics::~RoomPhysics() = default;
 void RoomPhysics::Populate(const WorldDef& def, std::span<const Pose> poses) {
   m_room = def.room_size;
   m_diameter = def.robot.diameter;
+  const auto radius = static_cast<float>(m_diameter / 2.0 * kMetersPerUnit);
+  // Density for a mass of exactly 1, so forces in the definitions read as accelerations.
+  m_density = static_cast<float>(1.0 / (std::numbers::pi * radius * radius));
+  m_friction = static_cast<float>(def.physics.contact_friction);
   const auto regions = static_cast<std::size_t>(std::max(def.physics.regions, 1));
   if (regions > 1) FillBox2dContactTable();
   for (std::size_t r = 0; r < regions; ++r) {
@@ -246,17 +250,10 @@ void RoomPhysics::BuildWalls(b2World& world, const WorldDef& def) const {
 }
 
 void RoomPhysics::AddRobot(const WorldDef& def, const Pose& pose) {
-  const auto radius = static_cast<float>(def.robot.diameter / 2.0 * kMetersPerUnit);
-  // Density for a mass of exactly 1, so forces in the definitions read as accelerations.
-  m_density = static_cast<float>(1.0 / (std::numbers::pi * radius * radius));
-  m_friction = static_cast<float>(def.physics.contact_friction);
-  b2BodyDef body_def;
-  body_def.type = b2_dynamicBody;
-  body_def.position = ToBox2d(pose.x, pose.y);
-  body_def.angle = static_cast<float>(pose.heading);
-  body_def.allowSleep = false;  // controllers change commands every round; sleeping bodies would miss them
   m_regionOf.push_back(static_cast<std::uint8_t>(m_regions.size() > 1 ? StripOf(pose.x) : 0));
-  m_bodies.push_back(CreateRobotBody(WorldOf(m_bodies.size()), body_def, m_bodies.size()));
+  const std::size_t index = m_bodies.size();
+  m_bodies.push_back(CreateRobotBody(WorldOf(index), index, ToBox2d(pose.x, pose.y), static_cast<float>(pose.heading),
+                                     b2Vec2_zero, 0.0F));
   m_controls.push_back(nullptr);
   m_joints.push_back(nullptr);
   m_maxForce.push_back(0.0F);
@@ -264,8 +261,17 @@ void RoomPhysics::AddRobot(const WorldDef& def, const Pose& pose) {
   if (!def.physics.lazy_joints) Attach(m_bodies.size() - 1);
 }
 
-// Robot `index`'s body and circle fixture (tagged index + 1) in `world`.
-b2Body* RoomPhysics::CreateRobotBody(b2World& world, const b2BodyDef& body_def, std::size_t index) const {
+// Robot `index`'s body and circle fixture (tagged index + 1) in `world`, at `position` (metres) and
+// `angle` (radians), moving with `velocity` (metres per second) and `spin` (radians per second).
+b2Body* RoomPhysics::CreateRobotBody(b2World& world, std::size_t index, b2Vec2 position, float angle, b2Vec2 velocity,
+                                     float spin) const {
+  b2BodyDef body_def;
+  body_def.type = b2_dynamicBody;
+  body_def.position = position;
+  body_def.angle = angle;
+  body_def.linearVelocity = velocity;
+  body_def.angularVelocity = spin;
+  body_def.allowSleep = false;  // controllers change commands every round; sleeping bodies would miss them
   b2Body* body = world.CreateBody(&body_def);
   b2CircleShape circle;
   circle.m_radius = static_cast<float>(m_diameter / 2.0 * kMetersPerUnit);
@@ -365,7 +371,7 @@ void RoomPhysics::Round(const PhysicsDef& physics, std::span<const Command> comm
     if (m_controls[i] != nullptr) m_controls[i]->SetTransform(m_bodies[i]->GetPosition(), m_bodies[i]->GetAngle());
   }
   PlanRound(physics, commands);
-  if (m_regions.size() == 1 || m_pool == nullptr || m_pool->Parts() == 1) {
+  if (m_regions.size() == 1 || m_pool == nullptr) {
     for (const auto& region : m_regions) StepRegion(*region, physics, commands);
   } else {
     // Each region is its own Box2D world and touches only its own robots' bodies and slots.
@@ -472,7 +478,7 @@ void RoomPhysics::PlanRound(const PhysicsDef& physics, std::span<const Command> 
   const double wall_cut = 0.5 * m_diameter + reach + m_freeMargin;
   m_grid.Reset(m_room, pair_cut);
   m_grid.Build(m_x, m_y);
-  m_crowded.assign(count, 0);
+  m_crowded.resize(count);  // every entry is set below
   if (regions) {
     m_component.resize(count);
     for (std::size_t i = 0; i < count; ++i) m_component[i] = static_cast<std::uint32_t>(i);
@@ -573,20 +579,17 @@ void RoomPhysics::AssignRegions() {
 // joint restarts without the warm-start impulse it had built up.
 void RoomPhysics::Migrate(std::size_t i, std::uint8_t to) {
   b2Body* old = m_bodies[i];
-  b2BodyDef body_def;
-  body_def.type = b2_dynamicBody;
-  body_def.position = old->GetPosition();
-  body_def.angle = old->GetAngle();
-  body_def.linearVelocity = old->GetLinearVelocity();
-  body_def.angularVelocity = old->GetAngularVelocity();
-  body_def.allowSleep = false;
+  const b2Vec2 position = old->GetPosition();
+  const float angle = old->GetAngle();
+  const b2Vec2 velocity = old->GetLinearVelocity();
+  const float spin = old->GetAngularVelocity();
   const bool jointed = m_joints[i] != nullptr;
   Region& from = *m_regions[m_regionOf[i]];
   from.substep = -1;
   if (jointed) Detach(i);
   from.world.DestroyBody(old);
   m_regionOf[i] = to;
-  m_bodies[i] = CreateRobotBody(m_regions[to]->world, body_def, i);
+  m_bodies[i] = CreateRobotBody(m_regions[to]->world, i, position, angle, velocity, spin);
   if (jointed) Attach(i);
   ++m_migrations;
 }

@@ -114,7 +114,8 @@ class RoomPhysics {
   struct Region;
   void BuildWalls(b2World& world, const WorldDef& def) const;
   void AddRobot(const WorldDef& def, const Pose& pose);
-  b2Body* CreateRobotBody(b2World& world, const b2BodyDef& body_def, std::size_t index) const;
+  b2Body* CreateRobotBody(b2World& world, std::size_t index, b2Vec2 position, float angle, b2Vec2 velocity,
+                          float spin) const;
   b2World& WorldOf(std::size_t i);
   void Attach(std::size_t i);
   void Detach(std::size_t i);

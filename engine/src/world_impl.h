@@ -9,8 +9,6 @@
 // The Box2D side (units, walls, bodies, the car force model) is in room_physics.cpp.
 #pragma once
 
-#include <box2d/box2d.h>
-
 #include <cstdint>
 #include <memory>
 #include <optional>
