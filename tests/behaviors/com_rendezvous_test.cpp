@@ -216,5 +216,43 @@ TEST(ComRendezvous, ADroppedWindowOfFarReadingsComesBackAsIfKept) {
   EXPECT_EQ(step(everyone, inbox).status, Status::Close) << "the 7th near reading makes the median near";
 }
 
+// Robots that come into range with lower UIDs open their windows before an older one, so its
+// readings move along the ring (and move again when the ring grows): they must move as a whole.
+// A stopped robot read far for 6 rounds, then near, while two far passers-by a round arrive
+// ahead of it: its window holds 6 far and 6 near readings in round 12 (median not near) and is
+// touched in round 13, at its 7th near reading. A window that lost its far readings would be
+// touched a round early.
+TEST(ComRendezvous, AWindowKeepsItsReadingsWhileOthersOpenWindowsBeforeIt) {
+  constexpr int kN = 40;
+  constexpr Uid kStopped = 39;
+  ComRendezvousConfig config = Config(kN);
+  ASSERT_EQ(config.touch_window, 12);
+  config.touch_goal_factor = 0.0;  // a touch counts without a complete D_i (this robot reads only some)
+  ComRendezvousController robot(2, kN, config);
+  StaticPerception p;
+  p.self = 2;
+  p.robot_count = kN;
+  std::map<Uid, double> distances;
+  std::vector<Message> inbox{Broadcast(kStopped, true, 20.0F)};
+  Uid next = 3;
+  for (std::int64_t round = 1; round <= 13; ++round) {
+    distances[kStopped] = round <= 6 ? 0.8 : 0.26;
+    for (int k = 0; k < 2; ++k, ++next) {  // 27 windows by round 13: the ring grows past 16
+      distances[next] = 0.8;
+      inbox.push_back(Broadcast(next, false, 40.0F));
+    }
+    p.round = round;
+    p.distances = distances;
+    p.inbox = inbox;
+    robot.Communicate(p);
+    const Status status = robot.Decide(p).status;
+    if (round < 13) {
+      EXPECT_EQ(status, Status::Searching) << "round " << round << ": not 7 near readings in a full window yet";
+    } else {
+      EXPECT_EQ(status, Status::Close) << "the 7th near reading makes the full window's median near";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace bristle
