@@ -2,7 +2,9 @@
 // Contacts (paper II.B): motion into an obstruction halts, motion along it and rotation go on.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "bristle/engine/world.h"
 #include "test_support.h"
@@ -227,6 +229,53 @@ TEST(ContactEvents, RobotContactNamesThePairAndStaysOpenWhileTouching) {
   EXPECT_EQ(world.Contacts().CountFor(2), 1);
   EXPECT_EQ(world.Contacts().CountFor(3), 0);
   EXPECT_EQ(world.Contacts().OpenCount(), 1U);
+}
+
+// Robot 1 stands still while four robots drive into it from four sides, push, then turn away one
+// at a time (3, 2, 5, 4). Every contact is listed under robot 1 (the lower UID), so its list
+// holds four open contacts at once, more than the two it keeps in place, and each must end in
+// the round its robot leaves. (Three of them bounce on impact in round 3: a contact that begins,
+// ends and begins again in that round, so the list also loses and regains entries while full.)
+TEST(ContactEvents, FourContactsOfOneRobotOpenTogetherAndEachEndsWhenItsRobotLeaves) {
+  const std::vector<Pose> poses{{5.0, 5.0, 0.0},
+                                {5.5, 5.0, std::numbers::pi},
+                                {5.0, 5.5, -std::numbers::pi / 2.0},
+                                {4.5, 5.0, 0.0},
+                                {5.0, 4.5, std::numbers::pi / 2.0}};
+  const std::vector<std::int64_t> turn_from{0, 10, 5, 20, 15};  // by robot index; 0: never
+  const ControllerFactory factory = [&turn_from](const ControllerContext& context) -> std::unique_ptr<Controller> {
+    const std::int64_t from = turn_from.at(context.uid - 1);
+    return std::make_unique<test::LambdaController>([from](const Perception& perception) -> Command {
+      if (from == 0) return {0.0, 0.0};
+      const std::int64_t round = perception.Round();
+      if (round < from) return {0.1, 0.0};                     // drive into robot 1 and push
+      if (round < from + 18) return {0.0, 10.0 * test::kDeg};  // turn about, still touching
+      return {0.1, 0.0};                                       // leave
+    });
+  };
+  World world(test::Def(), poses, factory);
+  std::vector<std::int64_t> touching;  // robot 1's open contacts after each round
+  for (int round = 1; round <= 45; ++round) {
+    world.Step();
+    touching.push_back(world.Contacts().TouchingCount(1));
+  }
+  EXPECT_EQ(*std::max_element(touching.begin(), touching.end()), 4) << "all four at once";
+  std::map<Uid, ContactEvent> last;  // each partner's last contact
+  for (const ContactEvent& event : world.Contacts().Events()) {
+    EXPECT_EQ(event.kind, ContactKind::Robot);
+    EXPECT_EQ(event.a, 1U);
+    EXPECT_NE(event.end_round, -1) << "robot " << event.b << ": every contact ended";
+    last[event.b] = event;
+  }
+  ASSERT_EQ(last.size(), 4U);
+  for (const Uid b : {2U, 3U, 4U, 5U}) {
+    EXPECT_EQ(last[b].begin_round, 3) << "robot " << b;
+    // Robot b turns for 18 rounds from turn_from, then drives off: the contact ends that round.
+    EXPECT_EQ(last[b].end_round, turn_from[b - 1] + 18) << "robot " << b;
+    EXPECT_GT(last[b].peak_impulse, 0.0) << "robot " << b << " pushed";
+  }
+  EXPECT_EQ(world.Contacts().OpenCount(), 0U);
+  EXPECT_EQ(touching.back(), 0);
 }
 
 }  // namespace
