@@ -24,7 +24,7 @@ void World::Impl::Began(const ContactEvent& reported) {
   event.begin_round = round;
   Touched(event);
   const std::size_t index = contacts.Begin(event);
-  open_contacts[event.a - 1].PushBack({PartnerOf(event), index, 0.0});
+  open_contacts[event.a - 1].push_back({PartnerOf(event), index, 0.0});
 }
 
 void World::Impl::Ended(const ContactEvent& event) {
@@ -32,9 +32,9 @@ void World::Impl::Ended(const ContactEvent& event) {
   if (open == nullptr) return;
   contacts.End(open->event, round);
   Touched(contacts.Events()[open->event]);
-  OpenContacts& list = open_contacts[event.a - 1];
-  *open = list[list.count - 1];
-  list.PopBack();
+  std::vector<OpenContact>& list = open_contacts[event.a - 1];
+  *open = list.back();
+  list.pop_back();
 }
 
 // Marks the robots of `event` as touched this round (a contact that begins and ends within one round counts).
@@ -56,9 +56,8 @@ void World::Impl::Pushed(const ContactEvent& event, double impulse) {
 World::Impl::OpenContact* World::Impl::FindOpen(const ContactEvent& event) {
   if (event.a < 1 || event.a > count) return nullptr;
   const std::uintptr_t partner = PartnerOf(event);
-  OpenContacts& list = open_contacts[event.a - 1];
-  for (std::size_t k = 0; k < list.count; ++k) {
-    if (list[k].partner == partner) return &list[k];
+  for (OpenContact& open : open_contacts[event.a - 1]) {
+    if (open.partner == partner) return &open;
   }
   return nullptr;
 }

@@ -9,7 +9,6 @@
 // The Box2D side (units, walls, bodies, the car force model) is in room_physics.cpp.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -45,29 +44,7 @@ struct World::Impl final : detail::ContactSink {
     std::size_t event = 0;
     double peak = 0.0;
   };
-  // One robot's open contacts in order: the first kInline in place, the rest in `more`. Box2D
-  // reports every touching contact every substep, and a list behind a pointer per robot was a
-  // second cache miss in each report of a dense room; most robots have no more than two.
-  struct OpenContacts {
-    static constexpr std::size_t kInline = 2;
-    std::size_t count = 0;
-    std::array<OpenContact, kInline> first{};
-    std::vector<OpenContact> more;
-    OpenContact& operator[](std::size_t k) { return k < kInline ? first[k] : more[k - kInline]; }
-    void PushBack(const OpenContact& open) {
-      if (count < kInline) {
-        first[count] = open;
-      } else {
-        more.push_back(open);
-      }
-      ++count;
-    }
-    void PopBack() {
-      if (count > kInline) more.pop_back();
-      --count;
-    }
-  };
-  std::vector<OpenContacts> open_contacts;              // by the lower robot's index
+  std::vector<std::vector<OpenContact>> open_contacts;  // by the lower robot's index
   std::vector<std::int64_t> last_touch;                 // per robot: the last round a contact of it began or ended
   std::vector<double> path_length;                      // per robot: distance travelled so far (room units)
 
