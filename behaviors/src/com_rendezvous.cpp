@@ -77,17 +77,10 @@ std::size_t ComRendezvousController::InsertTouchSlot(Uid other, bool far) {
   if (m_touchKeys.size() == m_touchCapacity) DropFarWindows();
   const std::size_t size = m_touchKeys.size();
   if (size == m_touchCapacity) {
-    // Planes grow geometrically from 16, but never past the n - 1 robots there are to read (a
-    // small swarm's windows take no more memory than one flat ring would). Keys and entries are
-    // reserved with them: with a range, robots come and go every round, and each growth of the
-    // two vectors on their own was one more allocation in the round loop. (Starting the planes at
-    // twice the round's neighbours instead made a 1,000-robot all-pairs round 5% slower, for a
-    // reason not found: the same final planes, allocated in one step rather than by doubling.)
+    // Planes grow geometrically, but never past the n - 1 robots there are to read (a small
+    // swarm's windows take no more memory than one flat ring would).
     const std::size_t most = static_cast<std::size_t>(std::max(1, m_n - 1));
-    const std::size_t wanted = std::max<std::size_t>(16, 2 * m_touchCapacity);
-    const std::size_t capacity = std::max(size + 1, std::min(most, wanted));
-    m_touchKeys.reserve(capacity);
-    m_touchSlots.reserve(capacity);
+    const std::size_t capacity = std::max(size + 1, std::min(most, std::max<std::size_t>(8, 2 * m_touchCapacity)));
     std::vector<double> ring(window * capacity, 0.0);
     for (std::size_t plane = 0; plane < window; ++plane) {
       std::copy_n(m_touchRing.begin() + static_cast<std::ptrdiff_t>(plane * m_touchCapacity), size,

@@ -217,7 +217,7 @@ TEST(ComRendezvous, ADroppedWindowOfFarReadingsComesBackAsIfKept) {
 }
 
 // Robots that come into range with lower UIDs open their windows before an older one, so its
-// readings move along the ring (and move again when the ring grows): they must move as a whole.
+// readings move along the planes (and move again when the planes grow): they must move as a whole.
 // A stopped robot read far for 6 rounds, then near, while two far passers-by a round arrive
 // ahead of it: its window holds 6 far and 6 near readings in round 12 (median not near) and is
 // touched in round 13, at its 7th near reading. A window that lost its far readings would be
@@ -233,17 +233,18 @@ TEST(ComRendezvous, AWindowKeepsItsReadingsWhileOthersOpenWindowsBeforeIt) {
   p.self = 2;
   p.robot_count = kN;
   std::map<Uid, double> distances;
-  std::vector<Message> inbox{Broadcast(kStopped, true, 20.0F)};
+  std::vector<Message> passers;  // their broadcasts, in sender order
   Uid next = 3;
   for (std::int64_t round = 1; round <= 13; ++round) {
     distances[kStopped] = round <= 6 ? 0.8 : 0.26;
-    for (int k = 0; k < 2; ++k, ++next) {  // 27 windows by round 13: the ring grows past 16
+    for (int k = 0; k < 2; ++k, ++next) {  // 27 windows by round 13: the planes grow past 16
       distances[next] = 0.8;
-      inbox.push_back(Broadcast(next, false, 40.0F));
+      passers.push_back(Broadcast(next, false, 40.0F));
     }
     p.round = round;
     p.distances = distances;
-    p.inbox = inbox;
+    p.inbox = passers;
+    p.inbox.push_back(Broadcast(kStopped, true, 20.0F));  // the highest UID: last in sender order
     robot.Communicate(p);
     const Status status = robot.Decide(p).status;
     if (round < 13) {

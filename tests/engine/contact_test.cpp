@@ -233,9 +233,10 @@ TEST(ContactEvents, RobotContactNamesThePairAndStaysOpenWhileTouching) {
 
 // Robot 1 stands still while four robots drive into it from four sides, push, then turn away one
 // at a time (3, 2, 5, 4). Every contact is listed under robot 1 (the lower UID), so its list
-// holds four open contacts at once, more than the two it keeps in place, and each must end in
-// the round its robot leaves. (Three of them bounce on impact in round 3: a contact that begins,
-// ends and begins again in that round, so the list also loses and regains entries while full.)
+// holds four open contacts at once, and each must end in the round its robot leaves: an end
+// removes an entry from the middle of the list, not only its last (the test fails if Ended only
+// drops the last entry). (In the default step three of them bounce on impact in round 3: a contact
+// that begins, ends and begins again in that round, so entries also leave and rejoin the list.)
 TEST(ContactEvents, FourContactsOfOneRobotOpenTogetherAndEachEndsWhenItsRobotLeaves) {
   const std::vector<Pose> poses{{5.0, 5.0, 0.0},
                                 {5.5, 5.0, std::numbers::pi},
