@@ -255,12 +255,12 @@ TEST(ContactEvents, FourContactsOfOneRobotOpenTogetherAndEachEndsWhenItsRobotLea
     });
   };
   World world(test::Def(), poses, factory);
-  std::vector<std::int64_t> touching;  // robot 1's open contacts after each round
+  std::int64_t most_touching = 0;  // robot 1's most open contacts after any round
   for (int round = 1; round <= 45; ++round) {
     world.Step();
-    touching.push_back(world.Contacts().TouchingCount(1));
+    most_touching = std::max(most_touching, world.Contacts().TouchingCount(1));
   }
-  EXPECT_EQ(*std::max_element(touching.begin(), touching.end()), 4) << "all four at once";
+  EXPECT_EQ(most_touching, 4) << "all four at once";
   std::map<Uid, ContactEvent> last;  // each partner's last contact
   for (const ContactEvent& event : world.Contacts().Events()) {
     EXPECT_EQ(event.kind, ContactKind::Robot);
@@ -276,7 +276,7 @@ TEST(ContactEvents, FourContactsOfOneRobotOpenTogetherAndEachEndsWhenItsRobotLea
     EXPECT_GT(last[b].peak_impulse, 0.0) << "robot " << b << " pushed";
   }
   EXPECT_EQ(world.Contacts().OpenCount(), 0U);
-  EXPECT_EQ(touching.back(), 0);
+  EXPECT_EQ(world.Contacts().TouchingCount(1), 0);
 }
 
 }  // namespace
