@@ -30,3 +30,20 @@ set_tests_properties(bench_engine_compare_reports_both PROPERTIES
 add_test(NAME bench_engine_compare_rejects_a_missing_binary
          COMMAND bash -c "out=$(bash \"$0\" /nonexistent/bench_engine \"$1\" x 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && [[ $out == *'compare.sh: /nonexistent/bench_engine is not an executable bench_engine'* ]]"
                  ${CMAKE_CURRENT_SOURCE_DIR}/compare.sh $<TARGET_FILE:bench_engine>)
+
+# placements.sh runs one filter on several placements and reports each cell and slope as the median
+# over them (here two placements of the smallest benchmarks: the flow and its output, no timing
+# judged); bad seed lists exit 2 with the reason, and so does bench_engine's own flag (listing only,
+# so a flag wrongly accepted fails at once instead of running every benchmark).
+add_test(NAME bench_engine_placements_reports_the_median
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/placements.sh $<TARGET_FILE:bench_engine>
+                 "^(Full|Physics)/scripted/allpairs/(100|300)$" 1,2 1 ${CMAKE_CURRENT_BINARY_DIR}/placements-test)
+set_tests_properties(bench_engine_placements_reports_the_median PROPERTIES
+                     FAIL_REGULAR_EXPRESSION "Traceback;report.py:;ERROR OCCURRED"
+                     PASS_REGULAR_EXPRESSION "Placements \\(seeds\\): 1, 2;.*\\| scripted \\| allpairs \\| 300 \\| [0-9.]+ \\[[0-9.]+, [0-9.]+\\] \\| [0-9.]+ \\[.*\\| Full scripted allpairs \\| 100 \\.\\. 300 \\| [0-9.]+ \\[[0-9.]+, [0-9.]+\\] \\| [0-9.]+, [0-9.]+ \\|")
+add_test(NAME bench_engine_placements_rejects_bad_seeds
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/placements_errors_test.sh ${CMAKE_CURRENT_SOURCE_DIR}/placements.sh
+                 $<TARGET_FILE:bench_engine>)
+# --placement_seed places the robots: two seeds start them elsewhere, the same seed twice alike.
+add_test(NAME bench_engine_placement_seed_moves_the_robots
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/placement_seed_test.sh $<TARGET_FILE:bench_engine>)

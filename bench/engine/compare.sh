@@ -11,11 +11,11 @@ before=$1
 after=$2
 filter=$3
 reps=${4:-3}
-out=${5:-$(mktemp -d)}
 [[ $reps =~ ^[1-9][0-9]*$ ]] || { echo "compare.sh: REPETITIONS must be a positive integer, got '$reps'" >&2; exit 2; }
 for bench in "$before" "$after"; do
-  [[ -x $bench ]] || { echo "compare.sh: $bench is not an executable bench_engine" >&2; exit 2; }
+  [[ -f $bench && -x $bench ]] || { echo "compare.sh: $bench is not an executable bench_engine" >&2; exit 2; }
 done
+out=${5:-$(mktemp -d)}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 mkdir -p "$out"
 for ((i = 1; i <= reps; ++i)); do
@@ -32,7 +32,9 @@ out, side, reps = sys.argv[1], sys.argv[2], int(sys.argv[3])
 merged = {"benchmarks": []}
 for i in range(1, reps + 1):
     with open(f"{out}/{side}-{i}.json", encoding="utf-8") as handle:
-        merged["benchmarks"] += json.load(handle)["benchmarks"]
+        data = json.load(handle)
+    merged.setdefault("context", data.get("context", {}))  # the first run's, with its placement_seed
+    merged["benchmarks"] += data["benchmarks"]
 with open(f"{out}/{side}.json", "w", encoding="utf-8") as handle:
     json.dump(merged, handle)
 PY

@@ -18,15 +18,21 @@
 // physics.lazy_joints, "-adaptive-lazy" with both.
 // items_per_second is robot-rounds per second; bench/engine/report.py turns the JSON output
 // into ratios, ns per (robot, other robot) pair above the physics, and log-log slopes.
+// --placement_seed=N (default 1) places every scene with seed N; bench/engine/placements.sh runs
+// a filter on several placements and report.py gives the median over them.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bristle/behaviors/registry.h"
@@ -55,6 +61,48 @@ std::unique_ptr<RoomPhysics> BuildRoom(const bristle::WorldDef& def, const std::
   auto room = std::make_unique<RoomPhysics>();
   room->Populate(def, poses);
   return room;
+}
+
+// The seed of every scene's random placement (--placement_seed; 1 for every earlier figure).
+std::uint64_t g_placementSeed = 1;
+
+// Takes one --placement_seed=N (0 to 2^64 - 1) out of argv; false, with the reason on stderr, if malformed.
+bool TakePlacementSeed(int& argc, char** argv) {
+  const std::string_view flag = "--placement_seed=";
+  bool given = false;
+  int kept = 1;
+  for (int k = 1; k < argc; ++k) {
+    const std::string_view arg = argv[k];
+    if (!arg.starts_with(flag)) {
+      argv[kept++] = argv[k];
+      continue;
+    }
+    const std::string_view value = arg.substr(flag.size());
+    std::uint64_t seed = 0;
+    const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), seed);
+    if (given) {
+      std::fprintf(stderr, "bench_engine: --placement_seed is given more than once\n");
+      return false;
+    }
+    if (value.empty() || error != std::errc() || end != value.data() + value.size()) {
+      std::fprintf(stderr, "bench_engine: --placement_seed must be an integer from 0 to %llu, got '%.*s'\n",
+                   static_cast<unsigned long long>(std::numeric_limits<std::uint64_t>::max()),
+                   static_cast<int>(value.size()), value.data());
+      return false;
+    }
+    g_placementSeed = seed;
+    given = true;
+  }
+  argc = kept;
+  argv[argc] = nullptr;
+  return true;
+}
+
+// Google Benchmark's own help, then this program's flag.
+void PrintHelp() {
+  benchmark::PrintDefaultHelp();
+  std::fprintf(stdout,
+               "          [--placement_seed=<seed>]  (bench_engine: seed of every scene's placement, default 1)\n");
 }
 
 // The paper's density: 15 robots in a 10 x 10 room.
@@ -186,13 +234,18 @@ Scene MakeScene(const std::string& behavior, int n, const Sensing& sensing) {
   std::map<std::string, bristle::ParamValue, std::less<>> given;
   if (behavior == "scripted") given["turn_deg"] = 4.0;  // wandering circles that meet each other
   scene.params = bristle::ResolveParams(scene.info->params, given);
-  scene.poses = bristle::RandomPlacement(scene.def, n, 1);
+  scene.poses = bristle::RandomPlacement(scene.def, n, g_placementSeed);
   return scene;
 }
 
-void SetCounters(benchmark::State& state, int n, int rounds) {
+void SetCounters(benchmark::State& state, const Scene& scene, int rounds) {
+  const auto n = static_cast<std::int64_t>(scene.poses.size());
   state.SetItemsProcessed(state.iterations() * rounds * n);
   state.counters["rounds_per_s"] = benchmark::Counter(rounds, benchmark::Counter::kIsIterationInvariantRate);
+  // The robots' mean starting x (room units): which placement this was, for tests and readers.
+  double x_sum = 0.0;
+  for (const bristle::Pose& pose : scene.poses) x_sum += pose.x;
+  state.counters["start_x_mean"] = scene.poses.empty() ? 0.0 : x_sum / static_cast<double>(n);
 }
 
 void FullRound(benchmark::State& state, const std::string& behavior, const Sensing& sensing) {
@@ -211,7 +264,7 @@ void FullRound(benchmark::State& state, const std::string& behavior, const Sensi
     state.ResumeTiming();
     for (int r = 0; r < rounds; ++r) world->Step();
   }
-  SetCounters(state, n, rounds);
+  SetCounters(state, scene, rounds);
 }
 
 void PhysicsRound(benchmark::State& state, const std::string& behavior, const Sensing& sensing) {
@@ -244,7 +297,7 @@ void PhysicsRound(benchmark::State& state, const std::string& behavior, const Se
     state.ResumeTiming();
     for (int r = kWarmupRounds; r < kWarmupRounds + rounds; ++r) room->Round(scene.def.physics, log[r]);
   }
-  SetCounters(state, n, rounds);
+  SetCounters(state, scene, rounds);
 }
 
 // Registers the Full and Physics pair of one behavior, sensing mode and set of sizes.
@@ -303,7 +356,9 @@ int main(int argc, char** argv) {
       }
     }
   }
-  benchmark::Initialize(&argc, argv);
+  if (!TakePlacementSeed(argc, argv)) return 2;
+  benchmark::AddCustomContext("placement_seed", std::to_string(g_placementSeed));
+  benchmark::Initialize(&argc, argv, PrintHelp);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
