@@ -44,14 +44,14 @@ std::optional<double> World::Impl::Senses::Distance(Uid target) const {
   return Read(truth, readable, target, false, target);
 }
 std::size_t World::Impl::Senses::Neighbors(std::span<Uid> out) const {
-  const std::size_t count = NeighborCount();
-  const std::size_t written = std::min(count, out.size());
+  const std::size_t neighbor_count = NeighborCount();
+  const std::size_t written = std::min(neighbor_count, out.size());
   if (m_impl.neighbor_lists) {
     std::copy_n(m_impl.neighbor_uids.begin() + m_impl.neighbor_start[m_index], written, out.begin());
   } else {
     for (std::size_t i = 0; i < written; ++i) out[i] = OtherUid(i);
   }
-  return count;
+  return neighbor_count;
 }
 
 // The same numbers as Distance(NeighborAt(i)) for every i, without a virtual call, a list
@@ -59,46 +59,46 @@ std::size_t World::Impl::Senses::Neighbors(std::span<Uid> out) const {
 // reading log are the plain distance, in a loop the compiler vectorises; the rest go through
 // Read, reading by reading, in NeighborAt order (so the log and the counts match per-call use).
 std::size_t World::Impl::Senses::NeighborDistances(std::span<double> out) const {
-  const std::size_t count = NeighborCount();
-  const std::size_t written = std::min(count, out.size());
-  if (written == 0) return count;
+  const std::size_t neighbor_count = NeighborCount();
+  const std::size_t written = std::min(neighbor_count, out.size());
+  if (written == 0) return neighbor_count;
   const SensingDef& sensing = m_impl.def.sensing;
-  const double* xs = m_impl.sx.data();
-  const double* ys = m_impl.sy.data();
-  const double x0 = xs[m_index];
-  const double y0 = ys[m_index];
+  const double* snap_xs = m_impl.sx.data();
+  const double* snap_ys = m_impl.sy.data();
+  const double x0 = snap_xs[m_index];
+  const double y0 = snap_ys[m_index];
   const bool plain = m_impl.noise_free && sensing.bits == 0 && sensing.dropout <= 0.0 && !m_impl.record_readings;
   double* result = out.data();
   if (plain && !m_impl.neighbor_lists) {
     // Everyone but this robot: indices 0..m_index-1, then m_index+1..count-1 (UID order).
     const std::size_t before = std::min(written, m_index);
-    for (std::size_t j = 0; j < before; ++j) result[j] = SnapshotGap(xs, ys, j, x0, y0);
-    for (std::size_t j = before; j < written; ++j) result[j] = SnapshotGap(xs, ys, j + 1, x0, y0);
+    for (std::size_t j = 0; j < before; ++j) result[j] = SnapshotGap(snap_xs, snap_ys, j, x0, y0);
+    for (std::size_t j = before; j < written; ++j) result[j] = SnapshotGap(snap_xs, snap_ys, j + 1, x0, y0);
     m_taken += written;
-    return count;
+    return neighbor_count;
   }
   const std::uint32_t* uids =
       m_impl.neighbor_lists ? m_impl.neighbor_uids.data() + m_impl.neighbor_start[m_index] : nullptr;
   if (plain) {
-    for (std::size_t i = 0; i < written; ++i) result[i] = SnapshotGap(xs, ys, uids[i] - 1, x0, y0);
+    for (std::size_t i = 0; i < written; ++i) result[i] = SnapshotGap(snap_xs, snap_ys, uids[i] - 1, x0, y0);
     m_taken += written;
-    return count;
+    return neighbor_count;
   }
   if (!m_impl.noise_free && sensing.noise == NoiseKind::Gaussian && sensing.normal_sampler == NormalSampler::Ziggurat &&
       sensing.bits == 0 && sensing.dropout <= 0.0 && !m_impl.record_readings) {
     // Read's value without its per-reading branches (BatchSensing checks the bits).
     const ziggurat::Batch batch{
-        xs, ys, x0, y0, m_impl.snap_key, static_cast<std::uint64_t>(m_index + 1) << 32U, sensing.sigma};
+        snap_xs, snap_ys, x0, y0, m_impl.snap_key, static_cast<std::uint64_t>(m_index + 1) << 32U, sensing.sigma};
     ziggurat::GaussianReadings(batch, uids, m_index, written, result);
     m_taken += written;
-    return count;
+    return neighbor_count;
   }
   for (std::size_t i = 0; i < written; ++i) {
     const Uid target = uids != nullptr ? uids[i] : OtherUid(i);
-    result[i] = Read(SnapshotGap(xs, ys, target - 1, x0, y0), true, target, false, target)
+    result[i] = Read(SnapshotGap(snap_xs, snap_ys, target - 1, x0, y0), true, target, false, target)
                     .value_or(std::numeric_limits<double>::quiet_NaN());
   }
-  return count;
+  return neighbor_count;
 }
 
 std::optional<double> World::Impl::Senses::BeaconDistance(std::string_view name) const {
@@ -125,14 +125,15 @@ const Message& World::Impl::Senses::InboxAt(std::size_t i) const {
   return inbox[i];
 }
 InboxView World::Impl::Senses::Inbox() const {
-  const std::size_t count = InboxSize();
-  if (count == 0) return {};
+  const std::size_t inbox_count = InboxSize();
+  if (inbox_count == 0) return {};
   if (m_impl.inbox_lists)
-    return InboxView::Indexed(m_impl.messages.data(), m_impl.inbox_items.data() + m_impl.inbox_start[m_index], count);
+    return InboxView::Indexed(m_impl.messages.data(), m_impl.inbox_items.data() + m_impl.inbox_start[m_index],
+                              inbox_count);
   // Everyone hears everyone: every message but the robot's own, which sits at message_of[index].
   const std::int32_t own = m_impl.message_of[m_index];
-  return own >= 0 ? InboxView::Contiguous(m_impl.messages.data(), count, static_cast<std::size_t>(own))
-                  : InboxView::Contiguous(m_impl.messages.data(), count);
+  return own >= 0 ? InboxView::Contiguous(m_impl.messages.data(), inbox_count, static_cast<std::size_t>(own))
+                  : InboxView::Contiguous(m_impl.messages.data(), inbox_count);
 }
 
 // Every path returns its own optional: one built in a stack slot and merged (a byte store
