@@ -77,13 +77,13 @@ bool TakePlacementSeed(int& argc, char** argv) {
       argv[kept++] = argv[k];
       continue;
     }
-    const std::string_view value = arg.substr(flag.size());
-    std::uint64_t seed = 0;
-    const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), seed);
     if (given) {
       std::fprintf(stderr, "bench_engine: --placement_seed is given more than once\n");
       return false;
     }
+    const std::string_view value = arg.substr(flag.size());
+    std::uint64_t seed = 0;
+    const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), seed);
     if (value.empty() || error != std::errc() || end != value.data() + value.size()) {
       std::fprintf(stderr, "bench_engine: --placement_seed must be an integer from 0 to %llu, got '%.*s'\n",
                    static_cast<unsigned long long>(std::numeric_limits<std::uint64_t>::max()),

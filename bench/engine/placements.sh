@@ -24,24 +24,14 @@ duplicate=$(printf '%s\n' "${seed_list[@]}" | sort | uniq -d | head -n 1)
 out=${5:-$(mktemp -d)}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 mkdir -p "$out"
-# true if bench_engine's JSON output FILE ran at least one benchmark (a filter matching none writes none)
-has_benchmarks() {
-  python3 - "$1" <<'PY'
-import json, sys
-try:
-    with open(sys.argv[1], encoding="utf-8") as handle:
-        sys.exit(0 if json.load(handle).get("benchmarks") else 1)
-except (OSError, ValueError, AttributeError):
-    sys.exit(1)
-PY
-}
 files=()
 for ((i = 1; i <= reps; ++i)); do
   for seed in "${seed_list[@]}"; do
     file="$out/seed-$seed-rep-$i.json"
     "$bench" --placement_seed="$seed" --benchmark_filter="$filter" --benchmark_min_time=0.01 \
       --benchmark_format=json >"$file"
-    has_benchmarks "$file" || { echo "placements.sh: FILTER '$filter' matched no benchmark" >&2; exit 2; }
+    # bench_engine writes nothing (and exits 0) when the filter matches no benchmark.
+    [[ -s $file ]] || { echo "placements.sh: FILTER '$filter' matched no benchmark" >&2; exit 2; }
     files+=("$file")
   done
 done
