@@ -7,6 +7,7 @@ add_library(bristle_behaviors STATIC
   src/com_rendezvous.cpp
   src/filter_params.cpp
   src/follow_leader.cpp
+  src/leader_tracker.cpp
   src/registry.cpp
   src/rendezvous_leader.cpp
   src/scripted.cpp

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "bristle/behaviors/filter_params.h"
+#include "bristle/behaviors/leader_tracker.h"
 #include "bristle/behaviors/variant.h"
 #include "bristle/behaviors/wire.h"
 
@@ -62,7 +63,51 @@ Command Course::Next() {
 }
 
 FollowLeaderController::FollowLeaderController(Uid self, const FollowLeaderConfig& config)
-    : m_self(self), m_config(config), m_seeker(config.seeker), m_course(config.course) {}
+    : m_self(self), m_config(config), m_seeker(config.seeker), m_course(config.course) {
+  if (config.track && self != config.leader) {
+    LeaderTrackerConfig tracker;
+    tracker.range_sigma = static_cast<float>(config.track_range_sigma);
+    tracker.forgetting = 1.0F - 1.0F / static_cast<float>(config.track_memory_rounds);
+    m_tracker = std::make_unique<LeaderTracker>(tracker);
+  }
+}
+
+FollowLeaderController::~FollowLeaderController() = default;
+
+std::optional<LeaderEstimate> FollowLeaderController::ConfidentEstimate() const {
+  if (!m_tracker || !m_tracker->Started() || !m_haveMotion) return std::nullopt;
+  const LeaderEstimate estimate = m_tracker->Best();
+  if (estimate.heading_sd > m_config.track_heading_sd || estimate.position_sd > m_config.track_position_sd) {
+    return std::nullopt;
+  }
+  return estimate;
+}
+
+std::optional<Command> FollowLeaderController::TrackedCommand(bool close, std::optional<double> toLeader) {
+  const std::optional<LeaderEstimate> confident = ConfidentEstimate();
+  if (!confident) return std::nullopt;
+  const LeaderEstimate& estimate = *confident;
+  const double maxTurn = m_config.seeker.turn;
+  const double maxStep = m_config.seeker.speed;
+  const double d = toLeader.value_or(std::hypot(estimate.x, estimate.y));
+  if (!close) {
+    // Lead pursuit: aim where the leader will be when this robot, at full speed, gets there.
+    const double lead = m_leaderMotion.speed * d / maxStep;
+    const double aimX = estimate.x + lead * std::cos(estimate.heading);
+    const double aimY = estimate.y + lead * std::sin(estimate.heading);
+    return Command{maxStep, std::clamp(std::atan2(aimY, aimX), -maxTurn, maxTurn)};
+  }
+  // Close: blend the bearing to the leader (when beyond hold_distance) with the leader's heading.
+  const double bearing = std::atan2(estimate.y, estimate.x);
+  const double hold = m_config.hold_distance + std::max(0, m_hop - 1) * m_config.chain_spacing;
+  const double weight = std::clamp((d - hold) / 0.5, 0.0, 1.0);
+  const double desired = std::atan2(weight * std::sin(bearing) + (1.0 - weight) * std::sin(estimate.heading),
+                                    weight * std::cos(bearing) + (1.0 - weight) * std::cos(estimate.heading));
+  const double turn = std::clamp(m_leaderMotion.turn + m_config.track_turn_gain * desired, -maxTurn, maxTurn);
+  const double speed =
+      std::clamp(m_leaderMotion.speed + m_config.track_speed_gain * (d - hold) * std::cos(bearing), 0.0, maxStep);
+  return Command{speed, turn};
+}
 
 std::optional<Message> FollowLeaderController::Communicate(const Perception& perception) {
   (void)perception;
@@ -111,7 +156,8 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     // loop runs n times per robot per round, so it checks the size once instead of per field
     // (a shorter or foreign message is skipped, as PayloadReader would find it invalid), and
     // a follower that is not close is skipped before the rest is read.
-    if (message.size < kFollowPayloadBytes || message.payload[0] != static_cast<std::uint8_t>(WireKind::Follow)) continue;
+    if (message.size < kFollowPayloadBytes || message.payload[0] != static_cast<std::uint8_t>(WireKind::Follow))
+      continue;
     const std::uint8_t flags = message.payload[1];
     if (!fromLeader && (flags & 1U) == 0) continue;
     const std::uint8_t theirHop = message.payload[2];
@@ -144,6 +190,13 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     m_leaderMotion = *relayed;
     m_haveMotion = true;
   }
+  if (m_tracker) {
+    if (m_haveMotion) m_tracker->Predict(m_lastOwn, m_leaderMotion);
+    if (toLeader) {
+      m_tracker->Update(*toLeader);
+      m_tracker->Reseed(*toLeader);
+    }
+  }
   if (hop > 0 && !m_haveMotion) hop = 0;  // close but never heard the leader's motion: cannot copy it
   // Robust join test (docs/behaviors.md, "B in a crowd"): a robot copies the leader with the heading
   // it had when it joined, and a heading off the leader's by phi drifts it round a circle 2r sin(phi/2)
@@ -157,13 +210,15 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     const std::optional<double> ds = m_seeker.LastDerivative();
     const bool fromBehind = m_seeker.CurrentPhase() == DerivativeSeeker::Phase::Straight && ds && *ds >= -maxClosing &&
                             *ds <= -m_config.join_min_closing;
+
     if (!fromBehind) hop = 0;
   }
   m_hop = hop;
   m_parent = parent;
   if (hop > 0) {
     if (!wasClose) ++m_joins;
-    return {m_leaderMotion, Status::Close};
+    m_lastOwn = TrackedCommand(true, toLeader).value_or(m_leaderMotion);
+    return {m_lastOwn, Status::Close};
   }
   if (wasClose) {
     // Left the zone: the rendezvous search starts afresh (its history is from copied motion).
@@ -171,7 +226,9 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     m_seeker.ForgetHistory();
     m_seeker.Restart();
   }
-  return {m_seeker.Step(toLeader), Status::Searching};
+  const Command search = m_seeker.Step(toLeader);
+  m_lastOwn = TrackedCommand(false, toLeader).value_or(search);
+  return {m_lastOwn, Status::Searching};
 }
 
 std::vector<std::pair<std::string, std::int64_t>> FollowLeaderController::Counters() const {
@@ -184,48 +241,198 @@ std::optional<std::size_t> FollowLeaderController::StateBytes() const {
     for (const auto& row : *table) table_bytes += sizeof(ParamTable::value_type) + row.size() * sizeof(double);
   }
   // The Course keeps its own copy of the course tables.
-  return sizeof(*this) + 2 * table_bytes;
+  return sizeof(*this) + 2 * table_bytes + (m_tracker ? sizeof(LeaderTracker) : 0);
 }
 
 std::vector<ParamSpec> FollowLeaderParams() {
   return WithFilterParams({
       VariantParam(),
-      {"leader_uid", ParamType::Int, std::int64_t{1}, 1, 1.0e9, {}, "UID of the leader; robot 1 unless the scenario says otherwise"},
-      {"course", ParamType::Text, std::string("circle"), 0, 0, {"circle", "waypoints", "program"},
+      {"leader_uid",
+       ParamType::Int,
+       std::int64_t{1},
+       1,
+       1.0e9,
+       {},
+       "UID of the leader; robot 1 unless the scenario says otherwise"},
+      {"course",
+       ParamType::Text,
+       std::string("circle"),
+       0,
+       0,
+       {"circle", "waypoints", "program"},
        "the leader's pre-ordained course, in its own start frame (dead reckoning, no global position)"},
-      {"course_speed", ParamType::Real, 0.05, 0.0, 1.0, {},
+      {"course_speed",
+       ParamType::Real,
+       0.05,
+       0.0,
+       1.0,
+       {},
        "leader speed (room units/round); half of full speed so that followers at full speed can catch up"},
-      {"course_radius", ParamType::Real, 1.5, 0.1, 100.0, {},
+      {"course_radius",
+       ParamType::Real,
+       1.5,
+       0.1,
+       100.0,
+       {},
        "circle course: turn radius (room units); 1.5 keeps a circle started at the room centre 2 units from the walls"},
-      {"waypoints", ParamType::Table, ParamTable{{2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}, {0.0, 0.0}}, 0, 0, {},
+      {"waypoints",
+       ParamType::Table,
+       ParamTable{{2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}, {0.0, 0.0}},
+       0,
+       0,
+       {},
        "waypoints course: loop of rows [x, y] in the leader's start frame (x ahead, y to the left; room units)"},
-      {"waypoint_tolerance", ParamType::Real, 0.3, 0.01, 10.0, {},
+      {"waypoint_tolerance",
+       ParamType::Real,
+       0.3,
+       0.01,
+       10.0,
+       {},
        "waypoints course: reached within this dead-reckoned distance (room units); above the 0.29 turn radius at "
        "half speed so that a waypoint is never orbited"},
-      {"program", ParamType::Table, ParamTable{{60.0, 0.05, 0.0}, {30.0, 0.05, 3.0}}, 0, 0, {},
+      {"program",
+       ParamType::Table,
+       ParamTable{{60.0, 0.05, 0.0}, {30.0, 0.05, 3.0}},
+       0,
+       0,
+       {},
        "program course: loop of rows [rounds, speed, turn_deg] (room units/round, degrees/round)"},
-      {"close_distance", ParamType::Real, 0.6, 0.0, 100.0, {},
+      {"close_distance",
+       ParamType::Real,
+       0.6,
+       0.0,
+       100.0,
+       {},
        "directly close: d_iL below this (room units); 0.6 holds a packed ring of about 8 robots around the leader"},
-      {"link_distance", ParamType::Real, 0.4, 0.0, 100.0, {},
+      {"link_distance",
+       ParamType::Real,
+       0.4,
+       0.0,
+       100.0,
+       {},
        "close through a close robot: measured distance below this (room units); 0.4 = within 0.15 of contact"},
-      {"max_hops", ParamType::Int, std::int64_t{0}, 0, 255, {},
+      {"max_hops",
+       ParamType::Int,
+       std::int64_t{0},
+       0,
+       255,
+       {},
        "longest accepted chain of close links: 0 = transitive (the paper's rule; n-1, the longest chain without a "
        "loop, so a lost loop dies out); 1 = direct only (close only while d_iL < close_distance, the baseline the "
        "paper's collision claim compares against); k = at most k links"},
-      {"join_angle_deg", ParamType::Real, 60.0, 0.0, 180.0, {},
+      {"join_angle_deg",
+       ParamType::Real,
+       60.0,
+       0.0,
+       180.0,
+       {},
        "robust: a far robot joins through a chain only from a straight run closing on d_iL at most max_step - the "
        "broadcast leader speed x cos(this), i.e. chasing from within this angle of the leader's back (its copied "
        "heading then stays near the leader's); 0 = no join test. 60: 20/20 at n = 24 against 8/20, seeds 1-20 "
        "(docs/behaviors.md)"},
-      {"join_min_closing", ParamType::Real, 0.03, 0.0, 1.0, {},
+      {"join_min_closing",
+       ParamType::Real,
+       0.03,
+       0.0,
+       1.0,
+       {},
        "robust: ... and closing at least this fast (room units/round): a robot blocked in the crowd or moving across "
        "the line of sight closes near 0 at any heading; 0.03 = 0.6 x a chase from straight behind (0.1 - 0.05)"},
-      {"correction_rounds", ParamType::Int, std::int64_t{1}, 0, 36, {},
+      {"track",
+       ParamType::Bool,
+       true,
+       0,
+       0,
+       {},
+       "robust: estimate the leader's pose relative to this robot from d_iL, this robot's own commands and the "
+       "leader's "
+       "broadcast speed and turn (a bank of 32 range-only Kalman filters, 1,296 bytes), and steer by it once it is "
+       "certain: far robots aim where the leader will be, close robots match its heading at their distance. Fresh "
+       "seeds 1001-1040: n = 24 40/40 (29/40 without), n = 48 40/40 (0/40), n = 8 40/40 up to sigma 0.2"},
+      {"hold_distance",
+       ParamType::Real,
+       0.4,
+       0.0,
+       100.0,
+       {},
+       "tracking: distance to the leader a directly close robot keeps (room units); 0.4 = a gap of 0.15 between "
+       "bodies"},
+      {"chain_spacing",
+       ParamType::Real,
+       0.35,
+       0.0,
+       10.0,
+       {},
+       "tracking: a robot close through a chain of h links keeps hold_distance + (h - 1) x this from the leader (room "
+       "units), so the chain's rings do not press on the leader; tuned on seeds 1-20 at n = 48 (0.2: 0.20 contacts per "
+       "robot-round, 0.35: 0.11, 0.45: 14/20 successes)"},
+      {"track_heading_sd_deg",
+       ParamType::Real,
+       20.0,
+       0.0,
+       180.0,
+       {},
+       "tracking: steer by the estimate only while its relative heading is this certain (degrees); else the paper's "
+       "rules (copy, or search)"},
+      {"track_position_sd",
+       ParamType::Real,
+       0.3,
+       0.0,
+       100.0,
+       {},
+       "tracking: ... and its position this certain (room units)"},
+      {"track_range_sigma",
+       ParamType::Real,
+       0.1,
+       0.001,
+       10.0,
+       {},
+       "tracking: reading noise the tracker assumes (room units); 0.1 holds from sigma 0 to 0.2, 0.03 lost every run "
+       "from sigma 0.1 (seeds 1-20)"},
+      {"track_memory_rounds",
+       ParamType::Int,
+       std::int64_t{33},
+       1,
+       100000,
+       {},
+       "tracking: rounds over which a hypothesis' past readings weigh in its likelihood (forgetting 1 - 1/this); 1 = "
+       "judged on this round's reading alone"},
+      {"track_turn_gain",
+       ParamType::Real,
+       0.3,
+       0.0,
+       10.0,
+       {},
+       "tracking: turn per round per radian between this robot's heading and the one it wants"},
+      {"track_speed_gain",
+       ParamType::Real,
+       0.1,
+       0.0,
+       10.0,
+       {},
+       "tracking: extra speed per room unit beyond the distance a close robot keeps (1/round); 0.2 pressed harder "
+       "into the group (0.125 contacts per robot-round at n = 48 against 0.109, seeds 1-20)"},
+      {"correction_rounds",
+       ParamType::Int,
+       std::int64_t{1},
+       0,
+       36,
+       {},
        "rounds of opposite turn after the minimum: the test fires one round late, so one round undoes the overshoot"},
-      {"min_depth", ParamType::Real, 0.025, 0.0, 1.0, {},
+      {"min_depth",
+       ParamType::Real,
+       0.025,
+       0.0,
+       1.0,
+       {},
        "robust: accept a minimum only if the derivative there is <= -min_depth (room units/round); 0.025 = half the "
        "best closing speed on a leader moving at half speed"},
-      {"restart_on_no_progress", ParamType::Bool, true, 0, 0, {},
+      {"restart_on_no_progress",
+       ParamType::Bool,
+       true,
+       0,
+       0,
+       {},
        "robust: restart the search when the derivative is >= 0, not only > 0"},
   });
 }
@@ -240,6 +447,15 @@ FollowLeaderConfig MakeFollowLeaderConfig(const ControllerContext& context, cons
   config.max_bytes = context.max_message_bytes;
   config.join_angle = DegreesToRadians(RobustAmount(params, "join_angle_deg"));
   config.join_min_closing = params.Real("join_min_closing");
+  config.track = RobustFlag(params, "track");
+  config.hold_distance = params.Real("hold_distance");
+  config.track_heading_sd = DegreesToRadians(params.Real("track_heading_sd_deg"));
+  config.track_position_sd = params.Real("track_position_sd");
+  config.chain_spacing = params.Real("chain_spacing");
+  config.track_range_sigma = params.Real("track_range_sigma");
+  config.track_memory_rounds = static_cast<int>(params.Int("track_memory_rounds"));
+  config.track_turn_gain = params.Real("track_turn_gain");
+  config.track_speed_gain = params.Real("track_speed_gain");
   config.seeker.speed = context.limits.max_step;
   config.seeker.turn = context.limits.max_turn;
   config.seeker.min_depth = RobustAmount(params, "min_depth");

@@ -130,14 +130,31 @@ TEST(Integration, FollowLeaderJoinTestHoldsACrowdOf24) {
   int with = 0;
   int without = 0;
   for (const std::uint64_t seed : {2U, 3U, 4U}) {
-    RunSpec on{"follow_leader", 24, seed, 0.0, {}, 1500, false, false, {}};
-    RunSpec off{"follow_leader", 24, seed, 0.0, {{"join_angle_deg", 0.0}}, 1500, false, false, {}};
+    // Without the tracker, which steers joined robots to the leader's heading and so hides the join test.
+    RunSpec on{"follow_leader", 24, seed, 0.0, {{"track", false}}, 1500, false, false, {}};
+    RunSpec off{"follow_leader", 24, seed, 0.0, {{"track", false}, {"join_angle_deg", 0.0}}, 1500, false, false, {}};
     with += RunBehavior(on).success ? 1 : 0;
     without += RunBehavior(off).success ? 1 : 0;
   }
   std::printf("follow_leader n = 24, seeds 2-4: join test %d/3, without %d/3\n", with, without);
   EXPECT_GE(with, 2);
   EXPECT_LE(without, 1);
+}
+
+TEST(Integration, FollowLeaderTrackingHoldsACrowdOf48) {
+  // n = 48, sigma 0: without the leader tracker no seed of 1..20 succeeded (copied headings drift and
+  // pull the group into a tail); with it 20/20 (docs/behaviors.md, "B with a leader tracker").
+  int with = 0;
+  int without = 0;
+  for (const std::uint64_t seed : {2U, 3U}) {
+    RunSpec on{"follow_leader", 48, seed, 0.0, {}, 1500, false, false, {}};
+    RunSpec off{"follow_leader", 48, seed, 0.0, {{"track", false}}, 1500, false, false, {}};
+    with += RunBehavior(on).success ? 1 : 0;
+    without += RunBehavior(off).success ? 1 : 0;
+  }
+  std::printf("follow_leader n = 48, seeds 2-3: tracker %d/2, without %d/2\n", with, without);
+  EXPECT_EQ(with, 2);
+  EXPECT_EQ(without, 0);
 }
 
 TEST(Integration, CircleRobustSucceedsAtSigmaZero) {

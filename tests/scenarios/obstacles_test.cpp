@@ -273,7 +273,8 @@ TEST(ObstaclesTest, ResolvedTextListsThemAndLoadsBack) {
 
 // The shipped scenarios' resolved text (so their sweep fingerprints, and the resume of older sweep folders) is the
 // bytes it was before obstacles, room shapes and occlusion: tests/scenarios/resolved/ holds `bristle validate`'s text
-// from before the change.
+// from before the change (the follow_leader ones regenerated when its robust variant gained the leader tracker, which
+// changes its decisions, so older sweep folders of it must not resume).
 TEST(ObstaclesTest, ShippedScenariosResolveAsBefore) {
   const std::filesystem::path source(BRISTLE_SOURCE_DIR);
   int compared = 0;

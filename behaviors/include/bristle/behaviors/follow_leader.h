@@ -20,12 +20,12 @@ struct CourseConfig {
     Waypoints,  ///< a loop through points given in the start frame (x forward, y left), by dead reckoning
     Program,    ///< a loop of command rows [rounds, speed, turn_deg]
   };
-  Kind kind = Kind::Circle;        ///< course type
-  double speed = 0.05;             ///< leader speed (room units / round), below full speed
-  double radius = 1.5;             ///< circle turn radius (room units)
-  ParamTable waypoints;            ///< rows [x, y] in the start frame (room units)
-  ParamTable program;              ///< rows [rounds, speed, turn_deg]
-  double tolerance = 0.3;          ///< a waypoint is reached within this dead-reckoned distance (room units)
+  Kind kind = Kind::Circle;               ///< course type
+  double speed = 0.05;                    ///< leader speed (room units / round), below full speed
+  double radius = 1.5;                    ///< circle turn radius (room units)
+  ParamTable waypoints;                   ///< rows [x, y] in the start frame (room units)
+  ParamTable program;                     ///< rows [rounds, speed, turn_deg]
+  double tolerance = 0.3;                 ///< a waypoint is reached within this dead-reckoned distance (room units)
   double max_turn = 0.17453292519943295;  ///< largest turn per round (radians)
 };
 
@@ -63,17 +63,33 @@ struct FollowLeaderConfig {
   int max_hops = 7;             ///< longest chain of "close" links accepted (n - 1 by default)
   double join_angle = 0.0;      ///< chain joins only chasing within this angle of the leader's back (radians; 0 = any)
   double join_min_closing = 0.0;  ///< ... closing on d_iL at least this fast (room units / round)
+  bool track = false;  ///< estimate the leader's relative pose from readings and both robots' motions, and steer by it
+  double hold_distance = 0.4;  ///< tracking: a close robot steers to keep this distance to the leader (room units)
+  double chain_spacing =
+      0.35;  ///< tracking: a robot close through a chain of h links keeps hold_distance + (h - 1) x this (room units)
+  double track_heading_sd = 0.35;  ///< tracking: steer by the estimate only while its heading is this certain (radians)
+  double track_position_sd = 0.3;  ///< ... and its position this certain (room units)
+  double track_range_sigma = 0.1;  ///< tracking: the reading noise the tracker assumes (room units)
+  int track_memory_rounds =
+      33;  ///< tracking: rounds over which a hypothesis' past readings weigh in its likelihood (rounds)
+  double track_turn_gain = 0.3;              ///< tracking: turn per round per radian of heading error
+  double track_speed_gain = 0.1;             ///< tracking: extra speed per room unit beyond hold_distance (1 / round)
   std::size_t max_bytes = kMaxPayloadBytes;  ///< radio cap (bytes)
-  SeekerConfig seeker;          ///< the rendezvous search for far followers
-  CourseConfig course;          ///< the leader's course
+  SeekerConfig seeker;                       ///< the rendezvous search for far followers
+  CourseConfig course;                       ///< the leader's course
 };
 
 /// The leader drives its course and broadcasts its motion; followers rendezvous while far
 /// and copy the leader's motion while close (directly or through a chain of close robots).
+class LeaderTracker;
+struct LeaderEstimate;
+
 class FollowLeaderController final : public Controller {
  public:
   /// Robot `self` with settings `config`.
   FollowLeaderController(Uid self, const FollowLeaderConfig& config);
+  /// Out of line: the tracker's type is private to the library.
+  ~FollowLeaderController() override;
   /// 13 bytes: [kind, flags, hop, parent uint16, leader speed float32, leader turn float32].
   std::optional<Message> Communicate(const Perception& perception) override;
   /// Re-evaluates closeness from the inbox, then copies the leader or searches.
@@ -97,12 +113,16 @@ class FollowLeaderController final : public Controller {
   Uid m_self;
   FollowLeaderConfig m_config;
   DerivativeSeeker m_seeker;
+  std::unique_ptr<LeaderTracker> m_tracker;  // robust: the leader's pose in this robot's frame (null when off)
+  Command m_lastOwn;                         // this robot's own command of last round (the tracker's motion model)
+  std::optional<Command> TrackedCommand(bool close, std::optional<double> toLeader);
+  std::optional<LeaderEstimate> ConfidentEstimate() const;
   Course m_course;
   int m_hop = 0;
   Uid m_parent = 0;
-  Command m_leaderMotion;      // last known leader command (copied while close)
+  Command m_leaderMotion;  // last known leader command (copied while close)
   bool m_haveMotion = false;
-  Command m_sent;              // the leader's own command of last round (what it broadcasts)
+  Command m_sent;  // the leader's own command of last round (what it broadcasts)
   std::int64_t m_joins = 0;
   std::int64_t m_drops = 0;
 };
