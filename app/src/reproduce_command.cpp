@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <chrono>
+#include <tuple>
 
 #include "bristle/studies/reproduce.h"
 #include "files.h"
@@ -16,7 +17,16 @@ CLI::App* AddReproduceCommand(CLI::App& app, ReproduceArgs& args) {
   CLI::App* command = app.add_subcommand("reproduce",
                                          "run the sweeps that test each claim of the paper's Results and write "
                                          "reproduction.md, plots and sigma50.csv");
-  command->add_flag("--quick", args.quick, "fewer seeds and noise levels: under a minute (CI)");
+  command->add_flag("--quick", args.quick,
+                    "coarse grids and the first 4 seeds of --seeds (the crowd sweep its first 2; with the default "
+                    "range 1001..1004): a smoke test (CI)");
+  const ReproduceOptions defaults;
+  args.seeds = fmt::format("{}..{}", defaults.seed_first, defaults.seed_last);
+  command
+      ->add_option("--seeds", args.seeds,
+                   "seeds A..B of every sweep, the same in every cell (paired seeds); the parameters were tuned on "
+                   "1..20, so the default is a fresh range")
+      ->capture_default_str();
   command->add_option("--out", args.out, "output folder (resumable)")->required();
   command->add_option("-j,--jobs", args.jobs, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
   command->add_flag("--quiet", args.quiet, "no progress bars");
@@ -29,6 +39,11 @@ CLI::App* AddReproduceCommand(CLI::App& app, ReproduceArgs& args) {
 int CommandReproduce(const ReproduceArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   ReproduceOptions options;
+  try {
+    std::tie(options.seed_first, options.seed_last) = ParseSeedRange(args.seeds);  // the parser of sweep --seeds
+  } catch (const SweepError& error) {
+    throw UsageError(error.what());
+  }
   options.out = args.out;
   PrepareOutputDir(options.out);
   options.quick = args.quick;

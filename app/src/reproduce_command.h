@@ -11,7 +11,8 @@ namespace bristle::app {
 
 /// The options of `bristle reproduce`.
 struct ReproduceArgs {
-  bool quick = false;  ///< fewer seeds and noise levels (under a minute; run in CI)
+  bool quick = false;  ///< coarse grids and the first 4 seeds of --seeds (the crowd sweep 2); run in CI
+  std::string seeds;   ///< --seeds A..B of every sweep; AddReproduceCommand sets ReproduceOptions' default (1001..1040)
   std::string out;     ///< output folder
   int jobs = 0;        ///< worker threads; 0 = all cores
   bool quiet = false;  ///< no progress bars

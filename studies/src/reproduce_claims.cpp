@@ -249,8 +249,9 @@ void ClaimsDStop(const Study& study, ClaimTable& table) {
 std::string CircleNeighbourSection(const Finished& done) {
   std::string table =
       "\n## C: neighbour determination against n and sigma (same circle, r = 3)\n\n"
-      "Each cell: success, then the means of neighbour redos, gap CV and in-band fraction at the end of "
-      "the run.\n\n| n |";
+      "Each cell: success over seeds " +
+      done.job.seeds.Text() +
+      ", then the means of neighbour redos, gap CV and in-band fraction at the end of the run.\n\n| n |";
   for (const std::string& level : done.job.noise) table += fmt::format(" sigma {} |", level);
   table += "\n|---|";
   for (std::size_t j = 0; j < done.job.noise.size(); ++j) table += "---|";
@@ -280,7 +281,13 @@ std::string ClaimsSection(const Study& study) {
   ClaimsD(study, sigmas, table);
   ClaimsDn(study, table);
   ClaimsDStop(study, table);
-  return "## Claims\n\n| # | claim (paper, Results) | measured | verdict |\n|---|---|---|---|\n" + table.Rows();
+  const bool same = study.crowd.seeds.first == study.seeds.first && study.crowd.seeds.last == study.seeds.last;
+  const std::string seeds =
+      same ? fmt::format("Every claim is measured on seeds {}, the crowd claim's sweep included.", study.seeds.Text())
+           : fmt::format("Every claim but the crowd claim is measured on seeds {}; the crowd claim on seeds {}.",
+                         study.seeds.Text(), study.crowd.seeds.Text());
+  return "## Claims\n\n" + seeds + "\n\n| # | claim (paper, Results) | measured | verdict |\n|---|---|---|---|\n" +
+         table.Rows();
 }
 
 }  // namespace bristle::reproduce

@@ -152,19 +152,19 @@ CrowdRuns GatherRuns(const SweepPlan& plan, const SweepResult& result) {
 
 // The section's heading, its setup and the table of cells.
 std::string CellSection(const CrowdRuns& runs, const std::vector<std::string>& robots,
-                        const std::vector<std::string>& noise, std::uint64_t seeds) {
+                        const std::vector<std::string>& noise, const Seeds& seeds) {
   const auto& cells = runs.cells;
   std::string md;
   md = "\n## Crowd: collisions in follow the leader, transitive against direct \"close\"\n\n";
   md += fmt::format(
       "`{}` in the paper's 10 x 10 room, n robots, the paper's transitive rule (`max_hops = 0`: a "
       "robot is close when a chain of close robots links it to the leader) against the direct-only "
-      "rule (`max_hops = 1`: only robots within range of the leader itself), the same seeds 1..{} for "
+      "rule (`max_hops = 1`: only robots within range of the leader itself), the same seeds {} for "
       "both (paired). Contacts are robot-robot contacts begun per robot-round; duration is the mean "
       "robot-robot contact length in rounds; jammed is the fraction of robot-rounds in which a robot "
       "drove forward, touched something and moved under a tenth of its step; lag is the mean follower "
       "distance to the leader over the run's second half (room units).\n\n",
-      kScenario, seeds);
+      kScenario, seeds.Text());
   md +=
       "| n | sigma | rule | success | contacts per robot-round | contact duration (rounds) | jammed robot-rounds | lag "
       "|\n|---|---|---|---|---|---|---|---|\n";
@@ -293,7 +293,7 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
   const std::vector<std::string> robots =
       quick ? std::vector<std::string>{"8", "24", "48"} : std::vector<std::string>{"8", "16", "24", "32", "48"};
   const std::vector<std::string> noise{"0", "0.02"};
-  const std::uint64_t seeds = quick ? 2 : 10;
+  const Seeds seeds = SweepSeeds(options, kQuickCrowdSeeds);
   SweepSpec spec = ShippedSpec(kScenario, seeds);
   spec.noise = noise;
   spec.robots = robots;
@@ -310,8 +310,9 @@ CrowdReport RunCrowdClaim(const ReproduceOptions& options) {
   CrowdReport report;
   report.runs = result.total;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report.command = fmt::format("bristle sweep {} --noise {} --robots {} --seeds 1..{} --set {}={},{}{} --out sweeps/{}",
-                               kScenario, fmt::join(noise, ","), fmt::join(robots, ","), seeds, kRuleKey,
+  report.seeds = seeds;
+  report.command = fmt::format("bristle sweep {} --noise {} --robots {} --seeds {} --set {}={},{}{} --out sweeps/{}",
+                               kScenario, fmt::join(noise, ","), fmt::join(robots, ","), seeds.Text(), kRuleKey,
                                kRules[0].value, kRules[1].value, extra, kId);
 
   CrowdRuns runs = GatherRuns(plan, result);

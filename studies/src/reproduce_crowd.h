@@ -8,6 +8,7 @@
 #include <string>
 
 #include "bristle/studies/reproduce.h"
+#include "reproduce_plan.h"
 
 namespace bristle::reproduce {
 
@@ -18,14 +19,16 @@ struct CrowdReport {
   std::string verdict;   ///< "**holds**", "**partly holds**" or "**does not hold**"
   std::string section;   ///< a markdown section: the table per n, rule and sigma, and the paired test per n
   std::string command;   ///< the equivalent `bristle sweep` command line
+  Seeds seeds;           ///< the seeds of every cell
   std::size_t runs = 0;  ///< runs in the sweep
   double seconds = 0.0;  ///< wall time of the sweep
 };
 
 /// Runs (or resumes) the crowd sweep in OUT/sweeps/B-crowd/ as `options` say: fig2_follow_leader with
 /// n in {8, 16, 24, 32, 48} (quick: {8, 24, 48}) x behavior.params.max_hops in {0 (transitive), 1 (direct)} x
-/// sigma in {0, 0.02}, paired seeds 1..10 (quick: 1..2); draws OUT/plots/B-crowd-contacts.png (contacts per
-/// robot-round against n, one line per rule, a panel per sigma) when gnuplot is there. Throws SweepStopped on a stop.
+/// sigma in {0, 0.02}, paired seeds options.seed_first..seed_last (quick: the first 2 of them); draws
+/// OUT/plots/B-crowd-contacts.png (contacts per robot-round against n, one line per rule, a panel per sigma) when
+/// gnuplot is there. Throws SweepStopped on a stop.
 CrowdReport RunCrowdClaim(const ReproduceOptions& options);
 
 }  // namespace bristle::reproduce

@@ -2,10 +2,37 @@
 #include "reproduce_plan.h"
 
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "bristle/behaviors/registry.h"
 
 namespace bristle::reproduce {
+
+std::string Seeds::Text() const { return fmt::format("{}..{}", first, last); }
+
+Seeds SweepSeeds(const ReproduceOptions& options, std::uint64_t quick_count) {
+  Seeds seeds{options.seed_first, options.seed_last};
+  if (options.quick && seeds.Count() > quick_count) seeds.last = seeds.first + quick_count - 1;
+  return seeds;
+}
+
+std::string TunedSeedsNote(const Seeds& seeds) {
+  if (seeds.first > kTunedSeedLast || seeds.last < kTunedSeedFirst) return {};
+  const Seeds tuned{kTunedSeedFirst, kTunedSeedLast};
+  if (seeds.first >= kTunedSeedFirst && seeds.last <= kTunedSeedLast) {
+    const ReproduceOptions defaults;
+    return fmt::format(
+        "These are tuned seeds: all of {} lie inside {}, the seeds the parameters were tuned on, so the rates below "
+        "measure the tuning, not how the behaviors do on seeds they were not tuned on (the default range, {}, is "
+        "fresh).",
+        seeds.Text(), tuned.Text(), Seeds{defaults.seed_first, defaults.seed_last}.Text());
+  }
+  const Seeds overlap{std::max(seeds.first, kTunedSeedFirst), std::min(seeds.last, kTunedSeedLast)};
+  return fmt::format(
+      "Seeds {} of {} are tuned seeds (the parameters were tuned on {}), so the rates below mix tuned and fresh "
+      "seeds.",
+      overlap.Text(), seeds.Text(), tuned.Text());
+}
 
 std::vector<BehaviorSetup> Setups(bool quick) {
   // Grids centre on each claim's noise range; the ablation sigma is where robust and literal differ most
@@ -88,18 +115,16 @@ const ParamSpec* FindParam(const std::string& behavior, const std::string& param
 
 // The paper (III.C Results): "if both noise and number of robots per size of circle became high, it became
 // near impossible to determine the neighbors". Same circle (r = 3), n crossed with sigma.
-Job CircleNeighbourJob(bool quick) {
+Job CircleNeighbourJob(bool quick, const Seeds& seeds) {
   return {"C-n-noise",
           "fig3_circle",
           quick ? std::vector<std::string>{"0", "0.05"} : std::vector<std::string>{"0", "0.01", "0.03", "0.05"},
           quick ? std::vector<std::string>{"10", "30"} : std::vector<std::string>{"10", "15", "20", "30"},
-          quick ? std::uint64_t{2} : std::uint64_t{20},
+          seeds,
           {}};
 }
 
-std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick) {
-  const std::uint64_t seeds = quick ? 4 : 20;
-  const std::uint64_t ablation_seeds = quick ? 4 : 20;
+std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick, const Seeds& seeds) {
   std::vector<Job> jobs;
   for (const BehaviorSetup& setup : setups) {
     jobs.push_back(
@@ -111,7 +136,7 @@ std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick) 
                       setup.scenario,
                       {ablation.noise.empty() ? setup.ablation_noise : ablation.noise},
                       {own_n ? ablation.robots : setup.robots},
-                      ablation_seeds,
+                      seeds,
                       {"behavior.params." + ablation.param + "=" + (own_n ? ablation.on + "," : "") + ablation.off}});
     }
     // The paper's future work: distance filters, when the behavior offers them.
@@ -136,12 +161,12 @@ std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick) 
        quick ? std::vector<std::string>{"10", "40"} : std::vector<std::string>{"10", "20", "40"},
        seeds,
        {}});
-  jobs.push_back(CircleNeighbourJob(quick));
+  jobs.push_back(CircleNeighbourJob(quick, seeds));
   jobs.push_back({"B-crowding",
                   "fig2_follow_leader",
                   {"0"},
                   quick ? std::vector<std::string>{"4", "12"} : std::vector<std::string>{"4", "8", "16", "24"},
-                  quick ? std::uint64_t{2} : std::uint64_t{5},
+                  seeds,
                   {}});
   return jobs;
 }
@@ -149,18 +174,18 @@ std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick) 
 std::string CommandLine(const Job& job, const std::filesystem::path& dir) {
   std::string line = fmt::format("bristle sweep {} --noise {}", job.scenario, fmt::join(job.noise, ","));
   if (!job.robots.empty()) line += fmt::format(" --robots {}", fmt::join(job.robots, ","));
-  line += fmt::format(" --seeds 1..{}", job.seeds);
+  line += " --seeds " + job.seeds.Text();
   for (const std::string& set : job.sets) line += " --set " + set;
   return line + " --out " + dir.string();
 }
 
-SweepSpec ShippedSpec(const std::string& scenario, std::uint64_t seeds) {
+SweepSpec ShippedSpec(const std::string& scenario, const Seeds& seeds) {
   const auto file = FindScenarioFile(scenario);
   if (!file) throw SweepError("shipped scenario '" + scenario + "' is missing");
   SweepSpec spec;
   spec.scenario_file = *file;
-  spec.seed_first = 1;
-  spec.seed_last = seeds;
+  spec.seed_first = seeds.first;
+  spec.seed_last = seeds.last;
   return spec;
 }
 

@@ -14,13 +14,40 @@
 
 namespace bristle::reproduce {
 
+/// The seeds parameters were tuned on (inclusive): results on them are not fresh-seed estimates.
+constexpr std::uint64_t kTunedSeedFirst = 1;
+/// The last tuned seed (inclusive).
+constexpr std::uint64_t kTunedSeedLast = 20;
+
+/// A range of seeds first..last, inclusive (every cell of a sweep runs all of them: paired seeds).
+struct Seeds {
+  std::uint64_t first = 1;  ///< first seed (inclusive)
+  std::uint64_t last = 1;   ///< last seed (inclusive)
+  /// How many seeds the range holds.
+  std::uint64_t Count() const { return last - first + 1; }
+  /// "A..B", as `bristle sweep --seeds` takes it.
+  std::string Text() const;
+};
+
+/// Quick mode's seeds a sweep: the first 4 of the range.
+constexpr std::uint64_t kQuickSeeds = 4;
+/// Quick mode's seeds for the crowd sweep (its cells are the largest swarms): the first 2 of the range.
+constexpr std::uint64_t kQuickCrowdSeeds = 2;
+
+/// The seeds of a sweep of `options`: seed_first..seed_last, or under options.quick its first `quick_count`
+/// seeds (all of them when the range is shorter).
+Seeds SweepSeeds(const ReproduceOptions& options, std::uint64_t quick_count = kQuickSeeds);
+
+/// How `seeds` relate to the tuned seeds 1..20, for the report: "" when none of them is tuned, else a sentence.
+std::string TunedSeedsNote(const Seeds& seeds);
+
 /// One sweep of the reproduction: a shipped scenario, its grid and why it is run.
 struct Job {
   std::string id;                   ///< folder name under sweeps/
   std::string scenario;             ///< shipped scenario
   std::vector<std::string> noise;   ///< sigma grid (room units)
   std::vector<std::string> robots;  ///< n grid (empty = the scenario's)
-  std::uint64_t seeds = 10;         ///< seeds 1..seeds
+  Seeds seeds;                      ///< the seeds of every cell
   std::vector<std::string> sets;    ///< --set key=LIST
 };
 
@@ -51,17 +78,18 @@ std::vector<BehaviorSetup> Setups(bool quick);
 /// The parameter `param` of `behavior`, or nullptr when either is not registered.
 const ParamSpec* FindParam(const std::string& behavior, const std::string& param);
 
-/// C crossed with n and sigma on one circle (the neighbour-determination claim).
-Job CircleNeighbourJob(bool quick);
+/// C crossed with n and sigma on one circle (the neighbour-determination claim), on `seeds`.
+Job CircleNeighbourJob(bool quick, const Seeds& seeds);
 
-/// Every sweep of the reproduction, in report order (the crowd claim's sweep is reproduce_crowd.cpp's).
-std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick);
+/// Every sweep of the reproduction, in report order, each on `seeds` (the crowd claim's sweep is
+/// reproduce_crowd.cpp's).
+std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick, const Seeds& seeds);
 
 /// The `bristle sweep` command line that makes `job`'s sweep in `dir`.
 std::string CommandLine(const Job& job, const std::filesystem::path& dir);
 
-/// The spec of a sweep of the shipped `scenario` with seeds 1..seeds; throws SweepError when it is not shipped.
-SweepSpec ShippedSpec(const std::string& scenario, std::uint64_t seeds);
+/// The spec of a sweep of the shipped `scenario` on `seeds`; throws SweepError when it is not shipped.
+SweepSpec ShippedSpec(const std::string& scenario, const Seeds& seeds);
 
 /// Runs (or resumes) `plan` into `dir` on options.threads workers with the progress of `label`; throws
 /// SweepStopped when options.stop turned true (finished runs stay in dir/runs.jsonl).

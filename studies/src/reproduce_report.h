@@ -15,6 +15,8 @@ namespace bristle::reproduce {
 /// A reproduction whose sweeps have all run.
 struct Study {
   bool quick = false;                 ///< the quick grids
+  Seeds seeds;                        ///< the seeds of every sweep of the plan (Study::jobs)
+  Seeds crowd_seeds;                  ///< the seeds of the crowd sweep (fewer under --quick)
   std::vector<BehaviorSetup> setups;  ///< the four algorithms
   std::vector<Job> jobs;              ///< every sweep, in report order
   FinishedSweeps done;                ///< every sweep's runs, by id

@@ -26,7 +26,7 @@ Count Query(const Finished& done, std::optional<double> noise, std::optional<int
             const std::string& metric) {
   Count count;
   const SweepPlan& plan = done.plan;
-  count.by_seed.resize(done.job.seeds);
+  count.by_seed.resize(static_cast<std::size_t>(done.job.seeds.Count()));
   for (std::size_t i = 0; i < plan.Runs().size(); ++i) {
     const SweepRun& run = plan.Runs()[i];
     if (!done.result.records[i] || !CellMatches(plan, plan.Cells()[run.cell], noise, robots, axes)) continue;
@@ -34,8 +34,10 @@ Count Query(const Finished& done, std::optional<double> noise, std::optional<int
     const bool success = record.value("success", false);
     ++count.runs;
     count.successes += success ? 1 : 0;
-    const std::size_t offset = static_cast<std::size_t>(run.seed - 1);
-    if (offset < count.by_seed.size()) count.by_seed[offset] = success;
+    if (run.seed >= done.job.seeds.first) {
+      const std::size_t offset = static_cast<std::size_t>(run.seed - done.job.seeds.first);
+      if (offset < count.by_seed.size()) count.by_seed[offset] = success;
+    }
     if (!metric.empty() && record["metrics"].contains(metric) && record["metrics"][metric].is_number()) {
       count.metric_sum += record["metrics"][metric].get<double>();
       ++count.metric_runs;

@@ -35,7 +35,7 @@ struct Count {
   std::int64_t runs = 0;
   double metric_sum = 0.0;
   int metric_runs = 0;
-  std::vector<std::optional<bool>> by_seed;  // outcome per seed offset, for paired comparisons
+  std::vector<std::optional<bool>> by_seed;  // outcome per seed offset from Job::seeds.first, for paired comparisons
   double Rate() const { return runs > 0 ? static_cast<double>(successes) / static_cast<double>(runs) : NAN; }
   double Metric() const { return metric_runs > 0 ? metric_sum / metric_runs : NAN; }
 };

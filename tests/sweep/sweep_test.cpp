@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The sweep library: Wilson intervals, censored medians, the logistic fit and sigma50, list parsing,
-// plan expansion, runs.jsonl, resume after an interrupted sweep, and -j 1 against -j 2.
+// plan expansion, runs.jsonl, resume after an interrupted sweep or with other seeds, and -j 1 against -j 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -245,6 +245,41 @@ TEST(Sweep, ResumeAndThreadsGiveTheSameTables) {
             std::string::npos);
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);  // header + 4 cells
   for (const auto& dir : {whole, resumed, threaded}) std::filesystem::remove_all(dir);
+}
+
+// Rerunning with other seeds into the same folder (as `bristle reproduce --seeds` does into the same --out) adds
+// runs and never mixes them: the tables and records cover the current seeds only; the runs of both ranges are kept
+// in runs.jsonl and reused by a range that overlaps them.
+TEST(Sweep, OtherSeedsInTheSameFolderAreNotMixed) {
+  const std::filesystem::path shared = TempDir("seeds_shared");
+  const std::filesystem::path alone = TempDir("seeds_alone");
+  SweepOptions options;
+  options.jobs = 2;
+  EXPECT_EQ(RunSweep(SweepPlan::Expand(SmallSpec()), shared, options).ran, 12U);  // seeds 1..3
+  SweepSpec later = SmallSpec();
+  later.seed_first = 4;
+  later.seed_last = 5;
+  const SweepPlan plan = SweepPlan::Expand(later);
+  const SweepResult result = RunSweep(plan, shared, options);
+  EXPECT_EQ(result.skipped, 0U);
+  EXPECT_EQ(result.ran, 8U);
+  ASSERT_EQ(result.records.size(), 8U);
+  for (const auto& record : result.records) {
+    ASSERT_TRUE(record.has_value());
+    EXPECT_GE((*record)["seed"].get<int>(), 4);
+  }
+  EXPECT_EQ(LoadRecords(shared / "runs.jsonl").size(), 20U);
+  RunSweep(plan, alone, options);
+  EXPECT_EQ(ReadFile(shared / "table.csv"), ReadFile(alone / "table.csv"));
+  EXPECT_EQ(ReadFile(shared / "sigma50.csv"), ReadFile(alone / "sigma50.csv"));
+  // Seeds 2..4 are all there already, from both ranges.
+  SweepSpec overlap = SmallSpec();
+  overlap.seed_first = 2;
+  overlap.seed_last = 4;
+  const SweepResult reused = RunSweep(SweepPlan::Expand(overlap), shared, options);
+  EXPECT_EQ(reused.ran, 0U);
+  EXPECT_EQ(reused.skipped, 12U);
+  for (const auto& dir : {shared, alone}) std::filesystem::remove_all(dir);
 }
 
 // A SIGKILL between writing a table's temporary and renaming it leaves ".table.csv.partial-PID"; the

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -18,8 +19,12 @@ namespace bristle {
 /// How RunReproduction works and reports.
 struct ReproduceOptions {
   std::filesystem::path out;  ///< output folder (resumable: each sweep lives in OUT/sweeps/<id>/); must exist
-  bool quick = false;         ///< fewer seeds and noise levels (under a minute; run in CI)
-  int threads = 1;            ///< worker threads of every sweep
+  bool quick = false;  ///< coarser grids and the first 4 seeds of the range (the crowd sweep 2): a smoke test for CI
+  /// First seed of every sweep (inclusive). Parameters were tuned on seeds 1..20, so the default range is fresh.
+  std::uint64_t seed_first = 1001;
+  /// Last seed of every sweep (inclusive): every cell runs seed_first..seed_last (paired seeds), crowd sweep included.
+  std::uint64_t seed_last = 1040;
+  int threads = 1;  ///< worker threads of every sweep
   /// Scenario settings ("key=value", one value each) added to every sweep and to the budget runs, e.g. to check
   /// the claims under physics.lazy_joints; keys a sweep sweeps or sets itself are refused (SweepError).
   std::vector<std::string> sets;
