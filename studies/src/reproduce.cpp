@@ -161,7 +161,7 @@ std::string AblationSection(const Study& study) {
                       RateText(CountOf(study, setup.letter, level, kLiteral)),
                       PairedText(r, CountOf(study, setup.letter, level, kLiteral)));
     for (const Ablation& ablation : setup.ablations) {
-      const std::string id = setup.letter + "-no-" + ablation.param;
+      const std::string id = AblationId(setup.letter, ablation);
       if (!study.done.contains(id)) {
         md << fmt::format("| {} | {} | `{}` | parameter not registered | |\n", setup.letter, setup.ablation_noise,
                           ablation.param);

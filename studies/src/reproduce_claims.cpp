@@ -130,17 +130,25 @@ void ClaimsB(const Study& study, const Sigmas& sigmas, ClaimTable& table) {
       "B, n = 8: \"With no noise this algorithm will consistently produce a group of robots following the leader.\"",
       fmt::format("robust {}; literal {}", RateText(b0), RateText(CountOf(study, "B", 0.0, kLiteral))),
       Verdict(b0.Rate() >= 0.9, b0.Rate() >= 0.5));
-  const double b = SigmaValue(sigmas.robust.at("B"), TopNoise(study, "B"));
-  bool least = true;
-  std::string others;
-  for (const std::string letter : {"A", "C", "D"}) {
-    const double other = SigmaValue(sigmas.robust.at(letter), TopNoise(study, letter));
-    least = least && b < other;
-    others += fmt::format("; {} {}", letter, SigmaText(sigmas.robust.at(letter), TopNoise(study, letter)));
-  }
+  // The claim is about the paper's rules, so the literal variants decide it; the robust ones are reported beside
+  // them, and the claim only partly holds when robust B is no longer the least resistant.
+  const auto leastOf = [&](const std::map<std::string, Sigma50>& variant, std::string& text) {
+    const double b = SigmaValue(variant.at("B"), TopNoise(study, "B"));
+    text = fmt::format("B {}", SigmaText(variant.at("B"), TopNoise(study, "B")));
+    bool least = true;
+    for (const std::string letter : {"A", "C", "D"}) {
+      least = least && b < SigmaValue(variant.at(letter), TopNoise(study, letter));
+      text += fmt::format("; {} {}", letter, SigmaText(variant.at(letter), TopNoise(study, letter)));
+    }
+    return least;
+  };
+  std::string literalText;
+  std::string robustText;
+  const bool literalLeast = leastOf(sigmas.literal, literalText);
+  const bool robustLeast = leastOf(sigmas.robust, robustText);
   table.Add("B is \"the least resistant to noise\" (robots look disorganized with any reasonable noise).",
-            fmt::format("robust sigma50: B {}{}", SigmaText(sigmas.robust.at("B"), TopNoise(study, "B")), others),
-            Verdict(least));
+            fmt::format("literal sigma50: {}; robust sigma50: {}", literalText, robustText),
+            Verdict(literalLeast && robustLeast, literalLeast));
   table.Add(study.crowd.claim, study.crowd.measured, study.crowd.verdict.c_str());
 }
 

@@ -40,7 +40,8 @@ std::vector<BehaviorSetup> Setups(bool quick) {
   const std::vector<std::string> a_noise = quick ? std::vector<std::string>{"0", "0.1", "0.3"}
                                                  : std::vector<std::string>{"0", "0.05", "0.1", "0.125", "0.2", "0.3"};
   const std::vector<std::string> b_noise =
-      quick ? std::vector<std::string>{"0", "0.05"} : std::vector<std::string>{"0", "0.01", "0.02", "0.05", "0.1"};
+      quick ? std::vector<std::string>{"0", "0.05"}
+            : std::vector<std::string>{"0", "0.01", "0.02", "0.05", "0.1", "0.15", "0.2", "0.25", "0.3"};
   const std::vector<std::string> c_noise = quick ? std::vector<std::string>{"0", "0.05"}
                                                  : std::vector<std::string>{"0", "0.01", "0.03", "0.05", "0.1", "0.2"};
   const std::vector<std::string> d_noise =
@@ -69,7 +70,12 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"restart_on_no_progress", "false", "restart only on a rising derivative"},
         // The join test acts in a crowd (docs/behaviors.md, "B in a crowd"): at n = 8 few robots join through a chain.
         {"join_angle_deg", "0", "chain joins at any heading (the paper's rule)", "0", "24", "60"},
-        {"join_min_closing", "0", "chain joins from blocked or sideways straight runs", "0", "24", "0.03"}}},
+        {"join_min_closing", "0", "chain joins from blocked or sideways straight runs", "0", "24", "0.03"},
+        // The tracker acts where the paper's copy-and-search fails: in noise and in a crowd.
+        {"track", "false", "no leader tracker: copy the leader's motion, search by the derivative", "0.1"},
+        {"track_memory_rounds", "1", "tracker hypotheses judged on this round's reading alone", "0.1"},
+        {"track", "false", "no leader tracker, in a crowd", "0", "48", "true"},
+        {"chain_spacing", "0", "every close robot keeps hold_distance, however long its chain", "0", "48", "0.35"}}},
       // C at 0.01: at 0.05 robust C already fails (docs/behaviors.md), which would hide every change's effect.
       {"C",
        "circle",
@@ -104,6 +110,10 @@ std::vector<BehaviorSetup> Setups(bool quick) {
   };
 }
 
+std::string AblationId(const std::string& letter, const Ablation& ablation) {
+  return letter + "-no-" + ablation.param + (ablation.robots.empty() ? "" : "-n" + ablation.robots);
+}
+
 const ParamSpec* FindParam(const std::string& behavior, const std::string& param) {
   const BehaviorInfo* info = FindBehavior(behavior);
   if (info == nullptr) return nullptr;
@@ -132,7 +142,7 @@ std::vector<Job> PlanJobs(const std::vector<BehaviorSetup>& setups, bool quick, 
     for (const Ablation& ablation : setup.ablations) {
       if (FindParam(setup.behavior, ablation.param) == nullptr) continue;
       const bool own_n = !ablation.robots.empty();
-      jobs.push_back({setup.letter + "-no-" + ablation.param,
+      jobs.push_back({AblationId(setup.letter, ablation),
                       setup.scenario,
                       {ablation.noise.empty() ? setup.ablation_noise : ablation.noise},
                       {own_n ? ablation.robots : setup.robots},

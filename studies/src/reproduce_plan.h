@@ -72,6 +72,9 @@ struct BehaviorSetup {
   std::vector<Ablation> ablations;  ///< the robust changes switched off one at a time
 };
 
+/// The sweep id of `ablation` of algorithm `letter`: LETTER-no-PARAM, with -nN when it runs at its own n.
+std::string AblationId(const std::string& letter, const Ablation& ablation);
+
 /// The four algorithms' setups (quick: coarser grids).
 std::vector<BehaviorSetup> Setups(bool quick);
 
