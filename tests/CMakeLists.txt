@@ -20,9 +20,9 @@ endfunction()
 
 add_subdirectory(support)
 
-foreach(_dir api engine testing isolation behaviors kilobot metrics registry render scenarios app viewer examples budget sweep mpi reliability fuzz python mcu)
+foreach(_dir api engine testing isolation behaviors kilobot metrics registry render scenarios app viewer examples budget sweep mpi reliability fuzz python mcu slow)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
-    if(NOT BRISTLE_BUILD_APP AND _dir MATCHES "^(registry|render|scenarios|app|viewer|budget|sweep|mpi|reliability|fuzz|python|mcu)$")
+    if(NOT BRISTLE_BUILD_APP AND _dir MATCHES "^(registry|render|scenarios|app|viewer|budget|sweep|mpi|reliability|fuzz|python|mcu|slow)$")
       continue()
     endif()
     if(_dir STREQUAL "python" AND NOT BRISTLE_BUILD_PYTHON)
