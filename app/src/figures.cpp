@@ -159,6 +159,8 @@ std::string IndexHtml(const std::vector<FigureResult>& results, double total_sec
                                            : std::string("no"));
     html += fmt::format("<tr><th>rounds run</th><td>{}</td></tr>\n", report.rounds);
     for (const auto& [name, value] : report.outcome.metrics) {
+      // The contact counts and the radio bytes have their own rows below, from summary.json.
+      if (name.starts_with("contacts_robot_") || name == "bytes_per_robot_round") continue;
       html += "<tr><th>" + HtmlEscape(name) + "</th><td>" + FormatValue(value) + "</td></tr>\n";
     }
     // Robot-obstacle contacts only for a run that had any, so the page of the paper's figures is as before.

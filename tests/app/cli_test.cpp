@@ -296,4 +296,16 @@ TEST_F(CliTest, FiguresPageEndsWithTheCrowdBeyondThePaper) {
   for (const char* name : {"doorway_follow_leader", "pillar_com_rendezvous", "arena_rendezvous_leader"}) {
     EXPECT_TRUE(fs::exists(m_dir / "figs" / name / "figure.png")) << name;
   }
+  // Each figure's table has one contacts row and one bytes row, not the metrics' copies as well.
+  const auto count = [&index](const std::string& text) {
+    std::size_t n = 0;
+    for (std::size_t k = index.find(text); k != std::string::npos; k = index.find(text, k + 1)) ++n;
+    return n;
+  };
+  const std::size_t figures = count("<tr><th>scenario</th>");
+  EXPECT_EQ(figures, 8u);
+  EXPECT_EQ(count("<tr><th>contacts</th>"), figures);
+  EXPECT_EQ(count("<tr><th>bytes per robot per round</th>"), figures);
+  EXPECT_EQ(count("contacts_robot_"), 0u);
+  EXPECT_EQ(count("<th>bytes_per_robot_round</th>"), 0u);
 }
