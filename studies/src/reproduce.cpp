@@ -397,7 +397,7 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
 
   const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto [sweeps, sigma_csv] = SweepsSection(study);
-  std::string md = Introduction(context, total_seconds) + ClaimsSection(study) + LiteralSection(study) +
+  std::string md = Introduction(context, total_seconds) + ClaimsSection(study) + FailuresSection(study) + LiteralSection(study) +
                    AblationSection(study) + FilterSection(study) + CrowdingSection(study) +
                    CircleNeighbourSection(study.done.at("C-n-noise")) + study.crowd.section + BudgetSection(context) +
                    sweeps;

@@ -276,6 +276,65 @@ std::string CircleNeighbourSection(const Finished& done) {
   return table;
 }
 
+namespace {
+
+double MetricOf(const nlohmann::json& record, const char* name) {
+  const nlohmann::json& metrics = record["metrics"];
+  return metrics.contains(name) && metrics[name].is_number() ? metrics[name].get<double>() : NAN;
+}
+
+// What a failed run's own metrics say went wrong, in the terms of its behavior's criterion (docs/behaviors.md).
+std::string FailureReason(const std::string& letter, const nlohmann::json& record, int robots) {
+  if (letter == "A") {
+    return fmt::format(
+        "the farthest robot ended {} from the leader, against the rendezvous radius {}; the most "
+        "restarts of one robot: {}",
+        Num(MetricOf(record, "final_max_distance")), Num(MetricOf(record, "rendezvous_radius")),
+        Num(MetricOf(record, "restarts_max")));
+  }
+  if (letter == "B") {
+    return fmt::format("mean follower distance over the second half {} (bound 1.2), close fraction {} (bound 0.5)",
+                       Num(MetricOf(record, "mean_distance_second_half")),
+                       Num(MetricOf(record, "close_fraction_second_half")));
+  }
+  if (letter == "C") {
+    return fmt::format("{} of {} robots in the band at the end, gap CV {}, {} neighbour redos",
+                       Num(std::round(MetricOf(record, "fraction_in_band") * robots)), robots,
+                       Num(MetricOf(record, "gap_cv")), Num(MetricOf(record, "neighbour_redos")));
+  }
+  return fmt::format("every robot had stopped by round {}, but the largest cluster held {} of {} robots",
+                     Num(MetricOf(record, "all_stopped_round")),
+                     Num(std::round(MetricOf(record, "largest_cluster_fraction") * robots)), robots);
+}
+
+}  // namespace
+
+std::string FailuresSection(const Study& study) {
+  std::string rows;
+  for (const BehaviorSetup& setup : study.setups) {
+    const Finished& done = study.done.at(setup.letter);
+    const int robots = std::stoi(setup.robots);
+    for (std::size_t i = 0; i < done.plan.Runs().size(); ++i) {
+      const SweepRun& run = done.plan.Runs()[i];
+      if (!done.result.records[i] || !CellMatches(done.plan, done.plan.Cells()[run.cell], 0.0, robots, kRobust)) {
+        continue;
+      }
+      const nlohmann::json& record = *done.result.records[i];
+      if (record.value("success", false)) continue;
+      rows += fmt::format("| {} {} | {} | {} |\n", setup.letter, setup.behavior, run.seed,
+                          FailureReason(setup.letter, record, robots));
+    }
+  }
+  if (rows.empty()) return {};
+  return fmt::format(
+      "\n## Robust runs that failed without noise\n\nClaims 1, 3, 6 and 9 say the algorithm works every time "
+      "without noise. These robust runs at sigma 0 (seeds {}) did not meet their criterion; each row says what the "
+      "run's own metrics show. They are reported, not tuned away: a change made by looking at these seeds would be "
+      "tuned on them, and its rates would have to come from another fresh range.\n\n| behavior | seed | what went "
+      "wrong |\n|---|---|---|\n{}",
+      study.seeds.Text(), rows);
+}
+
 std::string ClaimsSection(const Study& study) {
   Sigmas sigmas;
   for (const BehaviorSetup& setup : study.setups) {

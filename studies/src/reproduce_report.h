@@ -26,6 +26,10 @@ struct Study {
 /// The "Claims" section: one row per claim of the paper's Results with what was measured and the verdict.
 std::string ClaimsSection(const Study& study);
 
+/// The "Robust runs that failed without noise" section: each failing seed of the claims that say "every time" or
+/// "always", with what its own metrics say went wrong (empty text when every such run succeeded).
+std::string FailuresSection(const Study& study);
+
 /// The "C: neighbour determination against n and sigma" section: success and the circle's measures per cell.
 std::string CircleNeighbourSection(const Finished& done);
 

@@ -6,8 +6,6 @@
 
 namespace bristle::reproduce {
 
-namespace {
-
 bool CellMatches(const SweepPlan& plan, const SweepCell& cell, std::optional<double> noise, std::optional<int> robots,
                  const AxisMatch& axes) {
   if (noise && std::abs(cell.noise - *noise) > 1e-12) return false;
@@ -19,8 +17,6 @@ bool CellMatches(const SweepPlan& plan, const SweepCell& cell, std::optional<dou
   }
   return true;
 }
-
-}  // namespace
 
 Count Query(const Finished& done, std::optional<double> noise, std::optional<int> robots, const AxisMatch& axes,
             const std::string& metric) {

@@ -43,6 +43,10 @@ struct Count {
 /// Axis values a cell must have: {key, value} pairs.
 using AxisMatch = std::vector<std::pair<std::string, std::string>>;
 
+/// True when `cell` of `plan` is at `noise` and `robots` (nullopt = any) with the axis values `axes`.
+bool CellMatches(const SweepPlan& plan, const SweepCell& cell, std::optional<double> noise, std::optional<int> robots,
+                 const AxisMatch& axes);
+
 /// The runs of `done` at `noise` and `robots` (nullopt = any) with `axes`, and the mean of `metric` ("" = none).
 Count Query(const Finished& done, std::optional<double> noise, std::optional<int> robots, const AxisMatch& axes,
             const std::string& metric);
