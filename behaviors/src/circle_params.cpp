@@ -114,7 +114,8 @@ std::vector<ParamSpec> RobustBandParams() {
        0,
        {},
        "robust: a memory-rule-1 entry turn due in a round the robot stands (spacing or probe) is made in its next "
-       "moving round instead of being lost with the stop (sigma 0.05, seeds 1-20: 18/20 with it, 7/20 without)"},
+       "moving round instead of being lost with the stop (sigma 0.05: tuning seeds 1-20 18/20 with it, 7/20 without; "
+       "fresh seeds 1001-1040 36/40 against 21/40)"},
       {"graze_rounds",
        ParamType::Int,
        std::int64_t{2},
@@ -123,8 +124,10 @@ std::vector<ParamSpec> RobustBandParams() {
        {},
        "robust: an excursion out of the band of at most this many rounds is a graze, and memory rule 1's entry "
        "turn after it is no harder than the turning the robot did outside (0 = always the hard turn); a noisy "
-       "graze of the outer edge otherwise kicks the robot 10 degrees outwards again (n 15, seeds 1-60: 60/60 at sigma "
-       "0.01 and 58/60 at 0.05 with 2, against 59/60 and 54/60 with 0; 4 and more lose sigma-0 seeds)"},
+       "graze of the outer edge otherwise kicks the robot 10 degrees outwards again (n 15, tuning seeds 1-60: 60/60 at "
+       "sigma 0.01 and 58/60 at 0.05 with 2, against 59/60 and 54/60 with 0; 4 and more lose sigma-0 seeds). Fresh "
+       "seeds 1001-1040 do not confirm the gain: 40/40 and 36/40 with 2, against 40/40 and 39/40 with 0 (paired p = "
+       "0.37)"},
   };
 }
 
@@ -169,7 +172,8 @@ std::vector<ParamSpec> PartTwoParams() {
        "robust: redo links when this round's readings and lists contradict them (the nearest robot is not a "
        "link, or both links lie on one side) this many rounds running (literal and 0: off); links found while "
        "the circle forms stay mutual and oriented after robots reorder, which the sanity check cannot see "
-       "(sigma 0, n 15: 20/20 seeds against 17/20 without it); 3 rounds ride out a single odd reading"},
+       "(sigma 0, n 15: tuning seeds 1-20 20/20 against 17/20 without it; fresh seeds 1001-1040 38/40 against 26/40); 3 "
+       "rounds ride out a single odd reading"},
       {"list_entries",
        ParamType::Int,
        std::int64_t{4},

@@ -352,11 +352,13 @@ std::vector<ParamSpec> ComRendezvousParams() {
        "far-out touches cannot spread the stopped set; 0 = off"},
       {"single_nucleus", ParamType::Bool, true, 0, 0, {},
        "robust: the leader rule stops a robot only while no robot is stopped; a later leader joins by touching, so "
-       "the swarm cannot freeze as two clusters (measured: 1 run in 10 split at sigma 0 without it)"},
+       "the swarm cannot freeze as two clusters (1 run in 10 split at sigma 0 without it; fresh seeds 1001-1040: 39/40 "
+       "with it, 38/40 without at sigma 0, 39/40 against 26/40 at sigma 0.1)"},
       {"touch_window", ParamType::Int, std::int64_t{12}, 1, 100, {},
        "robust: 'directly next to' is judged on the median of the last touch_window rounds' readings of that robot "
-       "(1 = one reading, the literal test); 12 measured best (8: 16/20, 12: 20/20, 16: 19/20 at sigma 0.1). One reading at "
-       "sigma 0.1 passes the 0.02 gap 0.1 beyond contact a fifth of the time, so robots stopped apart (3/20)"},
+       "(1 = one reading, the literal test); 12 measured best on the tuning seeds 1-20 (8: 16/20, 12: 20/20, 16: 19/20 at "
+       "sigma 0.1); fresh seeds 1001-1040: 8 40/40, 12 39/40, 16 39/40. One reading at sigma 0.1 passes the 0.02 gap 0.1 "
+       "beyond contact a fifth of the time, so robots stopped apart (3/20; fresh 2/40)"},
       {"restart_factor", ParamType::Real, 1.2, 1.0, 100.0, {},
        "stopped robots restart when the leader's D_L/(n-1) exceeds restart_factor * stop threshold; robust uses "
        "1.2 so noise alone does not restart, literal uses 1 (the threshold itself)"},

@@ -12,8 +12,9 @@ std::vector<ParamSpec> FilterParams() {
        "distance filter on the search signal, beyond the paper: none (the paper's raw difference), median, hampel "
        "or alphabeta (its d-dot replaces the raw difference in the derivative tests); none keeps sigma-0 runs as they were"},
       {"filter_window", ParamType::Int, std::int64_t{9}, 1, 50, {},
-       "median/hampel: readings kept (rounds); 9 measured best for A with the lag correction (sigma 0.3: window 5 "
-       "11/20, 9 17/20, 15 12/20)"},
+       "median/hampel: readings kept (rounds); 9 measured best for A with the lag correction on the tuning seeds 1-20 "
+       "(median, sigma 0.3: window 5 11/20, 9 17/20, 15 12/20); fresh seeds 1001-1040 do not confirm it (5 22/40, 9 "
+       "28/40, 15 36/40)"},
       {"hampel_threshold", ParamType::Real, 3.0, 0.5, 20.0, {},
        "hampel: reject a reading more than this many scaled MADs (1.4826 * MAD ~ sigma) from the window median; 3 "
        "is the usual gate (0.3% of Gaussian readings rejected)"},

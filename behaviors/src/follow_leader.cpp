@@ -328,7 +328,8 @@ std::vector<ParamSpec> FollowLeaderParams() {
        {},
        "robust: a far robot joins through a chain only from a straight run closing on d_iL at most max_step - the "
        "broadcast leader speed x cos(this), i.e. chasing from within this angle of the leader's back (its copied "
-       "heading then stays near the leader's); 0 = no join test. 60: 20/20 at n = 24 against 8/20, seeds 1-20 "
+       "heading then stays near the leader's); 0 = no join test. 60: 20/20 at n = 24 against 8/20, tuning seeds 1-20, before "
+       "the leader tracker; with it, fresh seeds 1001-1040 give 40/40 either way "
        "(docs/behaviors.md)"},
       {"join_min_closing",
        ParamType::Real,

@@ -134,12 +134,12 @@ std::vector<ParamSpec> RendezvousLeaderParams() {
        "robust (with touch_stop): a straight run that ends blocked (restart) while touching a stopped robot with "
        "d_iL < blocked_touch_factor * stop radius counts as reaching the crowd's edge; blocked_restarts such runs in a "
        "row stop the robot. A leader near a wall makes the crowd one-sided and its edge lies past touch_goal_factor, "
-       "where the last robots circled and pushed for good (random leader, sigma 0: 14/20 without, see "
-       "docs/behaviors.md); 1.35 stays inside the rendezvous radius (1.37 * stop radius for n = 15); 0 = off"},
+       "where the last robots circled and pushed for good (random leader, sigma 0: tuning seeds 1-20 14/20 without; "
+       "fresh seeds 1001-1040 33/40 without against 39/40 with; see docs/behaviors.md); 1.35 stays inside the rendezvous radius (1.37 * stop radius for n = 15); 0 = off"},
       {"blocked_restarts", ParamType::Int, std::int64_t{2}, 1, 100, {},
        "robust: blocked straight runs in a row, each within touch_gap of the first one's d_iL (see "
        "blocked_touch_factor), that stop the robot; 2 = it stops on its second time through (1 fell to 12/20 at "
-       "sigma 0.1, random leader)"},
+       "sigma 0.1, random leader, tuning seeds 1-20; fresh seeds 1001-1040: 25/40 against 30/40)"},
   });
 }
 
