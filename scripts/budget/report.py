@@ -24,6 +24,19 @@ UNCONSTRAINED_WORDS = {"sensing.bits": "exact", "sensing.period": "1", "sensing.
                        "sensing.max_neighbors": "all"}
 
 
+def lost_run_text(seeds):
+    """What "within 5 points" allows with this many seeds (A..B)."""
+    first, last = (int(x) for x in seeds.split(".."))
+    runs = last - first + 1
+    points = 100.0 / runs
+    allowed = int(5.0 // points + 1e-9)
+    if allowed == 0:
+        return (f"With {runs} seeds a single lost run is {points:.3g} points, so \"within 5 points of unconstrained\" "
+                "here means **no run lost** against the same seeds unconstrained.")
+    return (f"With {runs} seeds a lost run is {points:.3g} points, so \"within 5 points of unconstrained\" allows "
+            f"**at most {allowed} run{'s' if allowed > 1 else ''} lost** against the same seeds unconstrained.")
+
+
 def fail(message):
     sys.stderr.write("report.py: " + message + "\n")
     sys.exit(2)
@@ -97,9 +110,8 @@ def main():
     w(f"Grid: the four figure scenarios at the paper's n, sigma = 0 and sigma = {args.moderate}, seeds {args.seeds} "
       "(paired: every cell runs the same seeds), one `bristle sweep` per key with the key's other values unconstrained: "
       "`sensing.bits` 0 (exact), 4, 8; `sensing.period` 1, 3; `sensing.range` 0 (unlimited), 3; "
-      "`sensing.max_neighbors` 0 (all), 3. With 5 seeds a single lost run is 20 points, so \"within 5 points of "
-      "unconstrained\" here means **no run lost** against the same seeds unconstrained; the budgets are the most "
-      "constrained values *tested*, not thresholds found by bisection.")
+      f"`sensing.max_neighbors` 0 (all), 3. {lost_run_text(args.seeds)} The budgets are the most constrained values "
+      "*tested*, not thresholds found by bisection.")
     w("")
     w("## The answer")
     w("")
