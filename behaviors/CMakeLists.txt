@@ -8,6 +8,7 @@ add_library(bristle_behaviors STATIC
   src/filter_params.cpp
   src/follow_leader.cpp
   src/leader_tracker.cpp
+  src/portable_math.cpp
   src/registry.cpp
   src/rendezvous_leader.cpp
   src/scripted.cpp

@@ -8,6 +8,7 @@
 
 #include "bristle/behaviors/filter_params.h"
 #include "bristle/behaviors/leader_tracker.h"
+#include "bristle/behaviors/portable_math.h"
 #include "bristle/behaviors/variant.h"
 #include "bristle/behaviors/wire.h"
 
@@ -89,23 +90,29 @@ std::optional<Command> FollowLeaderController::TrackedCommand(bool close, std::o
   const LeaderEstimate& estimate = *confident;
   const double maxTurn = m_config.seeker.turn;
   const double maxStep = m_config.seeker.speed;
-  const double d = toLeader.value_or(std::hypot(estimate.x, estimate.y));
+  // portable:: functions, not libm's, so that the host and the firmware decide the same bits.
+  const double d =
+      toLeader.value_or(static_cast<double>(std::sqrt(estimate.x * estimate.x + estimate.y * estimate.y)));
   if (!close) {
     // Lead pursuit: aim where the leader will be when this robot, at full speed, gets there.
     const double lead = m_leaderMotion.speed * d / maxStep;
-    const double aimX = estimate.x + lead * std::cos(estimate.heading);
-    const double aimY = estimate.y + lead * std::sin(estimate.heading);
-    return Command{maxStep, std::clamp(std::atan2(aimY, aimX), -maxTurn, maxTurn)};
+    const double aimX = estimate.x + lead * portable::Cos(estimate.heading);
+    const double aimY = estimate.y + lead * portable::Sin(estimate.heading);
+    const auto aim = static_cast<double>(portable::Atan2(static_cast<float>(aimY), static_cast<float>(aimX)));
+    return Command{maxStep, std::clamp(aim, -maxTurn, maxTurn)};
   }
   // Close: blend the bearing to the leader (when beyond hold_distance) with the leader's heading.
-  const double bearing = std::atan2(estimate.y, estimate.x);
+  const auto bearing = static_cast<double>(portable::Atan2(estimate.y, estimate.x));
   const double hold = m_config.hold_distance + std::max(0, m_hop - 1) * m_config.chain_spacing;
   const double weight = std::clamp((d - hold) / 0.5, 0.0, 1.0);
-  const double desired = std::atan2(weight * std::sin(bearing) + (1.0 - weight) * std::sin(estimate.heading),
-                                    weight * std::cos(bearing) + (1.0 - weight) * std::cos(estimate.heading));
+  const auto bearingF = static_cast<float>(bearing);
+  const auto weightF = static_cast<float>(weight);
+  const float desiredY = weightF * portable::Sin(bearingF) + (1.0F - weightF) * portable::Sin(estimate.heading);
+  const float desiredX = weightF * portable::Cos(bearingF) + (1.0F - weightF) * portable::Cos(estimate.heading);
+  const auto desired = static_cast<double>(portable::Atan2(desiredY, desiredX));
   const double turn = std::clamp(m_leaderMotion.turn + m_config.track_turn_gain * desired, -maxTurn, maxTurn);
   const double speed =
-      std::clamp(m_leaderMotion.speed + m_config.track_speed_gain * (d - hold) * std::cos(bearing), 0.0, maxStep);
+      std::clamp(m_leaderMotion.speed + m_config.track_speed_gain * (d - hold) * portable::Cos(bearingF), 0.0, maxStep);
   return Command{speed, turn};
 }
 

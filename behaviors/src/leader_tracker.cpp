@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "bristle/behaviors/leader_tracker.h"
 
+#include "bristle/behaviors/portable_math.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -27,18 +29,23 @@ std::array<float, 6> Pack(const Matrix3& m) { return {m[0][0], m[0][1], m[0][2],
 void LeaderTracker::Predict(const Command& own, const Command& leader) {
   if (!m_started) return;
   // Each robot drives its arc along the mid-round heading, as the engine does.
-  const float leader_x = static_cast<float>(leader.speed * std::cos(0.5 * leader.turn));
-  const float leader_y = static_cast<float>(leader.speed * std::sin(0.5 * leader.turn));
-  const float own_x = static_cast<float>(own.speed * std::cos(0.5 * own.turn));
-  const float own_y = static_cast<float>(own.speed * std::sin(0.5 * own.turn));
-  const float cos_own = std::cos(static_cast<float>(own.turn));
-  const float sin_own = std::sin(static_cast<float>(own.turn));
-  const float turn_difference = static_cast<float>(leader.turn - own.turn);
+  // portable:: functions, not libm's, so that the host and the firmware decide the same bits.
+  const auto leader_speed = static_cast<float>(leader.speed);
+  const auto leader_turn = static_cast<float>(leader.turn);
+  const auto own_speed = static_cast<float>(own.speed);
+  const auto own_turn = static_cast<float>(own.turn);
+  const float leader_x = leader_speed * portable::Cos(0.5F * leader_turn);
+  const float leader_y = leader_speed * portable::Sin(0.5F * leader_turn);
+  const float own_x = own_speed * portable::Cos(0.5F * own_turn);
+  const float own_y = own_speed * portable::Sin(0.5F * own_turn);
+  const float cos_own = portable::Cos(own_turn);
+  const float sin_own = portable::Sin(own_turn);
+  const float turn_difference = leader_turn - own_turn;
   const float position_variance = m_config.position_noise * m_config.position_noise;
   const float heading_variance = m_config.heading_noise * m_config.heading_noise;
   for (Hypothesis& h : m_bank) {
-    const float c = std::cos(h.state[2]);
-    const float s = std::sin(h.state[2]);
+    const float c = portable::Cos(h.state[2]);
+    const float s = portable::Sin(h.state[2]);
     // The leader's step in this robot's frame, and its derivative by the relative heading.
     const float step_x = c * leader_x - s * leader_y;
     const float step_y = s * leader_x + c * leader_y;
@@ -82,7 +89,7 @@ void LeaderTracker::Update(double range) {
     return;
   }
   for (Hypothesis& h : m_bank) {
-    const float predicted = std::max(std::hypot(h.state[0], h.state[1]), 1e-3F);
+    const float predicted = std::max(std::sqrt(h.state[0] * h.state[0] + h.state[1] * h.state[1]), 1e-3F);
     const float hx = h.state[0] / predicted;
     const float hy = h.state[1] / predicted;
     const Matrix3 p = Unpack(h.covariance);
@@ -100,7 +107,7 @@ void LeaderTracker::Update(double range) {
     h.state[2] = Wrap(h.state[2]);
     h.covariance = Pack(next);
     h.log_likelihood = m_config.forgetting * h.log_likelihood -
-                       0.5F * (innovation * innovation / innovation_variance + std::log(innovation_variance));
+                       0.5F * (innovation * innovation / innovation_variance + portable::Log(innovation_variance));
   }
 }
 
@@ -111,8 +118,8 @@ void LeaderTracker::Seed(Hypothesis& h, int sector, float range, float log_likel
   const float heading_sd = kPi / 4.0F;
   const float bearing = static_cast<float>(sector % 8) * kPi / 4.0F;
   const float heading = Wrap((static_cast<float>(sector / 8 % 4) + 0.5F) * kPi / 2.0F - kPi);
-  const float ux = std::cos(bearing);
-  const float uy = std::sin(bearing);
+  const float ux = portable::Cos(bearing);
+  const float uy = portable::Sin(bearing);
   h.state = {range * ux, range * uy, heading};
   const float t2 = tangential * tangential;
   h.covariance = {
