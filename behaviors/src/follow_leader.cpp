@@ -373,7 +373,7 @@ std::vector<ParamSpec> FollowLeaderParams() {
        {},
        "tracking: a robot close through a chain of h links keeps hold_distance + (h - 1) x this from the leader (room "
        "units), so the chain's rings do not press on the leader; tuned on seeds 1-20 at n = 48 (0.2: 0.20 contacts per "
-       "robot-round, 0.35: 0.11, 0.45: 14/20 successes)"},
+       "robot-round, 0.35: 0.11, 0.45: 14/20 successes); fresh seeds 1001-1040 at n = 48: 0.109 against 0.207 with 0"},
       {"track_heading_sd_deg",
        ParamType::Real,
        20.0,
