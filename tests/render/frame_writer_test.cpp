@@ -10,6 +10,7 @@
 #include "bristle/engine/observer.h"
 #include "render_test_support.h"
 #include "support/files.h"
+#include "support/process.h"
 
 namespace bristle::render {
 namespace {
@@ -129,16 +130,7 @@ TEST(render_FrameWriter, PipesTheRunToFfmpegInRoundOrder) {
   Observer* observers[] = {&writer};
   RunRounds(*world, 15, observers);
   ASSERT_TRUE(std::filesystem::exists(dir / "run.gif"));
-  const std::string probe =
-      test::Cat("ffprobe -v error -count_frames -select_streams v:0 -show_entries ",
-                "stream=nb_read_frames -of csv=p=0 '", (dir / "run.gif").string(), "' 2>/dev/null");
-  if (std::FILE* pipe = ::popen(probe.c_str(), "r")) {
-    int frames = -1;
-    if (std::fscanf(pipe, "%d", &frames) == 1) {
-      EXPECT_EQ(frames, 16) << "rounds 0 .. 15";
-    }
-    ::pclose(pipe);
-  }
+  EXPECT_EQ(bristle::test::CountVideoFrames(dir / "run.gif", dir), 16) << "rounds 0 .. 15";
   EXPECT_FALSE(std::filesystem::exists(dir / "frame_000000.png")) << "video only: no PNGs";
   std::filesystem::remove_all(dir);
 }

@@ -2,25 +2,13 @@
 // Video through ffmpeg: run only when ffmpeg is installed (the set-up script installs it).
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 
 #include "render_test_support.h"
+#include "support/process.h"
 
 namespace bristle::render {
 namespace {
-
-/// Frames ffprobe counts in a video; -1 when ffprobe is missing or fails.
-int CountFrames(const std::filesystem::path& path) {
-  const std::string command = test::Cat("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames ",
-                                        "-of csv=p=0 '", path.string(), "' 2>/dev/null");
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return -1;
-  int frames = -1;
-  if (std::fscanf(pipe, "%d", &frames) != 1) frames = -1;
-  ::pclose(pipe);
-  return frames;
-}
 
 void WriteVideo(const std::filesystem::path& path, int frames) {
   FrameStyle style = test::SmallStyle(120);
@@ -42,10 +30,8 @@ TEST(render_Video, WritesMp4AndGifThroughAPipe) {
     ASSERT_TRUE(std::filesystem::exists(path)) << path;
     EXPECT_GT(std::filesystem::file_size(path), 100u);
     EXPECT_FALSE(std::filesystem::exists(dir / test::Cat(".", name, ".part")));
-    const int frames = CountFrames(path);
-    if (frames >= 0) {
-      EXPECT_EQ(frames, 12) << name;
-    }
+    // ffprobe comes with ffmpeg (the same Debian package); its output files go beside the videos.
+    EXPECT_EQ(bristle::test::CountVideoFrames(path, dir), 12) << name;
   }
   std::filesystem::remove_all(dir);
 }

@@ -159,9 +159,9 @@ std::vector<std::string> Words(std::string_view line) {
   return words;
 }
 
-bool OnPath(const std::string& program) {
+std::optional<std::filesystem::path> FindOnPath(const std::string& program) {
   const char* path = std::getenv("PATH");
-  if (path == nullptr) return false;
+  if (path == nullptr) return std::nullopt;
   const std::string folders(path);
   std::size_t begin = 0;
   while (begin <= folders.size()) {
@@ -170,11 +170,30 @@ bool OnPath(const std::string& program) {
     const std::string candidate = folder + "/" + program;
     struct stat info {};
     if (::stat(candidate.c_str(), &info) == 0 && S_ISREG(info.st_mode) && ::access(candidate.c_str(), X_OK) == 0) {
-      return true;
+      return std::filesystem::path(candidate);
     }
     begin = end + 1;
   }
-  return false;
+  return std::nullopt;
+}
+
+bool OnPath(const std::string& program) { return FindOnPath(program).has_value(); }
+
+int CountVideoFrames(const std::filesystem::path& video, const std::filesystem::path& dir) {
+  const std::optional<std::filesystem::path> ffprobe = FindOnPath("ffprobe");
+  if (!ffprobe) return -1;
+  const Output probe = RunCaptured(ffprobe->string(),
+                                   {"-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                                    "stream=nb_read_frames", "-of", "csv=p=0", video.string()},
+                                   dir);
+  if (probe.code != 0) return -1;
+  try {
+    std::size_t used = 0;
+    const int frames = std::stoi(probe.out, &used);
+    return probe.out.find_first_not_of(" \r\n", used) == std::string::npos ? frames : -1;
+  } catch (const std::exception&) {
+    return -1;
+  }
 }
 
 }  // namespace bristle::test

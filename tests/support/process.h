@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,5 +73,11 @@ std::vector<std::string> Words(std::string_view line);
 
 /// Whether an executable named `program` is in a folder of PATH.
 bool OnPath(const std::string& program);
+
+/// The first executable named `program` in a folder of PATH, or nullopt.
+std::optional<std::filesystem::path> FindOnPath(const std::string& program);
+
+/// Video frames ffprobe counts in `video` (ffprobe's output files go in `dir`); -1 when ffprobe is missing or fails.
+int CountVideoFrames(const std::filesystem::path& video, const std::filesystem::path& dir);
 
 }  // namespace bristle::test
