@@ -251,9 +251,10 @@ void WriteContactOutputs(const World& world, const render::FrameStyle& style, co
     heat.background = style.palette.background;
     heat.wall = style.palette.wall;
     heat.obstacle = style.palette.obstacle;
+    heat.font_path = style.font_path;
     render::WritePng(
         pending.Add(TempPathFor(dir / "contacts.png"), dir / "contacts.png"),
-        render::ContactHeatMap(world.Def(), world.Contacts().Events(), leader_path.Stretches(), heat),
+        render::ContactHeatMapWithScale(world.Def(), world.Contacts().Events(), leader_path.Stretches(), heat),
         style.png_compression);
   } catch (const render::RenderError& error) {
     throw RunFailure(std::string("contacts.png: ") + error.what());

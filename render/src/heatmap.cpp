@@ -3,11 +3,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
 
 #include "layout.h"
 
 namespace bristle::render {
 namespace {
+
+// The ramps' middle colours (their ends: white and the style's hot colour).
+constexpr Rgba kRobotMiddle{250, 160, 50, 255};
+constexpr Rgba kWallMiddle{110, 175, 240, 255};
+constexpr Rgba kObstacleMiddle{150, 215, 140, 255};
 
 // Colour of a ramp from white (t = 0) through `middle` (t = 0.5) to `hot` (t = 1).
 Rgba Ramp(double t, Rgba middle, Rgba hot) {
@@ -143,7 +151,7 @@ Image ContactHeatMap(double room_size, std::span<const ContactEvent> contacts,
 }
 
 Image ContactHeatMap(const WorldDef& def, std::span<const ContactEvent> contacts,
-                     std::span<const std::vector<Point>> leader_path, const HeatMapStyle& style) {
+                     std::span<const std::vector<Point>> leader_path, const HeatMapStyle& style, HeatMapScale* scale) {
   const double room_size = def.room_size;
   const bool circular = def.room_shape == RoomShape::Circle;
   if (style.width < 16 || style.width > 8192 || style.height < 16 || style.height > 8192) {
@@ -169,6 +177,20 @@ Image ContactHeatMap(const WorldDef& def, std::span<const ContactEvent> contacts
         event.kind == ContactKind::Robot ? robot : (event.kind == ContactKind::Obstacle ? obstacle : wall);
     Splat(density, style.width, style.height, layout.ToPixel(event.x, event.y), radius);
   }
+  if (scale != nullptr) {
+    // A smudge of height 1 at its centre holds pi R^2 / 3 pixels^2 of density: one contact; a unit of area is
+    // layout.scale^2 pixels.
+    const double per_density = 3.0 * layout.scale * layout.scale / (std::numbers::pi * radius * radius);
+    const auto range = [per_density](const std::vector<float>& density) {
+      HeatMapRange out;
+      const float peak = density.empty() ? 0.0F : *std::max_element(density.begin(), density.end());
+      out.any = peak > 0.0F;
+      out.single = per_density;
+      out.peak = static_cast<double>(peak) * per_density;
+      return out;
+    };
+    *scale = HeatMapScale{range(robot), range(wall), range(obstacle)};
+  }
   const std::vector<double> robot_t = RampPositions(robot);
   const std::vector<double> wall_t = RampPositions(wall);
   const std::vector<double> obstacle_t = RampPositions(obstacle);
@@ -178,9 +200,9 @@ Image ContactHeatMap(const WorldDef& def, std::span<const ContactEvent> contacts
 
   // The two ramps multiply: alone each shows its own colour, where both are dense the spot darkens.
   Image image = Image::Filled(style.width, style.height, style.background);
-  const Rgba robot_middle{250, 160, 50, 255};
-  const Rgba wall_middle{110, 175, 240, 255};
-  const Rgba obstacle_middle{150, 215, 140, 255};
+  const Rgba robot_middle = kRobotMiddle;
+  const Rgba wall_middle = kWallMiddle;
+  const Rgba obstacle_middle = kObstacleMiddle;
   const double left = layout.originX;
   const double top = layout.originY;
   for (int y = std::max(0, static_cast<int>(std::floor(top)));
@@ -239,7 +261,8 @@ Image ContactHeatMap(const WorldDef& def, std::span<const ContactEvent> contacts
       }
     } else {
       std::vector<Point> corners;
-      for (const auto& point : detail::ClipToRoom(outline, layout.roomSize)) corners.push_back(layout.ToPixel(point[0], point[1]));
+      for (const auto& point : detail::ClipToRoom(outline, layout.roomSize))
+        corners.push_back(layout.ToPixel(point[0], point[1]));
       if (corners.size() >= 3) FillConvex(image, corners, style.obstacle);
     }
   }
@@ -254,6 +277,108 @@ Image ContactHeatMap(const WorldDef& def, std::span<const ContactEvent> contacts
   if (!leader_path.empty() && !leader_path.back().empty()) {
     const Point end = layout.ToPixel(leader_path.back().back().x, leader_path.back().back().y);
     DrawSegment(image, end, end, std::max(7.0, 3.5 * style.path_width), style.path);
+  }
+  return image;
+}
+
+namespace {
+
+// "3,412" for counts, "61" or "0.5" for smaller values.
+std::string AreaText(double value) {
+  if (value >= 1000.0) {
+    const std::string digits = std::to_string(std::llround(value));
+    std::string grouped;
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+      if (i > 0 && (digits.size() - i) % 3 == 0) grouped.push_back(',');
+      grouped.push_back(digits[i]);
+    }
+    return grouped;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+// One row of the scale: the ramp's name, its gradient from white to the darkest shade with a tick at one contact's
+// smudge, and the densest pixel's value at the right end.
+void DrawScaleRow(Image& image, int top, int row_height, const std::string& name, const HeatMapRange& range,
+                  Rgba middle, Rgba hot, const HeatMapStyle& style) {
+  const int text_height = std::max(8, row_height * 11 / 20);
+  const int text_top = top + (row_height - text_height) / 2;
+  const int left = std::max(4, style.width / 50);
+  const int label_width = TextWidth(text_height, "robot-obstacle", style.font_path) + left;
+  const std::string peak = range.any ? AreaText(range.peak) : std::string("none");
+  const int peak_width = TextWidth(text_height, "0,000,000", style.font_path) + left;
+  const int bar_left = left + label_width;
+  const int bar_right = style.width - left - peak_width;
+  DrawText(image, left, text_top, text_height, name, style.text, style.font_path);
+  DrawText(image, bar_right + left / 2, text_top, text_height, peak, style.text, style.font_path);
+  if (bar_right <= bar_left + 4) return;
+  const int bar_top = top + row_height / 4;
+  const int bar_bottom = top + row_height - row_height / 4;
+  const double log_peak = std::log1p(range.any ? range.peak / range.single : 1.0);
+  for (int x = bar_left; x < bar_right; ++x) {
+    // Left end: white (no contact); then the map's ramp positions 0.15 .. 1 for densities up to the peak.
+    const double f = static_cast<double>(x - bar_left) / std::max(1, bar_right - bar_left - 1);
+    const Rgba color = range.any && f > 0.0 ? Ramp(0.15 + 0.85 * f, middle, hot) : style.background;
+    for (int y = bar_top; y < bar_bottom; ++y) image.Set(x, y, color);
+  }
+  // A frame just outside the gradient, so that its ends keep their colours.
+  for (int x = bar_left - 1; x <= bar_right; ++x) {
+    image.Set(x, bar_top - 1, style.text);
+    image.Set(x, bar_bottom, style.text);
+  }
+  for (int y = bar_top - 1; y <= bar_bottom; ++y) {
+    image.Set(bar_left - 1, y, style.text);
+    image.Set(bar_right, y, style.text);
+  }
+  if (!range.any) return;
+  // The tick at one contact's smudge centre (density 1): ramp position 0.15 + 0.85 log(2) / log(1 + peak density).
+  const double f = std::min(1.0, std::log(2.0) / log_peak);
+  const int tick = bar_left + static_cast<int>(std::lround(f * (bar_right - bar_left - 1)));
+  for (int y = bar_bottom; y < std::min(image.height, bar_bottom + row_height / 5 + 2); ++y)
+    image.Set(tick, y, style.text);
+}
+
+int ScaleRowHeight(int image_height) { return std::clamp(image_height / 30, 12, 40); }
+
+}  // namespace
+
+int HeatMapScaleHeight(int image_height, bool obstacle_row) {
+  const int row = ScaleRowHeight(image_height);
+  // A caption row, a row per ramp and half a row of margin at the bottom.
+  return row + (obstacle_row ? 3 : 2) * row + row / 2;
+}
+
+Image ContactHeatMapWithScale(const WorldDef& def, std::span<const ContactEvent> contacts,
+                              std::span<const std::vector<Point>> leader_path, const HeatMapStyle& style) {
+  const bool any_obstacle = std::any_of(contacts.begin(), contacts.end(),
+                                        [](const ContactEvent& event) { return event.kind == ContactKind::Obstacle; });
+  const int row_height = ScaleRowHeight(style.height);
+  const int caption_height = row_height;
+  HeatMapStyle map_style = style;
+  map_style.height = style.height - HeatMapScaleHeight(style.height, any_obstacle);
+  if (map_style.height < 16 || map_style.width < 16) {
+    throw RenderError("contact heat map: " + std::to_string(style.width) + "x" + std::to_string(style.height) +
+                      " pixels leave no room for the map above its colour scale");
+  }
+  HeatMapScale scale;
+  const Image map = ContactHeatMap(def, contacts, leader_path, map_style, &scale);
+  Image image = Image::Filled(style.width, style.height, style.background);
+  std::copy(map.pixels.begin(), map.pixels.end(), image.pixels.begin());
+  int top = map_style.height;
+  const int text_height = std::max(8, row_height * 11 / 20);
+  const std::string caption =
+      "contacts per unit area (log scale; tick: one contact, " + AreaText(scale.robot.single) + " per unit area)";
+  DrawText(image, std::max(4, style.width / 50), top + (caption_height - text_height) / 2, text_height, caption,
+           style.text, style.font_path);
+  top += caption_height;
+  DrawScaleRow(image, top, row_height, "robot-robot", scale.robot, kRobotMiddle, style.robot_hot, style);
+  top += row_height;
+  DrawScaleRow(image, top, row_height, "robot-wall", scale.wall, kWallMiddle, style.wall_hot, style);
+  top += row_height;
+  if (any_obstacle) {
+    DrawScaleRow(image, top, row_height, "robot-obstacle", scale.obstacle, kObstacleMiddle, style.obstacle_hot, style);
   }
   return image;
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bristle/render/heatmap.h"
 #include "bristle/render/render.h"
 #include "support/files.h"
 #include "support/process.h"
@@ -130,9 +131,13 @@ TEST_F(CliRender, BadColourOrNameExitsTwoNamingTheKey) {
 TEST_F(CliRender, ContactsWritesTheHeatMapAtTheFrameSize) {
   const Result r = Bristle("run contact_demo --out c --contacts --quiet --size 320x240");
   ASSERT_EQ(r.code, 0) << r.err;
-  const bristle::render::Image heat = bristle::render::ReadPng(m_dir / "c" / "contacts.png");
-  EXPECT_EQ(heat.width, 320);
-  EXPECT_EQ(heat.height, 240);
+  const bristle::render::Image png = bristle::render::ReadPng(m_dir / "c" / "contacts.png");
+  EXPECT_EQ(png.width, 320);
+  EXPECT_EQ(png.height, 240);
+  // The map is the image above its colour scale (contact_demo has no obstacles).
+  bristle::render::Image heat = png;
+  heat.height = 240 - bristle::render::HeatMapScaleHeight(240, false);
+  heat.pixels.resize(static_cast<std::size_t>(heat.width) * static_cast<std::size_t>(heat.height) * 4);
   EXPECT_NE(ReadFile(m_dir / "c" / "summary.json").find("\"contacts.png\""), std::string::npos);
   // The first robot-robot contact of contacts.csv: begin_round,end_round,a,b,kind,peak_impulse,x,y,approach_speed.
   std::istringstream csv(ReadFile(m_dir / "c" / "contacts.csv"));

@@ -73,6 +73,65 @@ TEST(render_HeatMap, LeaderPathIsDrawnOverTheMapAndNoPathDrawsNothing) {
   EXPECT_EQ(PixelAtRoom(without, 10.0, style, 5.0, 5.0), style.background);
 }
 
+TEST(render_HeatMap, TheScaleSaysWhatTheShadesMeanInContactsPerUnitArea) {
+  HeatMapStyle style;
+  style.width = 400;
+  style.height = 400;
+  WorldDef def;
+  def.room_size = 10.0;
+  std::vector<ContactEvent> contacts(20, At(ContactKind::Robot, 2.0, 2.0));
+  contacts.push_back(At(ContactKind::Wall, 8.0, 8.0));
+  HeatMapScale scale;
+  ContactHeatMap(def, contacts, {}, style, &scale);
+  // A smudge of radius 0.125 holds one contact: its centre is 3 / (pi 0.125^2) = 61.1 contacts per unit area.
+  EXPECT_NEAR(scale.robot.single, 3.0 / (3.14159265358979 * 0.125 * 0.125), 1e-6);
+  EXPECT_TRUE(scale.robot.any);
+  EXPECT_LE(scale.robot.peak, 20.0 * scale.robot.single);
+  EXPECT_GE(scale.robot.peak, 18.0 * scale.robot.single)
+      << "20 contacts at one point, read at the nearest pixel centre";
+  EXPECT_TRUE(scale.wall.any);
+  EXPECT_LE(scale.wall.peak, scale.wall.single);
+  EXPECT_FALSE(scale.obstacle.any);
+  // Doubling the contacts doubles the peak: two maps read on one scale.
+  contacts.insert(contacts.end(), 20, At(ContactKind::Robot, 2.0, 2.0));
+  HeatMapScale doubled;
+  ContactHeatMap(def, contacts, {}, style, &doubled);
+  EXPECT_NEAR(doubled.robot.peak, 2.0 * scale.robot.peak, 1e-6 * scale.robot.peak);
+}
+
+TEST(render_HeatMap, ContactsPngHasItsColourScaleUnderTheMap) {
+  HeatMapStyle style;
+  style.width = 400;
+  style.height = 400;
+  WorldDef def;
+  def.room_size = 10.0;
+  const std::vector<ContactEvent> contacts(5, At(ContactKind::Robot, 5.0, 5.0));
+  const Image image = ContactHeatMapWithScale(def, contacts, {}, style);
+  ASSERT_EQ(image.width, 400);
+  ASSERT_EQ(image.height, 400);
+  // Somewhere in the bottom rows the robot-robot ramp ends in its darkest shade, and the wall ramp (no contacts) is
+  // blank; the map above is the plain heat map of a shorter image.
+  bool hot = false;
+  for (int y = 300; y < 400 && !hot; ++y) {
+    for (int x = 0; x < 400 && !hot; ++x) hot = image.At(x, y) == style.robot_hot;
+  }
+  EXPECT_TRUE(hot) << "the robot-robot scale reaches robot_hot";
+  bool wall_hot = false;
+  for (int y = 300; y < 400; ++y) {
+    for (int x = 0; x < 400; ++x) wall_hot = wall_hot || image.At(x, y) == style.wall_hot;
+  }
+  EXPECT_FALSE(wall_hot) << "no wall contacts: the wall scale has no dark end";
+  HeatMapStyle shorter = style;
+  shorter.height = 400 - HeatMapScaleHeight(400, false);
+  EXPECT_EQ(HeatMapScaleHeight(400, false), 13 + 2 * 13 + 6) << "rows of 400 / 30 pixels";
+  const Image map = ContactHeatMap(def, contacts, {}, shorter);
+  for (int y = 0; y < shorter.height; y += 37) {
+    for (int x = 0; x < 400; x += 41) EXPECT_EQ(image.At(x, y), map.At(x, y)) << x << "," << y;
+  }
+  style.height = 40;
+  EXPECT_THROW(ContactHeatMapWithScale(def, contacts, {}, style), RenderError) << "no room for the map";
+}
+
 TEST(render_HeatMap, SizeOutsideTheRangeIsARenderError) {
   HeatMapStyle style;
   style.width = 8;

@@ -2,6 +2,7 @@
 // contacts.png: where a run's contacts happened, as a heat map over the room, drawn on the CPU.
 #pragma once
 
+#include <filesystem>
 #include <span>
 #include <vector>
 
@@ -23,6 +24,23 @@ struct HeatMapStyle {
   Rgba path{0, 0, 0, 255};              ///< the leader's path
   double spread = 0.125;                ///< radius of each contact's smudge (room units; half a robot diameter)
   double path_width = 2.0;              ///< leader path line width (pixels)
+  Rgba text{40, 40, 40, 255};           ///< the colour scale's labels and tick marks
+  std::filesystem::path font_path;      ///< font of the colour scale (empty = DejaVu Sans)
+};
+
+/// What one kind's ramp means: contacts per unit area (room units^-2) of the darkest shade, and of the centre of
+/// a single contact's smudge (the shades between are on a log scale from 0).
+struct HeatMapRange {
+  bool any = false;     ///< contacts of this kind were drawn
+  double single = 0.0;  ///< one contact's smudge at its centre (contacts per unit area)
+  double peak = 0.0;    ///< the densest pixel, the ramp's darkest shade (contacts per unit area)
+};
+
+/// What a heat map's colours mean, per contact kind.
+struct HeatMapScale {
+  HeatMapRange robot;     ///< robot-robot ramp
+  HeatMapRange wall;      ///< robot-wall ramp
+  HeatMapRange obstacle;  ///< robot-obstacle ramp
 };
 
 /// The heat map of `contacts` in a room of side `room_size`: robot-robot and robot-wall contact points
@@ -34,8 +52,21 @@ Image ContactHeatMap(double room_size, std::span<const ContactEvent> contacts,
 /// As above over the room of `def`: its side, its wall's shape (the round arena's ring, with heat only inside it)
 /// and its obstacles, drawn in `style.obstacle` over the heat. Robot-obstacle contacts have a ramp of their own
 /// (white .. light green .. `style.obstacle_hot`), multiplied with the other two as they are with each other.
-/// A square room without obstacles gives the image the room_size form gives, bit for bit.
+/// A square room without obstacles gives the image the room_size form gives, bit for bit. `scale`, when given,
+/// receives what each ramp's shades mean.
 Image ContactHeatMap(const WorldDef& def, std::span<const ContactEvent> contacts,
-                     std::span<const std::vector<Point>> leader_path, const HeatMapStyle& style = {});
+                     std::span<const std::vector<Point>> leader_path, const HeatMapStyle& style = {},
+                     HeatMapScale* scale = nullptr);
+
+/// Height (pixels) of the colour scale ContactHeatMapWithScale puts under a map in an image `image_height` pixels
+/// tall, with or without the robot-obstacle row; the map itself is `image_height` minus this, laid out as usual.
+int HeatMapScaleHeight(int image_height, bool obstacle_row);
+
+/// contacts.png: the heat map over the room of `def` with a colour scale under it, `style.width` x `style.height`
+/// in all. The scale has a row per ramp (robot-robot, robot-wall, and robot-obstacle when there were any), each from
+/// white to its darkest shade, marked in contacts per unit area at one contact's smudge and at the densest pixel, so
+/// that two maps can be compared although each ramp ends at its own peak. Needs a font (DejaVu Sans by default).
+Image ContactHeatMapWithScale(const WorldDef& def, std::span<const ContactEvent> contacts,
+                              std::span<const std::vector<Point>> leader_path, const HeatMapStyle& style = {});
 
 }  // namespace bristle::render
