@@ -45,37 +45,27 @@ float AtanUnit(float t) {
          t * (1.0F + t2 * (-1.0F / 3.0F + t2 * (1.0F / 5.0F + t2 * (-1.0F / 7.0F + t2 * (1.0F / 9.0F - t2 / 11.0F)))));
 }
 
+// sin(x + shift * pi/2): the quadrant picks the kernel and the sign.
+float ShiftedSin(float x, int shift) {
+  int quadrant = 0;
+  const float r = Reduce(x, quadrant);
+  switch ((quadrant + shift) & 3) {
+    case 0:
+      return SinKernel(r);
+    case 1:
+      return CosKernel(r);
+    case 2:
+      return -SinKernel(r);
+    default:
+      return -CosKernel(r);
+  }
+}
+
 }  // namespace
 
-float Sin(float x) {
-  int quadrant = 0;
-  const float r = Reduce(x, quadrant);
-  switch (quadrant) {
-    case 0:
-      return SinKernel(r);
-    case 1:
-      return CosKernel(r);
-    case 2:
-      return -SinKernel(r);
-    default:
-      return -CosKernel(r);
-  }
-}
+float Sin(float x) { return ShiftedSin(x, 0); }
 
-float Cos(float x) {
-  int quadrant = 0;
-  const float r = Reduce(x, quadrant);
-  switch (quadrant) {
-    case 0:
-      return CosKernel(r);
-    case 1:
-      return -SinKernel(r);
-    case 2:
-      return -CosKernel(r);
-    default:
-      return SinKernel(r);
-  }
-}
+float Cos(float x) { return ShiftedSin(x, 1); }
 
 float Atan2(float y, float x) {
   const float ax = std::fabs(x);

@@ -73,12 +73,23 @@ TEST(render_HeatMap, LeaderPathIsDrawnOverTheMapAndNoPathDrawsNothing) {
   EXPECT_EQ(PixelAtRoom(without, 10.0, style, 5.0, 5.0), style.background);
 }
 
-TEST(render_HeatMap, TheScaleSaysWhatTheShadesMeanInContactsPerUnitArea) {
+// A 400 x 400 map of the paper's 10 x 10 room.
+HeatMapStyle Square400() {
   HeatMapStyle style;
   style.width = 400;
   style.height = 400;
+  return style;
+}
+
+WorldDef PaperRoom() {
   WorldDef def;
   def.room_size = 10.0;
+  return def;
+}
+
+TEST(render_HeatMap, TheScaleSaysWhatTheShadesMeanInContactsPerUnitArea) {
+  const HeatMapStyle style = Square400();
+  const WorldDef def = PaperRoom();
   std::vector<ContactEvent> contacts(20, At(ContactKind::Robot, 2.0, 2.0));
   contacts.push_back(At(ContactKind::Wall, 8.0, 8.0));
   HeatMapScale scale;
@@ -100,11 +111,8 @@ TEST(render_HeatMap, TheScaleSaysWhatTheShadesMeanInContactsPerUnitArea) {
 }
 
 TEST(render_HeatMap, ContactsPngHasItsColourScaleUnderTheMap) {
-  HeatMapStyle style;
-  style.width = 400;
-  style.height = 400;
-  WorldDef def;
-  def.room_size = 10.0;
+  HeatMapStyle style = Square400();
+  const WorldDef def = PaperRoom();
   const std::vector<ContactEvent> contacts(5, At(ContactKind::Robot, 5.0, 5.0));
   const Image image = ContactHeatMapWithScale(def, contacts, {}, style);
   ASSERT_EQ(image.width, 400);
