@@ -197,6 +197,8 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     m_leaderMotion = *relayed;
     m_haveMotion = true;
   }
+  // The leader broadcasts the command it drove last round, and this reading was taken after both robots drove
+  // theirs: move the tracker's hypotheses by the two, then fold the reading in.
   if (m_tracker) {
     if (m_haveMotion) m_tracker->Predict(m_lastOwn, m_leaderMotion);
     if (toLeader) {
@@ -217,7 +219,6 @@ Decision FollowLeaderController::Decide(const Perception& perception) {
     const std::optional<double> ds = m_seeker.LastDerivative();
     const bool fromBehind = m_seeker.CurrentPhase() == DerivativeSeeker::Phase::Straight && ds && *ds >= -maxClosing &&
                             *ds <= -m_config.join_min_closing;
-
     if (!fromBehind) hop = 0;
   }
   m_hop = hop;
