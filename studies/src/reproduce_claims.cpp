@@ -283,28 +283,27 @@ double MetricOf(const nlohmann::json& record, const char* name) {
   return metrics.contains(name) && metrics[name].is_number() ? metrics[name].get<double>() : NAN;
 }
 
-// What a failed run's own metrics say went wrong, in the terms of its behavior's criterion (docs/behaviors.md).
-std::string FailureReason(const std::string& letter, const nlohmann::json& record, int robots) {
-  if (letter == "A") {
-    return fmt::format(
-        "the farthest robot ended {} from the leader, against the rendezvous radius {}; the most "
-        "restarts of one robot: {}",
-        Num(MetricOf(record, "final_max_distance")), Num(MetricOf(record, "rendezvous_radius")),
-        Num(MetricOf(record, "restarts_max")));
+// `text` with each {metric} replaced by the run's value and {metric*n} by the value times n, rounded; {n} is n.
+std::string FailureReason(const std::string& text, const nlohmann::json& record, int robots) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t open = text.find('{', at);
+    const std::size_t close = open == std::string::npos ? std::string::npos : text.find('}', open);
+    if (close == std::string::npos) {
+      out += text.substr(at);
+      break;
+    }
+    out += text.substr(at, open - at);
+    std::string name = text.substr(open + 1, close - open - 1);
+    const bool count = name.ends_with("*n");
+    if (count) name.resize(name.size() - 2);
+    out += name == "n" ? std::to_string(robots)
+           : count     ? Num(std::round(MetricOf(record, name.c_str()) * robots))
+                       : Num(MetricOf(record, name.c_str()));
+    at = close + 1;
   }
-  if (letter == "B") {
-    return fmt::format("mean follower distance over the second half {} (bound 1.2), close fraction {} (bound 0.5)",
-                       Num(MetricOf(record, "mean_distance_second_half")),
-                       Num(MetricOf(record, "close_fraction_second_half")));
-  }
-  if (letter == "C") {
-    return fmt::format("{} of {} robots in the band at the end, gap CV {}, {} neighbour redos",
-                       Num(std::round(MetricOf(record, "fraction_in_band") * robots)), robots,
-                       Num(MetricOf(record, "gap_cv")), Num(MetricOf(record, "neighbour_redos")));
-  }
-  return fmt::format("every robot had stopped by round {}, but the largest cluster held {} of {} robots",
-                     Num(MetricOf(record, "all_stopped_round")),
-                     Num(std::round(MetricOf(record, "largest_cluster_fraction") * robots)), robots);
+  return out;
 }
 
 }  // namespace
@@ -322,7 +321,7 @@ std::string FailuresSection(const Study& study) {
       const nlohmann::json& record = *done.result.records[i];
       if (record.value("success", false)) continue;
       rows += fmt::format("| {} {} | {} | {} |\n", setup.letter, setup.behavior, run.seed,
-                          FailureReason(setup.letter, record, robots));
+                          FailureReason(setup.failure_text, record, robots));
     }
   }
   if (rows.empty()) return {};

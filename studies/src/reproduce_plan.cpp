@@ -59,7 +59,9 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"confirm_rounds", "1", "stop on one reading"},
         {"touch_goal_factor", "100", "touches count at any distance from the leader"},
         // The blocked stop only acts at sigma 0, where nothing breaks a robot's loop at the crowd's edge.
-        {"blocked_touch_factor", "0", "no stop after two blocked runs at the crowd's edge", "0"}}},
+        {"blocked_touch_factor", "0", "no stop after two blocked runs at the crowd's edge", "0"}},
+       "the farthest robot ended {final_max_distance} from the leader, against the rendezvous radius "
+       "{rendezvous_radius}; the most restarts of one robot: {restarts_max}"},
       {"B",
        "follow_leader",
        "fig2_follow_leader",
@@ -75,7 +77,9 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"track", "false", "no leader tracker: copy the leader's motion, search by the derivative", "0.1"},
         {"track_memory_rounds", "1", "tracker hypotheses judged on this round's reading alone", "0.1"},
         {"track", "false", "no leader tracker, in a crowd", "0", "48", "true"},
-        {"chain_spacing", "0", "every close robot keeps hold_distance, however long its chain", "0", "48", "0.35"}}},
+        {"chain_spacing", "0", "every close robot keeps hold_distance, however long its chain", "0", "48", "0.35"}},
+       "mean follower distance over the second half {mean_distance_second_half} (bound 1.2), close fraction "
+       "{close_fraction_second_half} (bound 0.5)"},
       // C at 0.01: at 0.05 robust C already fails (docs/behaviors.md), which would hide every change's effect.
       {"C",
        "circle",
@@ -93,7 +97,9 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"approach_noise_margin", "0", "one-round approach test whatever the noise", "0.05"},
         {"edge_noise_margin", "0", "no hysteresis at the band edges", "0.05"},
         {"hold_entry_turn", "false", "entry turns swallowed by spacing stops", "0.05"},
-        {"graze_rounds", "0", "the hard entry turn after a noisy graze of a band edge too", "0.05"}}},
+        {"graze_rounds", "0", "the hard entry turn after a noisy graze of a band edge too", "0.05"}},
+       "{fraction_in_band*n} of {n} robots in the band at the end, gap CV {gap_cv}, {neighbour_redos} neighbour "
+       "redos"},
       {"D",
        "com_rendezvous",
        "fig4_com_rendezvous",
@@ -106,7 +112,9 @@ std::vector<BehaviorSetup> Setups(bool quick) {
         {"touch_goal_factor", "0", "touches count at any distance"},
         {"single_nucleus", "false", "several stopped nuclei allowed"},
         {"restart_factor", "1", "restart at the threshold itself"},
-        {"touch_window", "1", "'directly next to' judged on one reading"}}},
+        {"touch_window", "1", "'directly next to' judged on one reading"}},
+       "every robot had stopped by round {all_stopped_round}, but the largest cluster held "
+       "{largest_cluster_fraction*n} of {n} robots"},
   };
 }
 

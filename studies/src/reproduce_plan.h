@@ -70,6 +70,9 @@ struct BehaviorSetup {
   std::vector<std::string> noise;   ///< sigma grid (room units)
   std::string ablation_noise;       ///< sigma of the ablation table
   std::vector<Ablation> ablations;  ///< the robust changes switched off one at a time
+  /// What a failed run's metrics say went wrong, in the terms of its criterion: text with {metric} (the run's
+  /// value) and {metric*n} (the value times n, rounded: a fraction of the robots as a count) placeholders.
+  std::string failure_text;
 };
 
 /// The sweep id of `ablation` of algorithm `letter`: LETTER-no-PARAM, with -nN when it runs at its own n.
