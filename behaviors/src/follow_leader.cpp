@@ -102,17 +102,16 @@ std::optional<Command> FollowLeaderController::TrackedCommand(bool close, std::o
     return Command{maxStep, std::clamp(aim, -maxTurn, maxTurn)};
   }
   // Close: blend the bearing to the leader (when beyond hold_distance) with the leader's heading.
-  const auto bearing = static_cast<double>(portable::Atan2(estimate.y, estimate.x));
+  const float bearing = portable::Atan2(estimate.y, estimate.x);
   const double hold = m_config.hold_distance + std::max(0, m_hop - 1) * m_config.chain_spacing;
   const double weight = std::clamp((d - hold) / 0.5, 0.0, 1.0);
-  const auto bearingF = static_cast<float>(bearing);
   const auto weightF = static_cast<float>(weight);
-  const float desiredY = weightF * portable::Sin(bearingF) + (1.0F - weightF) * portable::Sin(estimate.heading);
-  const float desiredX = weightF * portable::Cos(bearingF) + (1.0F - weightF) * portable::Cos(estimate.heading);
+  const float desiredY = weightF * portable::Sin(bearing) + (1.0F - weightF) * portable::Sin(estimate.heading);
+  const float desiredX = weightF * portable::Cos(bearing) + (1.0F - weightF) * portable::Cos(estimate.heading);
   const auto desired = static_cast<double>(portable::Atan2(desiredY, desiredX));
   const double turn = std::clamp(m_leaderMotion.turn + m_config.track_turn_gain * desired, -maxTurn, maxTurn);
   const double speed =
-      std::clamp(m_leaderMotion.speed + m_config.track_speed_gain * (d - hold) * portable::Cos(bearingF), 0.0, maxStep);
+      std::clamp(m_leaderMotion.speed + m_config.track_speed_gain * (d - hold) * portable::Cos(bearing), 0.0, maxStep);
   return Command{speed, turn};
 }
 
